@@ -9,6 +9,7 @@ add_executable(synergy
   cli/cmd_compare.cpp
   cli/cmd_export_csv.cpp
   cli/cmd_evaluate.cpp
+  cli/cmd_simulate.cpp
   cli/args.cpp
 )
 target_link_libraries(synergy PRIVATE synergy_core nlohmann_json::nlohmann_json synergy_warnings)

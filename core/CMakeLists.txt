@@ -34,6 +34,11 @@ add_library(synergy_core STATIC
   synthesis/propagation.cpp
   synthesis/evaluate.cpp
   crowd/crowd.cpp
+  crowd/grid.cpp
+  crowd/export.cpp
+  crowd/navigation.cpp
+  crowd/scenario.cpp
+  crowd/simulation.cpp
   util/file_io.cpp
   util/sha256.cpp
 )

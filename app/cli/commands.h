@@ -13,6 +13,7 @@ int run_learn(const std::vector<std::string>& args);
 int run_compare(const std::vector<std::string>& args);
 int run_export_csv(const std::vector<std::string>& args);
 int run_evaluate(const std::vector<std::string>& args);
+int run_simulate(const std::vector<std::string>& args);
 
 extern const char* const kInfoHelp;
 extern const char* const kBenchHelp;
@@ -20,5 +21,6 @@ extern const char* const kLearnHelp;
 extern const char* const kCompareHelp;
 extern const char* const kExportCsvHelp;
 extern const char* const kEvaluateHelp;
+extern const char* const kSimulateHelp;
 
 }  // namespace synergy::cli

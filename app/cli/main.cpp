@@ -23,6 +23,7 @@ const char* const kHelp =
     "  compare     VAF of the anechoic model against PCA, ICA and Fourier for 1..K components\n"
     "  export-csv  Write a model's sources, delays, weights and means as CSV\n"
     "  evaluate    How faithful synthesized walking (oscillators, SVR maps) is to the capture\n"
+    "  simulate    Run a crowd scenario: coupled, navigating, emotional avatars; print metrics\n"
     "  bench       Measure the speed of parts of the program (io: BVH parsing; learn: demixing)\n"
     "\n"
     "Options:\n"
@@ -41,6 +42,7 @@ const Command kCommands[] = {
     {"compare", synergy::cli::run_compare, synergy::cli::kCompareHelp},
     {"export-csv", synergy::cli::run_export_csv, synergy::cli::kExportCsvHelp},
     {"evaluate", synergy::cli::run_evaluate, synergy::cli::kEvaluateHelp},
+    {"simulate", synergy::cli::run_simulate, synergy::cli::kSimulateHelp},
     {"bench", synergy::cli::run_bench, synergy::cli::kBenchHelp},
 };
 

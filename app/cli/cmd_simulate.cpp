@@ -1,0 +1,109 @@
+// synergy simulate: run a crowd scenario (docs/scenarios.md) and print its metrics.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "args.h"
+#include "commands.h"
+#include "crowd/export.h"
+#include "crowd/simulation.h"
+
+namespace synergy::cli {
+
+const char* const kSimulateHelp =
+    "Usage: synergy simulate SCENARIO [--model MODEL] [--avatars N] [--duration S] [--out DIR]\n"
+    "                        [--threads T] [--fps HZ] [--json]\n"
+    "\n"
+    "Runs a crowd scenario (JSON, see docs/scenarios.md): avatars driven by coupled oscillators\n"
+    "and the synergy model, navigating to their goals, avoiding each other and the obstacles,\n"
+    "synchronising and changing emotion as the scenario says. Prints the metrics: collisions\n"
+    "(two roots closer than 0.5 m, counted per pair and approach), min_distance_m, goals_reached\n"
+    "(of goals_total avatars with goals), sync_cycles (gait cycles from the coupling's switch-on\n"
+    "until the Oc1 phase spread stays below 0.1 rad; null without coupling or if never\n"
+    "synchronised), follow_distance_error (largest |d - d_set| / d_set of a follower after first\n"
+    "coming within 10 % of d_set; null without followers), seconds (simulated) and wall_seconds.\n"
+    "\n"
+    "Options:\n"
+    "  --model MODEL   Synergy model (default: the bundled one)\n"
+    "  --avatars N     Avatar count of a generated scenario (circle-swap, plaza)\n"
+    "  --duration S    Simulated seconds (default: the scenario's duration_s)\n"
+    "  --out DIR       Write avatar_<i>.bvh per avatar and paths.csv of the root paths to DIR\n"
+    "  --fps HZ        Frame rate of the exported animation (default 30)\n"
+    "  --threads T     Worker threads (default: the machine's cores)\n"
+    "  --json          One JSON object: {\"scenario\", \"avatars\", \"steps\", \"collisions\",\n"
+    "                  \"min_distance_m\", \"goals_reached\", \"goals_total\", \"sync_cycles\",\n"
+    "                  \"follow_distance_error\", \"seconds\", \"wall_seconds\"}\n";
+
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+
+std::string text(const std::optional<double>& v, const char* format) {
+  if (!v) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, format, *v);
+  return b;
+}
+
+}  // namespace
+
+int run_simulate(const std::vector<std::string>& argv) {
+  Args args(argv, {"--json"}, {"--model", "--avatars", "--duration", "--out", "--threads", "--fps"});
+  if (args.positional().size() != 1) throw UsageError("expected one scenario file");
+  const std::string path = args.positional()[0];
+  Scenario scenario = load_scenario(path);
+  if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0, 1, 1000000), path);
+  if (args.has("--duration")) scenario.duration_s = args.number("--duration", 0, 0.01, 1e6);
+  const Model model = load_model(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const int reference = model.find_style("normal") >= 0 ? model.find_style("normal") : 0;
+  const std::vector<PhaseMaps> maps = train_maps(model, style_mix(model, reference));
+  Simulation sim(model, scenario, maps);
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = args.integer("--threads", hw, 1, 256);
+  const long long steps = std::llround(scenario.duration_s / scenario.dt_s);
+  std::optional<CrowdRecorder> recorder;
+  if (args.has("--out")) {
+    const double fps = args.number("--fps", 30, 1, 1000);
+    const int every = std::max(1, static_cast<int>(std::lround(1 / (fps * scenario.dt_s))));
+    recorder.emplace(sim, every, steps / every + 2);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long long k = 0; k < steps; ++k) {
+    sim.step(threads);
+    if (recorder) recorder->record(sim);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (recorder) recorder->write(sim, args.value("--out"));
+  const SimulationMetrics m = sim.metrics();
+  if (args.flag("--json")) {
+    std::cout << nlohmann::json{{"scenario", scenario.name},
+                                {"avatars", m.avatars},
+                                {"steps", m.steps},
+                                {"collisions", m.collisions},
+                                {"min_distance_m", optional_number(m.min_distance_m)},
+                                {"goals_reached", m.goals_reached},
+                                {"goals_total", m.goals_total},
+                                {"sync_cycles", optional_number(m.sync_cycles)},
+                                {"follow_distance_error", optional_number(m.follow_distance_error)},
+                                {"seconds", m.seconds},
+                                {"wall_seconds", wall}}
+                     .dump()
+              << "\n";
+    return 0;
+  }
+  std::printf("scenario               %s\n", scenario.name.c_str());
+  std::printf("avatars                %d\n", m.avatars);
+  std::printf("steps                  %lld (%.1f s simulated in %.1f s, %d thread(s))\n", m.steps, m.seconds, wall, threads);
+  std::printf("collisions             %lld (roots closer than 0.5 m)\n", m.collisions);
+  std::printf("min_distance_m         %s\n", text(m.min_distance_m, "%.3f").c_str());
+  std::printf("goals_reached          %d of %d\n", m.goals_reached, m.goals_total);
+  std::printf("sync_cycles            %s\n", text(m.sync_cycles, "%.2f").c_str());
+  std::printf("follow_distance_error  %s\n", text(m.follow_distance_error, "%.3f").c_str());
+  if (recorder) std::printf("wrote                  %d BVH files and paths.csv to %s\n", m.avatars, args.value("--out").c_str());
+  return 0;
+}
+
+}  // namespace synergy::cli

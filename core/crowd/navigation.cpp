@@ -1,0 +1,83 @@
+#include "crowd/navigation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace synergy {
+
+double wrap_angle(double a) { return std::remainder(a, 2 * std::numbers::pi); }
+
+double h_goal(double phi, const Eigen::Vector2d& p, const Eigen::Vector2d& goal) {
+  const Eigen::Vector2d d = goal - p;
+  if (d.squaredNorm() < 1e-18) return 0;
+  // sin(phi_goal - phi) = sin(phi_goal) cos(phi) - cos(phi_goal) sin(phi), with the goal's
+  // direction as a unit vector (no atan2 needed).
+  const double n = d.norm();
+  return (d.y() * std::cos(phi) - d.x() * std::sin(phi)) / n;
+}
+
+namespace {
+
+// sin(Delta phi) exp(-Delta phi^2 / 2 sigma_phi^2) exp(-d^2 / 2 sigma_d^2) for a unit heading h
+// and a direction u toward the other, zero for |Delta phi| >= pi/2 (u behind the heading).
+double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double d, const NavigationParams& n) {
+  const double norm = u.norm();
+  if (norm < 1e-12) return 0;
+  const double c = h.dot(u) / norm;                     // cos(Delta phi)
+  if (c <= 0) return 0;                                 // |Delta phi| >= pi/2
+  const double s = (h.y() * u.x() - h.x() * u.y()) / norm;  // sin(phi_i - phi_ij)
+  const double dphi = std::atan2(s, c);
+  const double sp = n.sigma_phi_rad, sd = n.sigma_d_m;
+  return s * std::exp(-dphi * dphi / (2 * sp * sp) - d * d / (2 * sd * sd));
+}
+
+}  // namespace
+
+double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n) {
+  if (d_m > n.avoid_range_m) return 0;
+  return repulsion({std::cos(phi), std::sin(phi)}, direction, d_m, n);
+}
+
+double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
+               const Eigen::Vector2d& vj, const NavigationParams& n) {
+  const Eigen::Vector2d vij = vj - vi, dij = pj - pi;
+  const double approach = vij.dot(dij);
+  const double vv = vij.squaredNorm();
+  if (approach >= 0 || vv < 1e-12) return 0;  // not approaching each other
+  const double tau = -approach / vv;
+  const Eigen::Vector2d u = pj + tau * vj - pi;
+  const double d = u.norm();
+  if (d > n.pcoll_range_m) return 0;
+  return repulsion({std::cos(phi), std::sin(phi)}, u, d, n);
+}
+
+HeadingStep heading_control(const HeadingState& s, double rate, double actual, double cycle_s, double dt,
+                            const NavigationParams& n) {
+  HeadingStep out;
+  out.state.desired_rad = s.desired_rad + rate * dt;
+  const double tc = std::max(cycle_s, dt);
+  const double filtered_rate = (out.state.desired_rad - s.filtered_rad) / tc;
+  out.state.filtered_rad = s.filtered_rad + filtered_rate * dt;
+  const double error = wrap_angle(out.state.filtered_rad - actual);
+  out.state.integral = std::clamp(s.integral + n.heading_integral * error * dt, -1.0, 1.0);
+  const double command = filtered_rate + n.heading_gain * error;
+  out.turn = std::clamp(command / n.max_turn_rate_rad_s + out.state.integral, -1.0, 1.0);
+  return out;
+}
+
+double emotion_of_distance(double d, double threshold, double ramp) {
+  if (d <= threshold) return 1;
+  if (ramp <= 0 || d >= threshold + ramp) return 0;
+  const double u = 1 - (d - threshold) / ramp;  // 1 at the threshold, 0 at threshold + ramp
+  return u * u * (3 - 2 * u);
+}
+
+FollowerStep follower_control(double integral, double d, double set, double dt, const FollowerParams& p) {
+  const double e = (d - set) / std::max(set, 1e-9);
+  FollowerStep out;
+  out.integral = std::clamp(integral + p.ki * e * dt, p.lo - 1, p.hi - 1);
+  out.omega_scale = std::clamp(1 + p.kp * e + out.integral, p.lo, p.hi);
+  return out;
+}
+
+}  // namespace synergy

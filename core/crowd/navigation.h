@@ -1,0 +1,99 @@
+// Heading navigation of walking avatars (paper section 4.2, eq. 11-13) and the controls that turn
+// it into a gait: the closed-loop heading controller that sets the turn morph (section 4.3), the
+// distance-driven emotion morph mu = g(d) and the follower's eigenfrequency (section 3.4).
+//
+// Pure functions: positions, velocities and states are passed in, state is returned.
+//
+// Conventions (floor plane, metres, seconds):
+//   - floor coordinates (x, y) are the two non-up axes of the model in heading order
+//     (signals.h ground_of), so a heading phi points along (cos phi, sin phi);
+//   - phi grows counter-clockwise: a positive dphi/dt is a LEFT turn (as the model's
+//     turn_deg_per_cycle and the propagation's heading);
+//   - Delta phi_ij = phi_i - phi_ij, phi_ij the direction from i to j. An obstacle slightly to
+//     the right (phi_ij < phi_i, Delta phi > 0) gives sin(Delta phi) > 0: turn left, away from
+//     it; so every avoidance term pushes the heading away from the side the obstacle is on and
+//     an obstacle is passed on the side the avatar already favours.
+#pragma once
+
+#include <Eigen/Core>
+#include <numbers>
+
+namespace synergy {
+
+struct NavigationParams {
+  // Eq. 11-13, the paper's constants.
+  double sigma_phi_rad = std::numbers::pi / 6;
+  double sigma_d_m = 1.75;      // the paper: 1.5 ... 2 m
+  double avoid_range_m = 4;     // h_avoid = 0 beyond (and for |Delta phi| >= pi/2)
+  double pcoll_range_m = 8;     // h_pcoll = 0 for d_pc beyond (and for |Delta phi_pc| >= pi/2)
+  // Weights of the three terms of eq. 11 (1/s; the paper adds them with weight 1).
+  double goal_gain = 1, avoid_gain = 1, pcoll_gain = 1;
+  // Neighbours are searched within this radius of the avatar's CURRENT position (grid cell size);
+  // the predicted-collision term of a farther avatar is not evaluated.
+  double neighbour_radius_m = 8;
+  // Heading controller (section 4.3, closed loop; see heading_control).
+  double max_turn_rate_rad_s = 0.5;  // commanded rate that gives the full curved walk (turn = +-1)
+  double heading_gain = 1.0;         // 1/s: commanded rate per radian of heading error
+  double heading_integral = 0.4;     // 1/(rad s): integral of the error, in units of turn
+  double goal_radius_m = 1.0;        // a goal counts as reached within this distance
+};
+
+// The goal term of eq. 11: sin(phi_goal - phi).
+double h_goal(double phi, const Eigen::Vector2d& p, const Eigen::Vector2d& goal);
+
+// Eq. 12: obstacle / avatar avoidance. `d_m` is the distance used in the Gaussian (for an avatar
+// the distance between the two roots; for a circular obstacle the distance to its surface),
+// `direction` the vector from p_i toward the other (any length > 0).
+double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n);
+
+// Eq. 13: predicted-collision avoidance. The avatars approach only if v_ij . d_ij < 0 (v_ij =
+// v_j - v_i, d_ij = p_j - p_i); then tau = -v_ij.d_ij / |v_ij|^2, p_j^pc = p_j + tau v_j and the
+// term is eq. 12's with the direction and distance from p_i to p_j^pc (as the paper writes it).
+double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
+               const Eigen::Vector2d& vj, const NavigationParams& n);
+
+// The heading controller's state (all angles unwrapped, radians).
+struct HeadingState {
+  double desired_rad = 0;   // phi_i of the navigation dynamics (eq. 11 integrated)
+  double filtered_rad = 0;  // phi_i low-pass filtered with a time constant of one gait cycle
+  double integral = 0;      // integral part of the turn command
+};
+
+struct HeadingStep {
+  HeadingState state;
+  double turn = 0;  // the turn morph for turn_mix, in [-1, 1] (positive = left)
+};
+
+// One step of the heading control. `rate_rad_s` is dphi/dt of eq. 11 evaluated at the current
+// desired heading; `actual_rad` the heading the legs have actually produced (the propagation's).
+//   desired  += rate dt
+//   filtered += (desired - filtered) dt / cycle_s                 (low-pass, section 4.3)
+//   error     = wrap(filtered - actual)
+//   turn      = clamp((dfiltered/dt + heading_gain error) / max_turn_rate + integral, -1, 1)
+// i.e. mu of the curved walk proportional to the commanded |dphi/dt|, normalised so that the
+// largest rate gives mu = 1, plus feedback on the heading error: the synthesized straight walks
+// drift (up to ~19 deg/cycle), and the feedback and its integral cancel that drift.
+HeadingStep heading_control(const HeadingState& s, double rate_rad_s, double actual_rad, double cycle_s,
+                            double dt, const NavigationParams& n);
+
+// Distance-driven morph, mu = g(d): 1 at d <= threshold, 0 at d >= threshold + ramp, smooth
+// (cubic smoothstep) in between.
+double emotion_of_distance(double d_m, double threshold_m, double ramp_m);
+
+// The follower's eigenfrequency scale (section 3.4, Figure 5): PI control on the relative
+// distance error e = (d - d_set) / d_set; scale = clamp(1 + kp e + integral, lo, hi), the
+// integral (ki e dt) clamped to the same range so it does not wind up.
+struct FollowerParams {
+  double kp = 1.5, ki = 0.3;
+  double lo = 0.5, hi = 1.9;
+};
+struct FollowerStep {
+  double integral = 0;
+  double omega_scale = 1;
+};
+FollowerStep follower_control(double integral, double d_m, double set_m, double dt, const FollowerParams& p = {});
+
+// Angle in (-pi, pi].
+double wrap_angle(double a);
+
+}  // namespace synergy

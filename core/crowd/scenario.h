@@ -1,0 +1,111 @@
+// Scenario files (*.json, see docs/scenarios.md): the avatars of a crowd simulation with their
+// start, goals, styles, size and group; the couplings between avatars' oscillators; the emotion
+// rules; static obstacles; duration and seed. One place knows the format: this file.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace synergy {
+
+// A scenario could not be read. what() is "file: field: reason", e.g.
+// "crossing.json: avatars[3].goal: expected [x, y]".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& file, const std::string& field, const std::string& reason);
+};
+
+struct ScenarioAvatar {
+  Eigen::Vector2d start_m{0, 0};
+  std::optional<double> heading_rad;    // default: toward the first goal (else 0)
+  std::vector<Eigen::Vector2d> goals_m; // visited in order; none: walk straight on
+  std::string style = "normal";         // straight style it starts in
+  double scale = 1;                     // size of the figure (1 = the model's skeleton)
+  int group = 0;
+  double speed = 1;                     // omega0 scale (eq. 10's omega0 times this)
+  std::optional<double> phase_cycles;   // start phase of the oscillators, [0, 1); default: random
+  int follow = -1;                      // index of the leader it follows, -1 none
+  double follow_distance_m = 2;
+};
+
+struct Obstacle {
+  Eigen::Vector2d center_m{0, 0};
+  double radius_m = 0.5;
+};
+
+// Coupling of the lowest-frequency oscillators (Oc1) between the avatars of a group (section 3.3):
+// "symmetric" (every member to the group's mean Oc1 velocity, i.e. all-to-all divided by the
+// group size) or "leader" (one-way, from `leader` to every other member). Off before `start_s`.
+struct Coupling {
+  enum class Mode { symmetric, leader };
+  int group = 0;
+  Mode mode = Mode::symmetric;
+  int leader = -1;        // avatar index, for Mode::leader
+  double strength = 2.0;  // 1/s
+  double start_s = 0;
+};
+
+// mu = g(d) (section 3.4): avatars walking style `from` morph toward `to` as the nearest other
+// avatar (of another group, or any) comes within threshold + ramp; `latch` keeps the largest mu
+// reached (the emotion stays switched after the meeting).
+struct EmotionRule {
+  std::string from, to;
+  double threshold_m = 2.5;
+  double ramp_m = 1.5;
+  bool latch = true;
+  bool other_groups_only = true;
+};
+
+// The avatars of a generated scenario: "circle-swap" (N on a circle, spacing_m apart, each
+// walking to the opposite point) or "plaza" (N at random places in a size_m square, each with
+// `goals` random goals there). Styles cycle through `styles`.
+struct ScenarioGenerator {
+  std::string type;
+  int avatars = 16;
+  double spacing_m = 1.5;
+  double size_m = 40;
+  int goals = 3;
+  std::vector<std::string> styles = {"normal"};
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;  // the file it was read from (names it in errors), "" if generated in code
+  double duration_s = 20;
+  std::uint64_t seed = 1;
+  double dt_s = 1.0 / 120;
+  std::string left_style = "turn-left", right_style = "turn-right";
+  double beta = 0;  // eq. 14's balance of the left and right curved walks
+  std::vector<ScenarioAvatar> avatars;
+  std::vector<Obstacle> obstacles;
+  std::vector<Coupling> couplings;
+  std::vector<EmotionRule> emotions;
+  // Generated scenarios (circle-swap, plaza) can be regenerated with another avatar count.
+  std::optional<ScenarioGenerator> generator;
+};
+
+// Parses and validates a scenario. `file` names it in messages. Throws ScenarioError.
+Scenario scenario_from_json(const std::string& text, const std::string& file);
+// Reads and parses a file (ScenarioError, naming the file, also when it cannot be read).
+Scenario load_scenario(const std::string& path);
+
+// The avatars a generator makes (deterministic in `seed`). Circle: radius spacing * N / (2 pi),
+// at least 5 m, everyone facing the centre. Throws std::invalid_argument for an unknown type or
+// a count outside 1..1,000,000.
+std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::uint64_t seed);
+
+// The circle-swap scenario for N avatars, with circle_swap_duration_s.
+Scenario circle_swap_scenario(int avatars, double spacing_m = 1.5);
+// Time to cross the circle's diameter at 1 m/s with a third more for the detours, plus 10 s.
+double circle_swap_duration_s(int avatars, double spacing_m);
+
+// A generated scenario again with another avatar count (everything else kept; a circle-swap
+// gets circle_swap_duration_s for the new count). Throws
+// ScenarioError(file, "generator", ...) if the scenario is not generated.
+Scenario with_avatar_count(const Scenario& s, int avatars, const std::string& file);
+
+}  // namespace synergy

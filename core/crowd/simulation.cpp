@@ -1,0 +1,456 @@
+#include "crowd/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <thread>
+
+#include "util/file_io.h"
+
+namespace synergy {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+const double kNone = std::numeric_limits<double>::quiet_NaN();
+
+// SplitMix64: a per-avatar random number in [0, 1) from the seed and the avatar's index.
+double unit_random(std::uint64_t seed, std::uint64_t index) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ull * (index + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) / static_cast<double>(1ull << 53);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+// Coefficients of the four mixes an avatar blends: its two straight styles a and b (emotion
+// mu: 0 = a, 1 = b, eq. 9), the balanced mix with the curved walks (eq. 14) and the turn morph
+// (section 4.3, piecewise linear in turn). The composition is linear, so
+//   turn_mix(balanced_mix(morph(b, a, mu), L, R, beta), L, R, turn) = ca A + cb B + cl L + cr R.
+std::array<double, 4> mix_coefficients(double mu, double beta, double turn) {
+  turn = std::clamp(turn, -1.0, 1.0);
+  beta = std::clamp(beta, -1.0, 1.0);
+  const double keep = 1 - std::abs(turn);  // share of the balanced mix
+  std::array<double, 4> c = {keep * 0.75 * (1 - mu), keep * 0.75 * mu, keep * (1 + beta) / 8, keep * (1 - beta) / 8};
+  if (turn >= 0)
+    c[2] += turn;
+  else
+    c[3] -= turn;
+  return c;
+}
+
+struct Simulation::Scratch {
+  StyleMix mix;
+  Eigen::VectorXd signals;
+  Eigen::MatrixXd maps;
+  std::vector<OscState> states = std::vector<OscState>(3);
+};
+
+Simulation::Simulation(const Model& model, const Scenario& scenario, const std::vector<PhaseMaps>& maps,
+                       const SimulationOptions& options)
+    : model_(model), scenario_(scenario), maps_(maps), options_(options) {
+  if (maps_.size() != 3 || model.source_count() != 3)
+    throw std::invalid_argument("Simulation: needs a 3-source model and its 3 oscillators' maps");
+  n_ = static_cast<int>(scenario_.avatars.size());
+  dt_ = scenario_.dt_s;
+  build_styles();
+  build_avatars();
+  scratch_.resize(1);
+  update_metrics();
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::build_styles() {
+  const std::string file = scenario_.source.empty() ? scenario_.name : scenario_.source;
+  auto add = [&](const std::string& name, const std::string& field) {
+    for (size_t i = 0; i < style_names_.size(); ++i)
+      if (style_names_[i] == name) return static_cast<int>(i);
+    const int s = model_.find_style(name);
+    if (s < 0) {
+      std::string have;
+      for (const auto& st : model_.styles) have += (have.empty() ? "" : ", ") + st.name;
+      throw ScenarioError(file, field, "no style '" + name + "' in the model (it has " + have + ")");
+    }
+    styles_.push_back(style_mix(model_, s, options_.drive));
+    style_names_.push_back(name);
+    style_period_s_.push_back(1.0 / model_.styles[static_cast<size_t>(s)].frequency_hz);
+    return static_cast<int>(styles_.size()) - 1;
+  };
+  left_ = add(scenario_.left_style, "turn_left_style");
+  right_ = add(scenario_.right_style, "turn_right_style");
+  style_a_.resize(idx(n_));
+  style_b_.resize(idx(n_));
+  rule_.assign(idx(n_), -1);
+  for (int a = 0; a < n_; ++a) {
+    const std::string field = "avatars[" + std::to_string(a) + "].style";
+    style_a_[idx(a)] = style_b_[idx(a)] = add(scenario_.avatars[idx(a)].style, field);
+    for (size_t r = 0; r < scenario_.emotions.size(); ++r)
+      if (scenario_.emotions[r].from == scenario_.avatars[idx(a)].style) {
+        rule_[idx(a)] = static_cast<int>(r);
+        style_b_[idx(a)] = add(scenario_.emotions[r].to, "emotions[" + std::to_string(r) + "].to");
+        break;
+      }
+  }
+}
+
+void Simulation::build_avatars() {
+  const size_t n = idx(n_);
+  osc_.resize(n);
+  props_.resize(n);
+  poses_.resize(n);
+  frames_.skeleton = model_.skeleton;
+  frames_.up_axis = model_.up_axis;
+  frames_.frame_time_s = dt_;
+  frames_.resize(n_);
+  group_.resize(n);
+  follow_.resize(n);
+  goal_index_.assign(n, 0);
+  scale_.resize(n);
+  speed_.resize(n);
+  alpha_.assign(n, options_.alpha);
+  mu_.assign(n, 0);
+  mu_target_.assign(n, 0);
+  mu_override_.assign(n, kNone);
+  turn_.assign(n, 0);
+  omega_.resize(n);
+  cycle_.resize(n);
+  follow_distance_.resize(n);
+  follow_integral_.assign(n, 0);
+  follow_scale_.assign(n, 1);
+  oc1_force_.assign(n, 0);
+  goals_.resize(n);
+  reached_.assign(n, 0);
+  caught_up_.assign(n, 0);
+  heading_.resize(n);
+  pos_.resize(n);
+  pos_next_.resize(n);
+  vel_.assign(n, Eigen::Vector2d::Zero());
+  nearest_m_.assign(n, 1e300);
+  follow_error_.assign(n, -1);
+  new_collisions_.assign(n, 0);
+  contacts_.assign(n, {-1, -1, -1, -1});
+  const double upm = options_.units_per_m;
+  for (int a = 0; a < n_; ++a) {
+    const ScenarioAvatar& s = scenario_.avatars[idx(a)];
+    const size_t i = idx(a);
+    group_[i] = s.group;
+    follow_[i] = s.follow;
+    follow_distance_[i] = s.follow_distance_m;
+    scale_[i] = s.scale;
+    speed_[i] = s.speed;
+    goals_[i] = s.goals_m;
+    double heading = 0;
+    if (s.heading_rad)
+      heading = *s.heading_rad;
+    else if (!s.goals_m.empty() && (s.goals_m[0] - s.start_m).norm() > 1e-9)
+      heading = std::atan2(s.goals_m[0].y() - s.start_m.y(), s.goals_m[0].x() - s.start_m.x());
+    heading_[i] = {heading, heading, 0};
+    // The figure walks unscaled in its own floor coordinates; world = scale x those.
+    props_[i].ground = s.start_m * upm / s.scale;
+    props_[i].heading_rad = heading;
+    pos_[i] = s.start_m;
+    const StyleMix& mix = styles_[idx(style_a_[i])];
+    omega_[i] = mix.omega0 * s.speed;
+    cycle_[i] = style_period_s_[idx(style_a_[i])] / s.speed;
+    const double u = s.phase_cycles ? *s.phase_cycles : unit_random(scenario_.seed, static_cast<std::uint64_t>(a));
+    for (int j = 0; j < 3; ++j) {
+      const PhaseMaps& p = maps_[idx(j)];
+      osc_[i][idx(j)] = p.cycle_state(static_cast<int>(u * p.cycle_samples()) % p.cycle_samples(), omega_[i]);
+    }
+    poses_[i].positions.resize(model_.skeleton.joints.size());
+    poses_[i].orientations.resize(model_.skeleton.joints.size());
+  }
+  coupling_target_.assign(scenario_.couplings.size(), 0);
+  coupling_members_.assign(scenario_.couplings.size(), 0);
+  for (size_t c = 0; c < scenario_.couplings.size(); ++c)
+    for (int a = 0; a < n_; ++a) coupling_members_[c] += group_[idx(a)] == scenario_.couplings[c].group;
+  double period = 0;
+  for (int a = 0; a < n_; ++a) period += cycle_[idx(a)];
+  sync_cycle_s_ = n_ > 0 ? period / n_ : 1;
+}
+
+void Simulation::run_blocks(int threads, void (Simulation::*part)(int, int, Scratch&)) {
+  threads = std::max(1, std::min(threads, n_ / 32 + 1));
+  if (static_cast<int>(scratch_.size()) < threads) scratch_.resize(idx(threads));
+  for (Scratch& s : scratch_)
+    if (s.signals.size() != model_.signal_count()) {
+      s.signals.resize(model_.signal_count());
+      s.maps.resize(model_.signal_count(), 3);
+      s.mix = styles_[0];
+    }
+  if (threads == 1) {
+    (this->*part)(0, n_, scratch_[0]);
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(idx(threads));
+  for (int t = 0; t < threads; ++t) {
+    const int b = static_cast<int>(static_cast<long long>(n_) * t / threads);
+    const int e = static_cast<int>(static_cast<long long>(n_) * (t + 1) / threads);
+    pool.emplace_back([this, part, b, e, t] { (this->*part)(b, e, scratch_[idx(t)]); });
+  }
+  for (auto& th : pool) th.join();
+}
+
+void Simulation::update_coupling_targets() {
+  const bool any = coupling_on_ && !scenario_.couplings.empty();
+  bool active = false;
+  for (size_t c = 0; c < scenario_.couplings.size(); ++c) {
+    const Coupling& k = scenario_.couplings[c];
+    if (!coupling_on_ || time_s_ < k.start_s) {
+      coupling_target_[c] = kNone;
+      continue;
+    }
+    active = true;
+    if (k.mode == Coupling::Mode::leader) {
+      coupling_target_[c] = osc_[idx(k.leader)][0].v;
+    } else {
+      double sum = 0;  // the group's mean Oc1 velocity, in avatar order
+      for (int a = 0; a < n_; ++a)
+        if (group_[idx(a)] == k.group) sum += osc_[idx(a)][0].v;
+      coupling_target_[c] = coupling_members_[c] > 0 ? sum / coupling_members_[c] : 0;
+    }
+  }
+  if (any && active && !coupling_since_s_) {
+    coupling_since_s_ = time_s_;
+    last_unsynced_s_ = time_s_;
+  }
+  if (!active) coupling_since_s_.reset();
+}
+
+void Simulation::navigate_range(int begin, int end, Scratch&) {
+  const NavigationParams& nav = options_.navigation;
+  const double radius = nav.neighbour_radius_m;
+  for (int a = begin; a < end; ++a) {
+    const size_t i = idx(a);
+    const Eigen::Vector2d p = pos_[i];
+    const double phi = heading_[i].desired_rad;
+    // Goal (a follower's goal is its leader), then neighbours and obstacles.
+    double rate = 0;
+    const int leader = follow_[i];
+    if (leader >= 0) {
+      rate += nav.goal_gain * h_goal(phi, p, pos_[idx(leader)]);
+    } else if (goal_index_[i] < static_cast<int>(goals_[i].size())) {
+      const Eigen::Vector2d& g = goals_[i][idx(goal_index_[i])];
+      if ((g - p).norm() <= nav.goal_radius_m) {
+        if (++goal_index_[i] == static_cast<int>(goals_[i].size())) reached_[i] = 1;
+      } else {
+        rate += nav.goal_gain * h_goal(phi, p, g);
+      }
+    }
+    const int rule = rule_[i];
+    const bool other_groups = rule >= 0 && scenario_.emotions[idx(rule)].other_groups_only;
+    double nearest = 1e300, nearest_for_emotion = 1e300;
+    int new_hits = 0;
+    std::array<int, 4> contacts = {-1, -1, -1, -1};
+    int n_contacts = 0;
+    grid_.for_each_neighbour(a, radius, [&](int j) {
+      const Eigen::Vector2d d = pos_[idx(j)] - p;
+      const double dist = d.norm();
+      nearest = std::min(nearest, dist);
+      if (!other_groups || group_[idx(j)] != group_[i]) nearest_for_emotion = std::min(nearest_for_emotion, dist);
+      rate += nav.avoid_gain * h_avoid(phi, d, dist, nav);
+      rate += nav.pcoll_gain * h_pcoll(phi, p, vel_[i], pos_[idx(j)], vel_[idx(j)], nav);
+      if (j > a && dist < options_.collision_m) {
+        const auto& old = contacts_[i];
+        if (std::find(old.begin(), old.end(), j) == old.end()) ++new_hits;
+        if (n_contacts < 4) contacts[idx(n_contacts++)] = j;
+      }
+    });
+    for (const Obstacle& o : scenario_.obstacles) {
+      const Eigen::Vector2d d = o.center_m - p;
+      const double surface = std::max(0.0, d.norm() - o.radius_m);
+      rate += nav.avoid_gain * h_avoid(phi, d, surface, nav);
+    }
+    nearest_m_[i] = nearest;
+    new_collisions_[i] = new_hits;
+    contacts_[i] = contacts;
+    const HeadingStep h = heading_control(heading_[i], rate, props_[i].heading_rad, cycle_[i], dt_, nav);
+    heading_[i] = h.state;
+    turn_[i] = h.turn;
+
+    // Emotion mu = g(d), latched if the rule says so, low-passed over about one cycle.
+    if (rule >= 0) {
+      const EmotionRule& r = scenario_.emotions[idx(rule)];
+      const double g = emotion_of_distance(nearest_for_emotion, r.threshold_m, r.ramp_m);
+      mu_target_[i] = r.latch ? std::max(mu_target_[i], g) : g;
+    }
+    const double target = std::isnan(mu_override_[i]) ? mu_target_[i] : mu_override_[i];
+    const double tau = options_.emotion_time_constant_cycles * cycle_[i];
+    mu_[i] += (target - mu_[i]) * std::min(1.0, dt_ / std::max(tau, dt_));
+
+    // Follower: eigenfrequency from the distance to the leader.
+    if (leader >= 0) {
+      const double d = (pos_[idx(leader)] - p).norm();
+      const FollowerStep f = follower_control(follow_integral_[i], d, follow_distance_[i], dt_, options_.follower);
+      follow_integral_[i] = f.integral;
+      follow_scale_[i] = f.omega_scale;
+      const double err = std::abs(d - follow_distance_[i]) / follow_distance_[i];
+      if (err <= 0.1) caught_up_[i] = 1;
+      if (caught_up_[i]) follow_error_[i] = std::max(follow_error_[i], err);
+    }
+
+    // Oc1 coupling force (eq. 8's velocity coupling, between avatars).
+    double force = 0;
+    for (size_t c = 0; c < scenario_.couplings.size(); ++c) {
+      const Coupling& k = scenario_.couplings[c];
+      if (std::isnan(coupling_target_[c]) || k.group != group_[i] || (k.mode == Coupling::Mode::leader && k.leader == a))
+        continue;
+      force += k.strength * (coupling_target_[c] - osc_[i][0].v);
+    }
+    oc1_force_[i] = force;
+  }
+}
+
+void Simulation::synthesize_range(int begin, int end, Scratch& s) {
+  const double upm = options_.units_per_m;
+  const StyleMix& L = styles_[idx(left_)];
+  const StyleMix& R = styles_[idx(right_)];
+  for (int a = begin; a < end; ++a) {
+    const size_t i = idx(a);
+    const StyleMix& A = styles_[idx(style_a_[i])];
+    const StyleMix& B = styles_[idx(style_b_[i])];
+    const std::array<double, 4> c = mix_coefficients(mu_[i], scenario_.beta, turn_[i]);
+    s.mix.weights = c[0] * A.weights + c[1] * B.weights + c[2] * L.weights + c[3] * R.weights;
+    s.mix.means = c[0] * A.means + c[1] * B.means + c[2] * L.means + c[3] * R.means;
+    const double omega_mix = c[0] * A.omega0 + c[1] * B.omega0 + c[2] * L.omega0 + c[3] * R.omega0;
+    const double period_mix = c[0] * style_period_s_[idx(style_a_[i])] + c[1] * style_period_s_[idx(style_b_[i])] +
+                              c[2] * style_period_s_[idx(left_)] + c[3] * style_period_s_[idx(right_)];
+    const double omega = omega_mix * speed_[i] * follow_scale_[i];
+    s.mix.omega0 = omega;
+    omega_[i] = omega;
+    cycle_[i] = period_mix * omega_mix / omega;
+    for (int j = 0; j < 3; ++j) s.states[idx(j)] = osc_[i][idx(j)];
+    joint_signals(maps_, s.mix, s.states, s.signals, s.maps);
+    propagate_frame(model_, s.signals, props_[i], frames_, a, poses_[i]);
+    const double k = scale_[i];
+    if (k != 1)
+      for (auto& q : poses_[i].positions) q *= k;
+    const VdpParams vp{options_.drive.lambda, options_.drive.k, omega};
+    osc_[i] = step_triple(osc_[i], {vp, vp, vp}, alpha_[i], dt_, {oc1_force_[i], 0, 0});
+    // Root on the floor in metres, and its velocity low-passed over half a cycle (eq. 13 uses
+    // the avatars' actual motion; the low-pass removes most of the sway within a step).
+    const Eigen::Vector2d next = props_[i].ground * k / upm;
+    const Eigen::Vector2d v = (next - pos_[i]) / dt_;
+    pos_next_[i] = next;
+    vel_[i] += (v - vel_[i]) * std::min(1.0, dt_ / (0.5 * cycle_[i]));
+  }
+}
+
+void Simulation::step(int threads) {
+  auto t0 = std::chrono::steady_clock::now();
+  grid_.build(pos_, options_.navigation.neighbour_radius_m);
+  timing_.grid_s += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  update_coupling_targets();
+  run_blocks(threads, &Simulation::navigate_range);
+  timing_.navigation_s += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  run_blocks(threads, &Simulation::synthesize_range);
+  timing_.synthesis_s += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  pos_.swap(pos_next_);
+  time_s_ += dt_;
+  ++steps_;
+  update_metrics();
+  timing_.metrics_s += seconds_since(t0);
+  ++timing_.steps;
+}
+
+void Simulation::update_metrics() {
+  for (int a = 0; a < n_; ++a) {
+    collisions_ += new_collisions_[idx(a)];
+    min_distance_m_ = std::min(min_distance_m_, nearest_m_[idx(a)]);
+    max_follow_error_ = std::max(max_follow_error_, follow_error_[idx(a)]);
+  }
+  if (coupling_since_s_ && coupled_spread() >= options_.sync_threshold_rad) last_unsynced_s_ = time_s_;
+}
+
+double Simulation::oc1_phase_rad(int a) const {
+  const OscState& s = osc_[idx(a)][0];
+  return std::atan2(-s.v / omega_[idx(a)], s.y);
+}
+
+double Simulation::phase_spread(int group) const {
+  double c = 0, s = 0;
+  int members = 0;
+  for (int a = 0; a < n_; ++a)
+    if (group_[idx(a)] == group) {
+      const double p = oc1_phase_rad(a);
+      c += std::cos(p), s += std::sin(p), ++members;
+    }
+  if (members < 2) return 0;
+  const double mean = std::atan2(s, c);
+  double spread = 0;
+  for (int a = 0; a < n_; ++a)
+    if (group_[idx(a)] == group) spread = std::max(spread, std::abs(wrap_angle(oc1_phase_rad(a) - mean)));
+  return spread;
+}
+
+double Simulation::coupled_spread() const {
+  double spread = 0;
+  for (const Coupling& k : scenario_.couplings) spread = std::max(spread, phase_spread(k.group));
+  return spread;
+}
+
+SimulationMetrics Simulation::metrics() const {
+  SimulationMetrics m;
+  m.avatars = n_;
+  m.steps = steps_;
+  m.seconds = time_s_;
+  m.collisions = collisions_;
+  if (min_distance_m_ < 1e299) m.min_distance_m = min_distance_m_;
+  for (int a = 0; a < n_; ++a) {
+    if (!goals_[idx(a)].empty() && follow_[idx(a)] < 0) ++m.goals_total;
+    if (reached_[idx(a)]) ++m.goals_reached;
+  }
+  if (coupling_since_s_ && last_unsynced_s_ && coupled_spread() < options_.sync_threshold_rad)
+    m.sync_cycles = (*last_unsynced_s_ + dt_ - *coupling_since_s_) / sync_cycle_s_;
+  if (max_follow_error_ >= 0) m.follow_distance_error = max_follow_error_;
+  m.phase_spread_rad = coupling_since_s_ ? coupled_spread() : 0;
+  return m;
+}
+
+void Simulation::set_alpha(double alpha) { std::fill(alpha_.begin(), alpha_.end(), alpha); }
+void Simulation::set_alpha(int a, double alpha) { alpha_.at(idx(a)) = alpha; }
+
+void Simulation::set_coupling(bool on) {
+  if (on && scenario_.couplings.empty()) {
+    std::vector<int> groups = group_;
+    std::sort(groups.begin(), groups.end());
+    for (size_t i = 0; i < groups.size(); ++i) {
+      const bool first = i == 0 || groups[i] != groups[i - 1];
+      const bool pair = i + 1 < groups.size() && groups[i + 1] == groups[i];
+      if (first && pair) scenario_.couplings.push_back({groups[i], Coupling::Mode::symmetric, -1, 2.0, time_s_});
+    }
+    coupling_target_.assign(scenario_.couplings.size(), kNone);
+    coupling_members_.assign(scenario_.couplings.size(), 0);
+    for (size_t c = 0; c < scenario_.couplings.size(); ++c)
+      for (int a = 0; a < n_; ++a) coupling_members_[c] += group_[idx(a)] == scenario_.couplings[c].group;
+  }
+  coupling_on_ = on;
+}
+
+void Simulation::set_coupling_strength(double strength) {
+  for (Coupling& c : scenario_.couplings) c.strength = strength;
+}
+
+void Simulation::set_emotion_override(std::optional<double> mu) {
+  std::fill(mu_override_.begin(), mu_override_.end(), mu ? std::clamp(*mu, 0.0, 1.0) : kNone);
+}
+void Simulation::set_emotion_override(int a, std::optional<double> mu) {
+  mu_override_.at(idx(a)) = mu ? std::clamp(*mu, 0.0, 1.0) : kNone;
+}
+void Simulation::set_speed(double s) { std::fill(speed_.begin(), speed_.end(), std::clamp(s, 0.2, 5.0)); }
+void Simulation::set_speed(int a, double s) { speed_.at(idx(a)) = std::clamp(s, 0.2, 5.0); }
+
+}  // namespace synergy

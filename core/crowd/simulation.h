@@ -1,0 +1,203 @@
+// An interactive crowd (paper sections 3.3, 3.4, 4.2, 4.3, 5): every avatar is three coupled
+// Van der Pol oscillators driving the synergy model, moved over the floor by its legs
+// (propagation, 4.1); avatars interact through
+//   - coupling of their lowest-frequency oscillators Oc1 (lock-step, leader -> followers),
+//   - heading navigation (eq. 11-13: goals, static obstacles, other avatars, predicted
+//     collisions), turning by morphing toward the curved walks (eq. 14, turn_mix),
+//   - distance-driven emotion mu = g(d) and a follower's eigenfrequency from its distance to the
+//     leader.
+//
+// One step: (1) the positions of the previous step go into a uniform grid; (2) navigation,
+// emotion, follower speed and the Oc1 coupling forces for every avatar, from those positions
+// only; (3) synthesis, propagation and the oscillator step for every avatar. Each avatar writes
+// only its own state, in a fixed order of fixed blocks per thread, so results are bit-identical
+// for any thread count. No allocation per step once the arrays are built (the grid's arrays grow
+// only when the crowd spreads over more cells than before).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "crowd/grid.h"
+#include "crowd/navigation.h"
+#include "crowd/scenario.h"
+#include "drive/oscillator.h"
+#include "drive/phase_map.h"
+#include "mocap/clip.h"
+#include "mocap/kinematics.h"
+#include "model/model.h"
+#include "synthesis/propagation.h"
+#include "synthesis/synthesis.h"
+
+namespace synergy {
+
+struct SimulationOptions {
+  double alpha = 0.5;        // coupling of an avatar's own three oscillators (eq. 8)
+  DriveParameters drive;
+  double units_per_m = 100;  // model length units per metre (the bundled model is in cm)
+  NavigationParams navigation;
+  FollowerParams follower;
+  double emotion_time_constant_cycles = 1;  // mu follows g(d) through this low-pass
+  double collision_m = 0.5;                 // roots closer than this: a collision
+  double sync_threshold_rad = 0.1;          // Oc1 phase spread below this: synchronised
+};
+
+// What `synergy simulate` prints (docs/scenarios.md).
+struct SimulationMetrics {
+  int avatars = 0;
+  long long steps = 0;
+  double seconds = 0;           // simulated time
+  long long collisions = 0;     // times two roots came closer than collision_m (pair events)
+  std::optional<double> min_distance_m;  // closest two roots ever were (within the search radius)
+  int goals_reached = 0;        // avatars that reached their last goal
+  int goals_total = 0;          // avatars with goals
+  // Gait cycles from the coupling's switch-on until the Oc1 phase spread of the coupled groups
+  // stayed below the threshold; empty without coupling or while not (yet) synchronised.
+  std::optional<double> sync_cycles;
+  // Followers: the largest |d - d_set| / d_set after first coming within 10 % of d_set.
+  std::optional<double> follow_distance_error;
+  double phase_spread_rad = 0;  // now, over the coupled groups (0 without coupling)
+};
+
+// Seconds spent in the parts of the steps so far (steady clock).
+struct SimulationTiming {
+  double grid_s = 0, navigation_s = 0, synthesis_s = 0, metrics_s = 0;
+  long long steps = 0;
+};
+
+class Simulation {
+ public:
+  // `maps`: trained for the model (train_maps), kept by reference like the model. Throws
+  // ScenarioError naming the scenario's file and field when the scenario does not fit the model
+  // (unknown style, missing turn-left/turn-right), std::invalid_argument for bad maps.
+  Simulation(const Model& model, const Scenario& scenario, const std::vector<PhaseMaps>& maps,
+             const SimulationOptions& options = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Advances every avatar by one step of dt_s using `threads` worker threads (>= 1).
+  void step(int threads = 1);
+
+  double time_s() const { return time_s_; }
+  double dt_s() const { return dt_; }
+  int size() const { return n_; }
+
+  // --- per avatar, for drawing ---
+  const Pose& pose(int a) const { return poses_[idx(a)]; }  // world joints, model units (scaled)
+  Eigen::Vector2d root_m(int a) const { return pos_[idx(a)]; }     // root on the floor, metres
+  double heading_rad(int a) const { return props_[idx(a)].heading_rad; }  // the legs' heading
+  double desired_heading_rad(int a) const { return heading_[idx(a)].filtered_rad; }
+  double scale(int a) const { return scale_[idx(a)]; }
+  int group(int a) const { return group_[idx(a)]; }
+  // Emotion: mu in [0, 1] from style_from (0) to style_to (1).
+  double emotion(int a) const { return mu_[idx(a)]; }
+  const std::string& style_from(int a) const { return style_names_[idx(style_a_[idx(a)])]; }
+  const std::string& style_to(int a) const { return style_names_[idx(style_b_[idx(a)])]; }
+  double turn(int a) const { return turn_[idx(a)]; }  // the turn morph, -1 (right) .. 1 (left)
+  const Triple& oscillators(int a) const { return osc_[idx(a)]; }
+  double oc1_phase_rad(int a) const;  // phase of Oc1, atan2(-y'/omega0, y)
+  double omega0(int a) const { return omega_[idx(a)]; }
+  double cycle_s(int a) const { return cycle_[idx(a)]; }  // current gait period
+  const std::vector<Eigen::Vector2d>& goals(int a) const { return goals_[idx(a)]; }
+  int current_goal(int a) const { return goal_index_[idx(a)]; }  // == goals(a).size() when done
+  bool goal_reached(int a) const { return reached_[idx(a)] != 0; }
+  const std::vector<Obstacle>& obstacles() const { return scenario_.obstacles; }
+  const Scenario& scenario() const { return scenario_; }
+  const Model& model() const { return model_; }
+  // The avatars' local joint transforms of the last step, one frame per avatar, unscaled (for
+  // export: scale the skeleton's offsets and the root translation by scale(a)).
+  const Clip& frames() const { return frames_; }
+
+  // --- live controls ---
+  void set_alpha(double alpha);              // every avatar's intra-avatar coupling
+  void set_alpha(int a, double alpha);
+  // Oc1 coupling between avatars: on/off and strength of every coupling of the scenario. Without
+  // any, switching on adds a symmetric coupling for every group of two or more avatars.
+  void set_coupling(bool on);
+  void set_coupling_strength(double strength);
+  bool coupling_on() const { return coupling_on_; }
+  // Emotion morph mu forced to a value (or back to g(d) with std::nullopt).
+  void set_emotion_override(std::optional<double> mu);
+  void set_emotion_override(int a, std::optional<double> mu);
+  void set_speed(double omega_scale);        // omega0 scale of every avatar
+  void set_speed(int a, double omega_scale);
+  // Spread of the Oc1 phases of a group: the largest distance (rad) of a member's phase from the
+  // group's circular mean; 0 for groups of fewer than two.
+  double phase_spread(int group) const;
+
+  SimulationMetrics metrics() const;
+  const SimulationTiming& timing() const { return timing_; }
+
+ private:
+  static size_t idx(int a) { return static_cast<size_t>(a); }
+  struct Scratch;
+  void build_styles();
+  void build_avatars();
+  void run_blocks(int threads, void (Simulation::*part)(int, int, Scratch&));
+  void navigate_range(int begin, int end, Scratch& s);
+  void synthesize_range(int begin, int end, Scratch& s);
+  void update_coupling_targets();
+  void update_metrics();
+  double coupled_spread() const;
+
+  const Model& model_;
+  Scenario scenario_;
+  const std::vector<PhaseMaps>& maps_;
+  SimulationOptions options_;
+  int n_ = 0;
+  double dt_ = 1.0 / 120;
+  double time_s_ = 0;
+  long long steps_ = 0;
+
+  // Styles: the table of mixes the avatars blend (straight styles, then left, right).
+  std::vector<StyleMix> styles_;
+  std::vector<std::string> style_names_;
+  std::vector<double> style_period_s_;
+  int left_ = -1, right_ = -1;
+
+  // Per avatar (structure of arrays).
+  std::vector<Triple> osc_;
+  std::vector<PropagationState> props_;
+  std::vector<Pose> poses_;
+  Clip frames_;
+  std::vector<int> style_a_, style_b_, rule_, group_, follow_, goal_index_;
+  std::vector<double> scale_, speed_, alpha_, mu_, mu_target_, mu_override_, turn_, omega_, cycle_;
+  std::vector<double> follow_distance_, follow_integral_, follow_scale_, oc1_force_;
+  std::vector<std::vector<Eigen::Vector2d>> goals_;
+  std::vector<char> reached_, caught_up_;
+  std::vector<HeadingState> heading_;
+  std::vector<Eigen::Vector2d> pos_, pos_next_, vel_;
+  std::vector<double> nearest_m_, follow_error_;
+  std::vector<int> new_collisions_;
+  std::vector<std::array<int, 4>> contacts_;  // partners j > a closer than collision_m
+
+  // Oc1 coupling: per coupling, its target velocity this step (group mean or leader's).
+  std::vector<double> coupling_target_;
+  std::vector<int> coupling_members_;
+  bool coupling_on_ = true;
+  std::optional<double> coupling_since_s_;  // when the coupling last became active
+  std::optional<double> last_unsynced_s_;
+  double sync_cycle_s_ = 1;
+
+  UniformGrid grid_;
+  std::vector<Scratch> scratch_;
+  SimulationTiming timing_;
+  // Running metrics.
+  long long collisions_ = 0;
+  double min_distance_m_ = 1e300;
+  double max_follow_error_ = -1;
+};
+
+// Coefficients (a, b, left, right) of the four mixes an avatar blends: straight styles a and b
+// with emotion mu (0 = a, eq. 9), eq. 14's balance beta and the turn morph (section 4.3), i.e.
+// turn_mix(balanced_mix(morph(b, a, mu), L, R, beta), L, R, turn) written as one linear blend.
+std::array<double, 4> mix_coefficients(double mu, double beta, double turn);
+
+// Reads a scenario file; see load_scenario (scenario.h). Throws ScenarioError.
+inline Scenario load_scenario_file(const std::string& path) { return load_scenario(path); }
+
+}  // namespace synergy
