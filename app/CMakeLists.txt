@@ -21,4 +21,6 @@ if(SYNERGY_BUILD_GUI)
   find_package(Qt6 REQUIRED COMPONENTS Widgets)
   add_executable(synergy-studio studio/main.cpp)
   target_link_libraries(synergy-studio PRIVATE synergy_widgets Qt6::Widgets synergy_warnings)
+  target_compile_definitions(synergy-studio PRIVATE
+    SYNERGY_BUILD_TREE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
 endif()

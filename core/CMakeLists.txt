@@ -41,6 +41,7 @@ add_library(synergy_core STATIC
   crowd/simulation.cpp
   util/file_io.cpp
   util/sha256.cpp
+  util/resources.cpp
 )
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/synergy_version.h @ONLY)
 target_include_directories(synergy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

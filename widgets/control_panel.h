@@ -1,0 +1,85 @@
+// The live controls of the running scene: scenario and avatar count, play / pause / step /
+// reset and simulation speed, and the method's parameters — emotion morph mu, omega0 scale
+// (gait speed), coupling alpha within an avatar and between avatars (lock-step) — applied to the
+// selected avatar or to all. Every value is clamped to its documented range by its slider.
+#pragma once
+
+#include <QWidget>
+#include <optional>
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QPushButton;
+class QRadioButton;
+class QSlider;
+class QSpinBox;
+
+namespace synergy {
+
+class SceneDriver;
+
+class ControlPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ControlPanel(SceneDriver* driver, QWidget* parent = nullptr);
+
+  // Bundled scenarios (name, path) to pick from.
+  void setScenarios(const QStringList& names, const QStringList& paths);
+  void setCurrentScenario(const QString& path);
+  // Refreshes the labels from the driver (selected avatar, its styles, live values).
+  void refresh();
+
+  // Ranges (documented in docs/gui.md and enforced by the sliders).
+  static constexpr double kAlphaMax = 3.0;          // intra-avatar coupling
+  static constexpr double kCouplingMax = 3.0;       // inter-avatar coupling strength
+  static constexpr double kOmegaScaleMin = 0.5, kOmegaScaleMax = 1.6;
+
+  QSlider* alphaSlider() const { return alpha_; }
+  QSlider* emotionSlider() const { return emotion_; }
+  QSlider* omegaSlider() const { return omega_; }
+  QSlider* couplingSlider() const { return coupling_; }
+  QCheckBox* lockStep() const { return lockstep_; }
+  QCheckBox* emotionOverride() const { return emotion_on_; }
+  QRadioButton* applyToAll() const { return all_; }
+
+ Q_SIGNALS:
+  void scenarioChosen(const QString& path);
+  void avatarCountChosen(int avatars);
+  void trailsToggled(bool on);
+  void antiAliasingToggled(bool on);
+  void followToggled(bool on);
+  void resetCameraRequested();
+
+ private:
+  int target() const;  // avatar the controls apply to, -1 for all
+  void applyAlpha();
+  void applyEmotion();
+  void applyOmega();
+
+  SceneDriver* driver_;
+  QComboBox* scenario_;
+  QSpinBox* avatars_;
+  QPushButton* play_;
+  QPushButton* step_;
+  QPushButton* reset_;
+  QSlider* sim_speed_;
+  QLabel* sim_speed_label_;
+  QRadioButton* all_;
+  QRadioButton* selected_;
+  QLabel* avatar_label_;
+  QCheckBox* emotion_on_;
+  QSlider* emotion_;
+  QLabel* emotion_label_;
+  QSlider* omega_;
+  QLabel* omega_label_;
+  QSlider* alpha_;
+  QLabel* alpha_label_;
+  QCheckBox* lockstep_;
+  QSlider* coupling_;
+  QLabel* coupling_label_;
+  QLabel* spread_label_;
+};
+
+}  // namespace synergy

@@ -1,0 +1,321 @@
+#include "crowd_scene.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <vtkCamera.h>
+#include <vtkCellData.h>
+#include <vtkPointData.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+
+namespace synergy {
+
+namespace {
+
+void markers_circle(vtkPoints* points, vtkCellArray* lines, const Eigen::Vector2d& c, double r,
+                    float y) {
+  constexpr int kSegments = 32;
+  const vtkIdType first = points->GetNumberOfPoints();
+  for (int k = 0; k < kSegments; ++k) {
+    const double a = 2 * M_PI * k / kSegments;
+    points->InsertNextPoint(c.x() + r * std::cos(a), y, c.y() + r * std::sin(a));
+  }
+  for (int k = 0; k < kSegments; ++k) {
+    const vtkIdType ids[2] = {first + k, first + (k + 1) % kSegments};
+    lines->InsertNextCell(2, ids);
+  }
+}
+
+}  // namespace
+
+CrowdScene::CrowdScene(vtkRenderer* renderer) : renderer_(renderer) {
+  colours_->SetNumberOfComponents(3);
+  colours_->SetName("colour");
+  figures_->SetPoints(points_);
+  figures_->SetLines(bones_);
+  figures_->SetVerts(joints_);
+  figures_->GetPointData()->SetScalars(colours_);
+  figures_mapper_->SetInputData(figures_);
+  figures_mapper_->SetColorModeToDirectScalars();
+  figures_mapper_->SetScalarModeToUsePointData();
+  figures_actor_->SetMapper(figures_mapper_);
+  figures_actor_->GetProperty()->SetLineWidth(3);
+  figures_actor_->GetProperty()->SetPointSize(6);
+  figures_actor_->GetProperty()->SetRenderPointsAsSpheres(true);
+  figures_actor_->GetProperty()->SetAmbient(0.3);
+  renderer_->AddActor(figures_actor_);
+
+  floor_mapper_->SetInputData(floor_);
+  floor_actor_->SetMapper(floor_mapper_);
+  floor_actor_->GetProperty()->SetColor(0.86, 0.87, 0.85);
+  floor_actor_->GetProperty()->SetAmbient(0.6);
+  floor_actor_->GetProperty()->SetDiffuse(0.4);
+  renderer_->AddActor(floor_actor_);
+  grid_mapper_->SetInputData(grid_);
+  grid_actor_->SetMapper(grid_mapper_);
+  grid_actor_->GetProperty()->SetColor(0.62, 0.64, 0.62);
+  grid_actor_->GetProperty()->SetLighting(false);
+  renderer_->AddActor(grid_actor_);
+
+  markers_mapper_->SetInputData(markers_);
+  markers_actor_->SetMapper(markers_mapper_);
+  markers_actor_->GetProperty()->SetLineWidth(2);
+  markers_actor_->GetProperty()->SetLighting(false);
+  markers_mapper_->SetColorModeToDirectScalars();
+  markers_mapper_->SetScalarModeToUseCellData();
+  renderer_->AddActor(markers_actor_);
+
+  trails_mapper_->SetInputData(trails_);
+  trails_actor_->SetMapper(trails_mapper_);
+  trails_actor_->GetProperty()->SetColor(0.35, 0.45, 0.6);
+  trails_actor_->GetProperty()->SetOpacity(0.6);
+  trails_actor_->GetProperty()->SetLighting(false);
+  trails_actor_->SetVisibility(false);
+  renderer_->AddActor(trails_actor_);
+
+  renderer_->SetBackground(0.93, 0.95, 0.97);
+  renderer_->SetBackground2(0.70, 0.78, 0.86);
+  renderer_->GradientBackgroundOn();
+  renderer_->SetBackgroundAlpha(1.0);  // grabs are otherwise transparent
+  setFloor({0, 0}, 10);
+}
+
+void CrowdScene::setLineWidth(float width) { figures_actor_->GetProperty()->SetLineWidth(width); }
+
+void CrowdScene::setSkeleton(const std::vector<int>& parents, int avatars) {
+  for (size_t j = 0; j < parents.size(); ++j)
+    if (parents[j] >= static_cast<int>(j)) throw std::invalid_argument("CrowdScene: parents must precede children");
+  parents_ = parents;
+  avatars_ = std::max(0, avatars);
+  selected_ = selected_ < avatars_ ? selected_ : -1;
+  followed_ = followed_ < avatars_ ? followed_ : -1;
+  roots_.assign(static_cast<size_t>(avatars_), Eigen::Vector3f::Zero());
+  rebuildTopology();
+  trail_.assign(static_cast<size_t>(avatars_) * static_cast<size_t>(trail_length_), Eigen::Vector3f::Zero());
+  trail_filled_ = 0;
+  trail_head_ = 0;
+}
+
+void CrowdScene::rebuildTopology() {
+  const vtkIdType joints = static_cast<vtkIdType>(parents_.size());
+  points_->SetDataTypeToFloat();
+  points_->SetNumberOfPoints(joints * avatars_);
+  for (vtkIdType p = 0; p < points_->GetNumberOfPoints(); ++p) points_->SetPoint(p, 0, 0, 0);
+  colours_->SetNumberOfTuples(joints * avatars_);
+  colours_->Fill(128);
+  bones_->Reset();
+  joints_->Reset();
+  for (vtkIdType a = 0; a < avatars_; ++a) {
+    for (vtkIdType j = 0; j < joints; ++j) {
+      const vtkIdType id = a * joints + j;
+      joints_->InsertNextCell(1, &id);
+      if (parents_[static_cast<size_t>(j)] >= 0) {
+        const vtkIdType ids[2] = {a * joints + parents_[static_cast<size_t>(j)], id};
+        bones_->InsertNextCell(2, ids);
+      }
+    }
+  }
+  points_->Modified();
+  colours_->Modified();
+  figures_->Modified();
+}
+
+void CrowdScene::setFigures(const std::vector<Eigen::Vector3f>& positions,
+                            const std::vector<Rgb>& colours) {
+  const size_t joints = parents_.size();
+  if (positions.size() != joints * static_cast<size_t>(avatars_) ||
+      colours.size() != static_cast<size_t>(avatars_))
+    throw std::invalid_argument("CrowdScene::setFigures: sizes do not match the skeleton");
+  auto* xyz = static_cast<float*>(points_->GetVoidPointer(0));
+  unsigned char* rgb = colours_->GetPointer(0);
+  for (size_t a = 0; a < static_cast<size_t>(avatars_); ++a) {
+    Rgb c = colours[a];
+    if (static_cast<int>(a) == selected_) {
+      for (auto& v : c) v = static_cast<std::uint8_t>(std::min(255, v / 2 + 128));
+    }
+    for (size_t j = 0; j < joints; ++j) {
+      const size_t p = a * joints + j;
+      xyz[3 * p + 0] = positions[p].x();
+      xyz[3 * p + 1] = positions[p].y();
+      xyz[3 * p + 2] = positions[p].z();
+      rgb[3 * p + 0] = c[0];
+      rgb[3 * p + 1] = c[1];
+      rgb[3 * p + 2] = c[2];
+    }
+    roots_[a] = joints ? positions[a * joints] : Eigen::Vector3f::Zero();
+  }
+  points_->Modified();
+  colours_->Modified();
+  figures_->Modified();
+  if (trail_length_ > 0) updateTrails();
+
+  if (followed_ >= 0 && followed_ < avatars_) {
+    const Eigen::Vector3f now = roots_[static_cast<size_t>(followed_)];
+    const Eigen::Vector3f shift = now - last_followed_;
+    vtkCamera* camera = renderer_->GetActiveCamera();
+    double p[3], f[3];
+    camera->GetPosition(p);
+    camera->GetFocalPoint(f);
+    camera->SetPosition(p[0] + shift.x(), p[1], p[2] + shift.z());
+    camera->SetFocalPoint(f[0] + shift.x(), f[1], f[2] + shift.z());
+    last_followed_ = now;
+  }
+}
+
+void CrowdScene::setSelected(int avatar) {
+  selected_ = (avatar >= 0 && avatar < avatars_) ? avatar : -1;
+  if (followed_ >= 0 && selected_ >= 0) {
+    followed_ = selected_;
+    last_followed_ = roots_[static_cast<size_t>(selected_)];
+  }
+}
+
+Eigen::Vector3f CrowdScene::root(int avatar) const {
+  if (avatar < 0 || avatar >= avatars_) return Eigen::Vector3f::Zero();
+  return roots_[static_cast<size_t>(avatar)];
+}
+
+int CrowdScene::pick(double x, double y, double max_pixels) const {
+  int best = -1;
+  double best_d2 = max_pixels * max_pixels;
+  for (int a = 0; a < avatars_; ++a) {
+    double world[4] = {roots_[static_cast<size_t>(a)].x(), roots_[static_cast<size_t>(a)].y(),
+                       roots_[static_cast<size_t>(a)].z(), 1.0};
+    renderer_->SetWorldPoint(world);
+    renderer_->WorldToDisplay();
+    double d[3];
+    renderer_->GetDisplayPoint(d);
+    const double d2 = (d[0] - x) * (d[0] - x) + (d[1] - y) * (d[1] - y);
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = a;
+    }
+  }
+  return best;
+}
+
+void CrowdScene::setGoals(const std::vector<Eigen::Vector2d>& goals) {
+  goals_ = goals;
+  setObstacles(obstacles_);
+}
+
+void CrowdScene::setObstacles(const std::vector<SceneCircle>& obstacles) {
+  obstacles_ = obstacles;
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents(3);
+  for (const SceneCircle& o : obstacles_) {
+    const vtkIdType before = lines->GetNumberOfCells();
+    markers_circle(points, lines, o.centre, o.radius_m, 0.01f);
+    for (vtkIdType k = before; k < lines->GetNumberOfCells(); ++k) colours->InsertNextTuple3(150, 60, 40);
+  }
+  for (const Eigen::Vector2d& g : goals_) {
+    constexpr double s = 0.25;
+    const vtkIdType first = points->GetNumberOfPoints();
+    points->InsertNextPoint(g.x() - s, 0.01, g.y() - s);
+    points->InsertNextPoint(g.x() + s, 0.01, g.y() + s);
+    points->InsertNextPoint(g.x() - s, 0.01, g.y() + s);
+    points->InsertNextPoint(g.x() + s, 0.01, g.y() - s);
+    const vtkIdType l1[2] = {first, first + 1}, l2[2] = {first + 2, first + 3};
+    lines->InsertNextCell(2, l1);
+    lines->InsertNextCell(2, l2);
+    colours->InsertNextTuple3(30, 130, 60);
+    colours->InsertNextTuple3(30, 130, 60);
+  }
+  markers_->SetPoints(points);
+  markers_->SetLines(lines);
+  markers_->GetCellData()->SetScalars(colours);
+  markers_->Modified();
+}
+
+void CrowdScene::setFloor(const Eigen::Vector2d& centre, double half_size_m, double cell_m) {
+  floor_centre_ = centre;
+  floor_half_size_ = half_size_m;
+  const double x0 = centre.x() - half_size_m, x1 = centre.x() + half_size_m;
+  const double z0 = centre.y() - half_size_m, z1 = centre.y() + half_size_m;
+  vtkNew<vtkPoints> quad;
+  quad->InsertNextPoint(x0, 0, z0);
+  quad->InsertNextPoint(x1, 0, z0);
+  quad->InsertNextPoint(x1, 0, z1);
+  quad->InsertNextPoint(x0, 0, z1);
+  vtkNew<vtkCellArray> polys;
+  const vtkIdType ids[4] = {0, 3, 2, 1};  // normal up (+Y)
+  polys->InsertNextCell(4, ids);
+  floor_->SetPoints(quad);
+  floor_->SetPolys(polys);
+  floor_->Modified();
+
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  const int n = static_cast<int>(std::floor(2 * half_size_m / cell_m));
+  for (int k = 0; k <= n; ++k) {
+    const double x = x0 + k * cell_m;
+    const vtkIdType a = points->InsertNextPoint(x, 0.002, z0);
+    const vtkIdType b = points->InsertNextPoint(x, 0.002, z1);
+    const vtkIdType c = points->InsertNextPoint(x0, 0.002, z0 + k * cell_m);
+    const vtkIdType d = points->InsertNextPoint(x1, 0.002, z0 + k * cell_m);
+    const vtkIdType l1[2] = {a, b}, l2[2] = {c, d};
+    lines->InsertNextCell(2, l1);
+    lines->InsertNextCell(2, l2);
+  }
+  grid_->SetPoints(points);
+  grid_->SetLines(lines);
+  grid_->Modified();
+}
+
+void CrowdScene::resetCamera() {
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  const double h = floor_half_size_;
+  camera->SetFocalPoint(floor_centre_.x(), 0.8, floor_centre_.y());
+  camera->SetPosition(floor_centre_.x() + 0.9 * h, 0.9 * h + 2, floor_centre_.y() + 1.4 * h + 2);
+  camera->SetViewUp(0, 1, 0);
+  camera->SetViewAngle(35);
+  renderer_->ResetCameraClippingRange();
+  if (followed_ >= 0) last_followed_ = roots_[static_cast<size_t>(followed_)];
+}
+
+void CrowdScene::setTrailLength(int length) {
+  trail_length_ = std::max(0, length);
+  trail_.assign(static_cast<size_t>(avatars_) * static_cast<size_t>(trail_length_), Eigen::Vector3f::Zero());
+  trail_head_ = 0;
+  trail_filled_ = 0;
+  trails_actor_->SetVisibility(trail_length_ > 0);
+  if (trail_length_ == 0) {
+    trails_->Initialize();
+    trails_->Modified();
+  }
+}
+
+void CrowdScene::updateTrails() {
+  const size_t len = static_cast<size_t>(trail_length_);
+  for (size_t a = 0; a < static_cast<size_t>(avatars_); ++a) {
+    Eigen::Vector3f r = roots_[a];
+    r.y() = 0.02f;
+    trail_[a * len + static_cast<size_t>(trail_head_)] = r;
+  }
+  trail_head_ = (trail_head_ + 1) % trail_length_;
+  trail_filled_ = std::min(trail_filled_ + 1, trail_length_);
+
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(avatars_) * trail_filled_);
+  vtkNew<vtkCellArray> lines;
+  vtkIdType next = 0;
+  std::vector<vtkIdType> ids(static_cast<size_t>(trail_filled_));
+  for (size_t a = 0; a < static_cast<size_t>(avatars_); ++a) {
+    for (int k = 0; k < trail_filled_; ++k) {
+      // oldest first
+      const int slot = (trail_head_ - trail_filled_ + k + 2 * trail_length_) % trail_length_;
+      const Eigen::Vector3f& p = trail_[a * len + static_cast<size_t>(slot)];
+      points->SetPoint(next, p.x(), p.y(), p.z());
+      ids[static_cast<size_t>(k)] = next++;
+    }
+    if (trail_filled_ >= 2) lines->InsertNextCell(trail_filled_, ids.data());
+  }
+  trails_->SetPoints(points);
+  trails_->SetLines(lines);
+  trails_->Modified();
+}
+
+}  // namespace synergy

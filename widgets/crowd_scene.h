@@ -1,0 +1,119 @@
+// The 3D crowd scene: a floor with a grid, every avatar as limbs and joints, goals, obstacles
+// and optional trails — drawn into a vtkRenderer.
+//
+// All figures live in ONE vtkPolyData whose points are updated in place every frame (one actor
+// per figure is 2-3x slower at a thousand figures on software GL). Positions are in metres with
+// Y up; the caller converts from the model's units.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+#include <vtkActor.h>
+#include <vtkCellArray.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkUnsignedCharArray.h>
+
+class vtkRenderer;
+
+namespace synergy {
+
+using Rgb = std::array<std::uint8_t, 3>;
+
+struct SceneCircle {
+  Eigen::Vector2d centre;  // floor coordinates (x, z), metres
+  double radius_m = 0.3;
+};
+
+class CrowdScene {
+ public:
+  explicit CrowdScene(vtkRenderer* renderer);
+
+  // The figure's skeleton: parent of each joint (-1 for the root; parents precede children).
+  // Resets the figures to `avatars` copies (all at the origin until setFigures).
+  void setSkeleton(const std::vector<int>& parents, int avatars);
+  int avatars() const { return avatars_; }
+  int joints() const { return static_cast<int>(parents_.size()); }
+
+  // Joint positions of every avatar, avatar-major (avatars * joints), metres, Y up; one colour
+  // per avatar. Sizes must match setSkeleton (std::invalid_argument otherwise).
+  void setFigures(const std::vector<Eigen::Vector3f>& positions, const std::vector<Rgb>& colours);
+
+  void setGoals(const std::vector<Eigen::Vector2d>& goals);
+  void setObstacles(const std::vector<SceneCircle>& obstacles);
+
+  // Trails: the last `length` root positions of every avatar (0 = off).
+  void setTrailLength(int length);
+  int trailLength() const { return trail_length_; }
+
+  // Floor of +-half_size metres around the centre, grid lines every `cell` metres.
+  void setFloor(const Eigen::Vector2d& centre, double half_size_m, double cell_m = 1.0);
+
+  // Camera framing the floor from an oblique view.
+  void resetCamera();
+  // Follows an avatar (keeps the camera's offset to its root); -1 stops following.
+  void setFollowed(int avatar) { followed_ = avatar; }
+  int followed() const { return followed_; }
+
+  // The avatar whose root projects nearest to display point (x, y) (VTK display coordinates,
+  // origin bottom-left), within `max_pixels`; -1 if none.
+  int pick(double x, double y, double max_pixels = 40) const;
+  // Marks one avatar as selected (drawn brighter and thicker); -1 for none.
+  void setSelected(int avatar);
+  int selected() const { return selected_; }
+
+  // Root position (joint 0) of an avatar in the last frame.
+  Eigen::Vector3f root(int avatar) const;
+
+  void setLineWidth(float width);
+
+ private:
+  void rebuildTopology();
+  void updateTrails();
+
+  vtkRenderer* renderer_;
+  std::vector<int> parents_;
+  int avatars_ = 0;
+  int selected_ = -1;
+  int followed_ = -1;
+  Eigen::Vector3f last_followed_{0, 0, 0};
+  std::vector<Eigen::Vector3f> roots_;
+
+  vtkNew<vtkPoints> points_;
+  vtkNew<vtkCellArray> bones_;
+  vtkNew<vtkCellArray> joints_;
+  vtkNew<vtkUnsignedCharArray> colours_;
+  vtkNew<vtkPolyData> figures_;
+  vtkNew<vtkPolyDataMapper> figures_mapper_;
+  vtkNew<vtkActor> figures_actor_;
+
+  vtkNew<vtkPolyData> floor_;
+  vtkNew<vtkPolyDataMapper> floor_mapper_;
+  vtkNew<vtkActor> floor_actor_;
+  vtkNew<vtkPolyData> grid_;
+  vtkNew<vtkPolyDataMapper> grid_mapper_;
+  vtkNew<vtkActor> grid_actor_;
+
+  vtkNew<vtkPolyData> markers_;  // goals (crosses) and obstacles (circles)
+  vtkNew<vtkPolyDataMapper> markers_mapper_;
+  vtkNew<vtkActor> markers_actor_;
+  std::vector<Eigen::Vector2d> goals_;
+  std::vector<SceneCircle> obstacles_;
+
+  int trail_length_ = 0;
+  int trail_head_ = 0;
+  int trail_filled_ = 0;
+  std::vector<Eigen::Vector3f> trail_;  // avatars * trail_length, ring buffer per avatar
+  vtkNew<vtkPolyData> trails_;
+  vtkNew<vtkPolyDataMapper> trails_mapper_;
+  vtkNew<vtkActor> trails_actor_;
+
+  Eigen::Vector2d floor_centre_{0, 0};
+  double floor_half_size_ = 10;
+};
+
+}  // namespace synergy

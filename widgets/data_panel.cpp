@@ -1,0 +1,203 @@
+#include "data_panel.h"
+
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include "mocap/style_label.h"
+
+namespace synergy {
+
+DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
+  setAcceptDrops(true);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(new QLabel(tr("Capture files (BVH, ASF/AMC). Drop files here; labels are editable: "
+                                  "clips with the same label are averaged into one style."),
+                               this));
+  layout->itemAt(0)->widget()->setProperty("wordWrap", true);
+  table_ = new QTableWidget(0, 2, this);
+  table_->setHorizontalHeaderLabels({tr("File"), tr("Style label")});
+  table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  layout->addWidget(table_, 1);
+
+  auto* row = new QHBoxLayout;
+  add_ = new QPushButton(tr("Add files…"), this);
+  remove_ = new QPushButton(tr("Remove"), this);
+  row->addWidget(add_);
+  row->addWidget(remove_);
+  row->addStretch(1);
+  row->addWidget(new QLabel(tr("sources"), this));
+  sources_ = new QSpinBox(this);
+  sources_->setRange(1, 8);
+  sources_->setValue(3);
+  sources_->setToolTip(tr("Number of source signals J of the anechoic mixture (the paper uses 3)"));
+  row->addWidget(sources_);
+  learn_ = new QPushButton(tr("Learn"), this);
+  learn_->setObjectName(QStringLiteral("learn"));
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setEnabled(false);
+  row->addWidget(learn_);
+  row->addWidget(cancel_);
+  layout->addLayout(row);
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 1000);
+  progress_->setValue(0);
+  layout->addWidget(progress_);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+
+  connect(add_, &QPushButton::clicked, this, &DataPanel::addWithDialog);
+  connect(remove_, &QPushButton::clicked, this, [this] {
+    const auto rows = table_->selectionModel()->selectedRows();
+    std::vector<int> indices;
+    for (const QModelIndex& i : rows) indices.push_back(i.row());
+    std::sort(indices.rbegin(), indices.rend());
+    for (int r : indices) table_->removeRow(r);
+  });
+  connect(learn_, &QPushButton::clicked, this, &DataPanel::learn);
+  connect(cancel_, &QPushButton::clicked, this, &DataPanel::cancel);
+  connect(&watcher_, &QFutureWatcher<Outcome>::finished, this, &DataPanel::finished);
+}
+
+DataPanel::~DataPanel() {
+  cancel();
+  waitForLearning();
+}
+
+void DataPanel::addFiles(const QStringList& paths) {
+  const QStringList present = files();
+  for (const QString& path : paths) {
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    if (present.contains(absolute)) continue;
+    const int r = table_->rowCount();
+    table_->insertRow(r);
+    auto* file = new QTableWidgetItem(QFileInfo(path).fileName());
+    file->setData(Qt::UserRole, absolute);
+    file->setToolTip(absolute);
+    file->setFlags(file->flags() & ~Qt::ItemIsEditable);
+    table_->setItem(r, 0, file);
+    table_->setItem(r, 1, new QTableWidgetItem(QString::fromStdString(style_label_from_path(absolute.toStdString()).label)));
+  }
+}
+
+void DataPanel::clearFiles() { table_->setRowCount(0); }
+
+QStringList DataPanel::files() const {
+  QStringList out;
+  for (int r = 0; r < table_->rowCount(); ++r) out << table_->item(r, 0)->data(Qt::UserRole).toString();
+  return out;
+}
+
+QStringList DataPanel::labels() const {
+  QStringList out;
+  for (int r = 0; r < table_->rowCount(); ++r) out << table_->item(r, 1)->text().trimmed();
+  return out;
+}
+
+void DataPanel::setSourceCount(int sources) { sources_->setValue(sources); }
+
+void DataPanel::addWithDialog() {
+  const QStringList paths = QFileDialog::getOpenFileNames(
+      this, tr("Add capture files"), QString(),
+      tr("Motion capture (*.bvh *.amc);;BVH (*.bvh);;ASF/AMC motion (*.amc);;All files (*)"));
+  addFiles(paths);
+}
+
+void DataPanel::dragEnterEvent(QDragEnterEvent* event) {
+  if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+}
+
+void DataPanel::dropEvent(QDropEvent* event) {
+  QStringList paths;
+  for (const QUrl& url : event->mimeData()->urls())
+    if (url.isLocalFile()) paths << url.toLocalFile();
+  addFiles(paths);
+  event->acceptProposedAction();
+}
+
+void DataPanel::setProgress(double fraction) {
+  progress_->setValue(static_cast<int>(std::clamp(fraction, 0.0, 1.0) * 1000));
+}
+
+void DataPanel::learn() {
+  if (learning()) return;
+  const QStringList paths = files();
+  if (paths.isEmpty()) {
+    status_->setText(tr("Add capture files first."));
+    Q_EMIT failed(tr("Learn: no capture files listed"));
+    return;
+  }
+  LearnOptions options;
+  options.parameters.sources = sources_->value();
+  std::vector<std::string> files;
+  for (const QString& p : paths) files.push_back(p.toStdString());
+  for (const QString& l : labels()) options.labels.push_back(l.toStdString());
+  cancel_flag_ = std::make_shared<std::atomic<bool>>(false);
+  auto flag = cancel_flag_;
+  DataPanel* self = this;  // outlives the job: the destructor cancels and waits
+  learn_->setEnabled(false);
+  cancel_->setEnabled(true);
+  setProgress(0);
+  status_->setText(tr("Learning from %n file(s)…", nullptr, static_cast<int>(files.size())));
+  watcher_.setFuture(QtConcurrent::run([files, options, flag, self]() -> Outcome {
+    Outcome out;
+    try {
+      auto progress = [flag, self](double fraction) {
+        QMetaObject::invokeMethod(self, [self, fraction] { self->setProgress(fraction); },
+                                  Qt::QueuedConnection);
+        return !flag->load();
+      };
+      out.model = std::make_shared<const Model>(learn_model(files, options, progress));
+    } catch (const std::exception& e) {
+      if (flag->load()) out.cancelled = true;
+      else out.error = QString::fromStdString(e.what());
+    }
+    return out;
+  }));
+}
+
+void DataPanel::cancel() {
+  if (cancel_flag_) cancel_flag_->store(true);
+}
+
+void DataPanel::waitForLearning() { watcher_.waitForFinished(); }
+
+void DataPanel::finished() {
+  learn_->setEnabled(true);
+  cancel_->setEnabled(false);
+  const Outcome out = watcher_.result();
+  if (out.cancelled) {
+    setProgress(0);
+    status_->setText(tr("Learning cancelled."));
+    Q_EMIT message(tr("Learning cancelled"));
+    return;
+  }
+  if (!out.model) {
+    status_->setText(out.error);
+    Q_EMIT failed(out.error);
+    return;
+  }
+  setProgress(1);
+  status_->setText(tr("Learned %1 styles, %2 sources: VAF %3 (%4 iterations).")
+                       .arg(out.model->styles.size())
+                       .arg(out.model->source_count())
+                       .arg(out.model->vaf, 0, 'f', 4)
+                       .arg(out.model->iterations));
+  Q_EMIT learned(out.model);
+}
+
+}  // namespace synergy

@@ -1,0 +1,73 @@
+// The Data panel: capture files (BVH, ASF/AMC) with their editable style labels, added by
+// dialog or drag and drop, and "Learn", which runs the whole learning (load, analyse, demix,
+// baselines) in a background thread with progress and cancel while the window stays responsive.
+#pragma once
+
+#include <QFutureWatcher>
+#include <QWidget>
+#include <atomic>
+#include <memory>
+
+#include "model/model.h"
+#include "synergy/learn.h"
+
+class QLabel;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+class QTableWidget;
+
+namespace synergy {
+
+class DataPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit DataPanel(QWidget* parent = nullptr);
+  ~DataPanel() override;
+
+  // Adds files (duplicates are ignored); labels come from the file names (editable).
+  void addFiles(const QStringList& paths);
+  void clearFiles();
+  QStringList files() const;
+  QStringList labels() const;
+  void setSourceCount(int sources);
+
+  // Starts learning from the listed files (no-op while one runs). Emits learned() or failed().
+  void learn();
+  void cancel();
+  bool learning() const { return watcher_.isRunning(); }
+  // Waits for a running learn to finish (tests and shutdown).
+  void waitForLearning();
+
+ Q_SIGNALS:
+  void learned(std::shared_ptr<const Model> model);
+  void failed(const QString& message);
+  void message(const QString& text);
+
+ protected:
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+
+ private:
+  void addWithDialog();
+  void finished();
+  void setProgress(double fraction);
+
+  QTableWidget* table_;
+  QPushButton* add_;
+  QPushButton* remove_;
+  QPushButton* learn_;
+  QPushButton* cancel_;
+  QSpinBox* sources_;
+  QProgressBar* progress_;
+  QLabel* status_;
+  struct Outcome {
+    std::shared_ptr<const Model> model;
+    QString error;
+    bool cancelled = false;
+  };
+  QFutureWatcher<Outcome> watcher_;
+  std::shared_ptr<std::atomic<bool>> cancel_flag_;
+};
+
+}  // namespace synergy

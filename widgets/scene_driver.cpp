@@ -1,0 +1,154 @@
+#include "scene_driver.h"
+
+#include <cmath>
+
+#include "crowd_scene.h"
+#include "mocap/analysis.h"
+
+namespace synergy {
+
+namespace {
+constexpr int kTickMs = 16;              // ~60 redraws a second at most
+constexpr double kMaxBacklogS = 0.25;    // a slow machine drops simulated time, never piles up
+}  // namespace
+
+SceneDriver::SceneDriver(QObject* parent) : QObject(parent) {
+  timer_.setInterval(kTickMs);
+  connect(&timer_, &QTimer::timeout, this, &SceneDriver::tick);
+  rate_clock_.start();
+}
+
+SceneDriver::~SceneDriver() = default;
+
+void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
+  if (!data.model || !data.maps) throw std::invalid_argument("no model or maps to run the scene with");
+  SimulationOptions options;
+  options.alpha = alpha_;
+  units_per_m_ = 1.0 / guess_metres_per_unit(data.model->hip_height);
+  options.units_per_m = units_per_m_;
+  auto sim = std::make_unique<Simulation>(*data.model, scenario, *data.maps, options);
+  data_ = data;
+  scenario_ = scenario;
+  sim_ = std::move(sim);
+  skeleton_ = display_skeleton(*data_.model);
+  if (selected_ >= sim_->size()) selected_ = 0;
+  coupling_on_ = sim_->coupling_on();
+  applySettings();
+  if (scene_) setup_scene(*scene_, *sim_, skeleton_);
+  backlog_s_ = 0;
+  pushFrame();
+  Q_EMIT started();
+}
+
+void SceneDriver::applySettings() {
+  if (!sim_) return;
+  sim_->set_alpha(alpha_);
+  if (emotion_) sim_->set_emotion_override(emotion_);
+  if (omega_scale_ != 1) sim_->set_speed(omega_scale_);
+  if (coupling_strength_ >= 0) sim_->set_coupling_strength(coupling_strength_);
+  if (coupling_touched_) sim_->set_coupling(coupling_on_);
+}
+
+void SceneDriver::play() {
+  if (!sim_) return;
+  clock_.restart();
+  backlog_s_ = 0;
+  timer_.start();
+}
+
+void SceneDriver::pause() { timer_.stop(); }
+
+void SceneDriver::stepOnce() {
+  if (!sim_) return;
+  advance(sim_->dt_s());
+}
+
+void SceneDriver::reset() {
+  if (!sim_) return;
+  const bool was_playing = playing();
+  pause();
+  try {
+    start(data_, scenario_);
+  } catch (const std::exception& e) {
+    Q_EMIT error(QString::fromStdString(e.what()));
+    return;
+  }
+  if (was_playing) play();
+}
+
+void SceneDriver::setSpeedFactor(double factor) { speed_factor_ = std::clamp(factor, 0.05, 8.0); }
+
+void SceneDriver::setAlpha(double alpha, int avatar) {
+  if (avatar < 0) alpha_ = alpha;
+  if (!sim_) return;
+  if (avatar < 0) sim_->set_alpha(alpha);
+  else if (avatar < sim_->size()) sim_->set_alpha(avatar, alpha);
+}
+
+void SceneDriver::setCoupling(bool on) {
+  coupling_on_ = on;
+  coupling_touched_ = true;
+  if (sim_) sim_->set_coupling(on);
+}
+
+void SceneDriver::setCouplingStrength(double strength) {
+  coupling_strength_ = strength;
+  if (sim_) sim_->set_coupling_strength(strength);
+}
+
+void SceneDriver::setEmotion(std::optional<double> mu, int avatar) {
+  if (avatar < 0) emotion_ = mu;
+  if (!sim_) return;
+  if (avatar < 0) sim_->set_emotion_override(mu);
+  else if (avatar < sim_->size()) sim_->set_emotion_override(avatar, mu);
+}
+
+void SceneDriver::setOmegaScale(double scale, int avatar) {
+  if (avatar < 0) omega_scale_ = scale;
+  if (!sim_) return;
+  if (avatar < 0) sim_->set_speed(scale);
+  else if (avatar < sim_->size()) sim_->set_speed(avatar, scale);
+}
+
+void SceneDriver::select(int avatar) {
+  if (!sim_ || avatar < 0 || avatar >= sim_->size()) return;
+  selected_ = avatar;
+  if (scene_) scene_->setSelected(avatar);
+  pushFrame();
+}
+
+void SceneDriver::tick() {
+  if (!sim_) return;
+  const double wall = static_cast<double>(clock_.nsecsElapsed()) * 1e-9;
+  clock_.restart();
+  advance(std::min(wall * speed_factor_, kMaxBacklogS));
+}
+
+void SceneDriver::advance(double seconds) {
+  if (!sim_) return;
+  backlog_s_ += seconds;
+  const double dt = sim_->dt_s();
+  int steps = 0;
+  while (backlog_s_ >= dt * 0.999) {
+    sim_->step(threads_);
+    backlog_s_ -= dt;
+    ++steps;
+  }
+  rate_steps_ += steps;
+  if (rate_clock_.elapsed() >= 1000) {
+    steps_per_s_ = static_cast<double>(rate_steps_) * 1000.0 / static_cast<double>(rate_clock_.elapsed());
+    rate_steps_ = 0;
+    rate_clock_.restart();
+  }
+  if (steps == 0) return;
+  pushFrame();
+  Q_EMIT stepped();
+}
+
+void SceneDriver::pushFrame() {
+  if (!sim_ || !scene_) return;
+  fill_figures(*sim_, *data_.model, skeleton_, units_per_m_, positions_, colours_);
+  scene_->setFigures(positions_, colours_);
+}
+
+}  // namespace synergy

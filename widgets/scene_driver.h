@@ -1,0 +1,108 @@
+// Runs a scenario live for the studio: owns the Simulation, steps it at its fixed dt in pace
+// with the wall clock (times a speed factor), and after each tick hands the figures to the
+// CrowdScene and the selected avatar's oscillators to whoever listens. The live controls
+// (coupling alpha within and between avatars, emotion mu, omega0 scale) go straight to the
+// running simulation, for the selected avatar or for all.
+#pragma once
+
+#include <QElapsedTimer>
+#include <QObject>
+#include <QTimer>
+#include <memory>
+#include <optional>
+
+#include "crowd/scenario.h"
+#include "crowd/simulation.h"
+#include "figures.h"
+#include "model_data.h"
+
+namespace synergy {
+
+class CrowdScene;
+
+class SceneDriver : public QObject {
+  Q_OBJECT
+ public:
+  explicit SceneDriver(QObject* parent = nullptr);
+  ~SceneDriver() override;
+
+  // The scene to draw into (may be null: the driver then only simulates).
+  void setScene(CrowdScene* scene) { scene_ = scene; }
+
+  // Starts `scenario` with the model and maps (maps must be trained). Throws ScenarioError
+  // (scenario does not fit the model) or std::exception from the simulation.
+  void start(const ModelData& data, const Scenario& scenario);
+  bool running() const { return sim_ != nullptr; }
+  const Simulation* simulation() const { return sim_.get(); }
+  const Scenario& scenario() const { return scenario_; }
+  const ModelData& model() const { return data_; }
+  double unitsPerMetre() const { return units_per_m_; }
+
+  void play();
+  void pause();
+  bool playing() const { return timer_.isActive(); }
+  void stepOnce();  // one simulation step (while paused)
+  void reset();     // the scenario from its start, keeping the live settings
+  // Simulated seconds per wall-clock second.
+  void setSpeedFactor(double factor);
+  double speedFactor() const { return speed_factor_; }
+  // Worker threads for the crowd step.
+  void setThreads(int threads) { threads_ = std::max(1, threads); }
+
+  // Live controls; `avatar` < 0 applies to all.
+  void setAlpha(double alpha, int avatar = -1);
+  void setCoupling(bool on);
+  void setCouplingStrength(double strength);
+  void setEmotion(std::optional<double> mu, int avatar = -1);
+  void setOmegaScale(double scale, int avatar = -1);
+  double alpha() const { return alpha_; }
+  double couplingStrength() const { return coupling_strength_; }
+  bool couplingOn() const { return coupling_on_; }
+  std::optional<double> emotion() const { return emotion_; }
+  double omegaScale() const { return omega_scale_; }
+
+  void select(int avatar);
+  int selected() const { return selected_; }
+
+  // Advances the simulation by `seconds` of simulated time now (what a tick does), then redraws.
+  void advance(double seconds);
+
+  // Steps per second of simulated time achieved in the last second (for the status bar).
+  double stepsPerSecond() const { return steps_per_s_; }
+
+ Q_SIGNALS:
+  void started();
+  void stepped();  // after every tick that advanced the simulation
+  void error(const QString& message);
+
+ private:
+  void tick();
+  void pushFrame();
+  void applySettings();
+
+  ModelData data_;
+  Scenario scenario_;
+  std::unique_ptr<Simulation> sim_;
+  CrowdScene* scene_ = nullptr;
+  DisplaySkeleton skeleton_;
+  double units_per_m_ = 100;
+  QTimer timer_;
+  QElapsedTimer clock_;
+  double backlog_s_ = 0;
+  double speed_factor_ = 1;
+  int threads_ = 2;
+  int selected_ = 0;
+  double alpha_ = 0.5;
+  double coupling_strength_ = -1;  // < 0: the scenario's own
+  bool coupling_on_ = false;
+  bool coupling_touched_ = false;  // the user switched coupling: keep it over resets
+  std::optional<double> emotion_;
+  double omega_scale_ = 1;
+  std::vector<Eigen::Vector3f> positions_;
+  std::vector<Rgb> colours_;
+  QElapsedTimer rate_clock_;
+  long long rate_steps_ = 0;
+  double steps_per_s_ = 0;
+};
+
+}  // namespace synergy

@@ -1,0 +1,533 @@
+#include "studio_window.h"
+
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDateTime>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QProgressDialog>
+#include <QPushButton>
+#include <QHBoxLayout>
+#include <QVBoxLayout>
+#include <QSettings>
+#include <QSpinBox>
+#include <QStatusBar>
+#include <QTabWidget>
+#include <QTimer>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include "about_panel.h"
+#include "control_panel.h"
+#include "crowd_scene.h"
+#include "data_panel.h"
+#include "phase_portrait.h"
+#include "scene_driver.h"
+#include "synergy_panels.h"
+#include "synthesis/synthesis.h"
+#include "video_export.h"
+#include "vtk_view.h"
+
+namespace synergy {
+
+namespace {
+constexpr int kMaxRecent = 8;
+const char* const kDefaultScenario = "meeting-emotions";
+}  // namespace
+
+StudioWindow::StudioWindow(const StudioOptions& options, QWidget* parent)
+    : QMainWindow(parent), options_(options) {
+  setWindowTitle(tr("Synergy Studio"));
+  setObjectName(QStringLiteral("StudioWindow"));
+  view_ = new VtkView(this);
+  view_->setMinimumSize(480, 360);
+  setCentralWidget(view_);
+  scene_ = std::make_unique<CrowdScene>(view_->renderer());
+  driver_ = new SceneDriver(this);
+  driver_->setScene(scene_.get());
+
+  buildDocks();
+  buildMenus();
+  status_ = new QLabel(this);
+  statusBar()->addPermanentWidget(status_);
+
+  connect(driver_, &SceneDriver::stepped, this, &StudioWindow::onStepped);
+  connect(driver_, &SceneDriver::started, this, [this] {
+    portraits_->clearHistory();
+    view_->requestRender();
+  });
+  connect(driver_, &SceneDriver::error, this, [this](const QString& m) { report(m, true); });
+  connect(view_, &VtkView::clicked, this, [this](QPoint p) {
+    const double ratio = view_->devicePixelRatioF();
+    const int picked = scene_->pick(p.x() * ratio, (view_->height() - p.y() - 1) * ratio);
+    if (picked >= 0) {
+      driver_->select(picked);
+      portraits_->clearHistory();
+      controls_->refresh();
+      view_->requestRender();
+    }
+  });
+  connect(&maps_watcher_, &QFutureWatcherBase::finished, this, &StudioWindow::mapsTrained);
+
+  auto* status_timer = new QTimer(this);
+  connect(status_timer, &QTimer::timeout, this, [this] {
+    const Simulation* sim = driver_->simulation();
+    QString text;
+    if (sim)
+      text = tr("%1 avatars · t = %2 s · %3 steps/s · %4 fps · %5 ms/frame")
+                 .arg(sim->size())
+                 .arg(sim->time_s(), 0, 'f', 1)
+                 .arg(driver_->stepsPerSecond(), 0, 'f', 0)
+                 .arg(view_->framesPerSecond(), 0, 'f', 1)
+                 .arg(view_->lastFrameMs(), 0, 'f', 1);
+    else
+      text = maps_watcher_.isRunning() ? tr("training the phase-space maps…") : tr("no scene");
+    status_->setText(text);
+    controls_->refresh();
+  });
+  status_timer->start(250);
+
+  QSettings settings;
+  if (options_.restore_settings) {
+    restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+    restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  } else {
+    resize(1280, 800);
+  }
+
+  // The scenario first (so the scene starts as soon as the maps are trained), then the model.
+  QStringList names;
+  const QStringList scenarios = bundledScenarios(&names);
+  controls_->setScenarios(names, scenarios);
+  QString scenario = options_.scenario;
+  if (scenario.isEmpty()) {
+    const int i = names.indexOf(QString::fromLatin1(kDefaultScenario));
+    if (i >= 0) scenario = scenarios[i];
+    else if (!scenarios.isEmpty()) scenario = scenarios.front();
+  }
+  if (!scenario.isEmpty()) openScenario(scenario);
+  QString model = options_.model;
+  if (model.isEmpty() && options_.restore_settings) {
+    const QString last = settings.value(QStringLiteral("model/last")).toString();
+    if (!last.isEmpty() && QFileInfo::exists(last)) model = last;
+  }
+  if (model.isEmpty()) model = QDir(options_.resources).filePath(QStringLiteral("models/default.synergy.json"));
+  openModel(model);
+}
+
+StudioWindow::~StudioWindow() {
+  maps_watcher_.waitForFinished();
+  driver_->pause();
+}
+
+QStringList StudioWindow::bundledScenarios(QStringList* names) const {
+  QStringList paths;
+  const QDir dir(QDir(options_.resources).filePath(QStringLiteral("scenarios")));
+  for (const QFileInfo& f : dir.entryInfoList({QStringLiteral("*.json")}, QDir::Files, QDir::Name)) {
+    paths << f.absoluteFilePath();
+    if (names) *names << f.completeBaseName();
+  }
+  return paths;
+}
+
+void StudioWindow::buildDocks() {
+  setDockNestingEnabled(true);
+  controls_ = new ControlPanel(driver_, this);
+  auto* controls_dock = new QDockWidget(tr("Controls"), this);
+  controls_dock->setObjectName(QStringLiteral("controls"));
+  controls_dock->setWidget(controls_);
+  addDockWidget(Qt::RightDockWidgetArea, controls_dock);
+
+  auto* tabs = new QTabWidget(this);
+  tabs->setObjectName(QStringLiteral("inspection"));
+  data_ = new DataPanel(tabs);
+  sources_ = new SourcesPanel(tabs);
+  delays_ = new DelaysPanel(tabs);
+  weights_ = new WeightsPanel(tabs);
+  vaf_ = new VafPanel(tabs);
+  svr_ = new SvrPanel(tabs);
+  tabs->addTab(data_, tr("Data"));
+  tabs->addTab(sources_, tr("Sources"));
+  tabs->addTab(delays_, tr("Delays"));
+  tabs->addTab(weights_, tr("Weights"));
+  tabs->addTab(vaf_, tr("VAF"));
+  tabs->addTab(svr_, tr("SVR fit"));
+  tabs->setCurrentWidget(sources_);
+  auto* inspect_dock = new QDockWidget(tr("Synergies"), this);
+  inspect_dock->setObjectName(QStringLiteral("synergies"));
+  inspect_dock->setWidget(tabs);
+  addDockWidget(Qt::LeftDockWidgetArea, inspect_dock);
+
+  portraits_ = new PhasePortraitPanel(this);
+  auto* portrait_dock = new QDockWidget(tr("Oscillators"), this);
+  portrait_dock->setObjectName(QStringLiteral("oscillators"));
+  portrait_dock->setWidget(portraits_);
+  addDockWidget(Qt::BottomDockWidgetArea, portrait_dock);
+
+  messages_ = new QPlainTextEdit(this);
+  messages_->setReadOnly(true);
+  messages_->setMaximumBlockCount(2000);
+  auto* message_dock = new QDockWidget(tr("Messages"), this);
+  message_dock->setObjectName(QStringLiteral("messages"));
+  message_dock->setWidget(messages_);
+  addDockWidget(Qt::BottomDockWidgetArea, message_dock);
+  splitDockWidget(portrait_dock, message_dock, Qt::Horizontal);
+  resizeDocks({inspect_dock, controls_dock}, {430, 330}, Qt::Horizontal);
+  resizeDocks({portrait_dock}, {210}, Qt::Vertical);
+
+  for (PlotPanel* p : std::initializer_list<PlotPanel*>{sources_, delays_, weights_, vaf_, svr_, portraits_})
+    connect(p, &PlotPanel::message, this, [this](const QString& m) { report(m); });
+  connect(data_, &DataPanel::message, this, [this](const QString& m) { report(m); });
+  connect(data_, &DataPanel::failed, this, [this](const QString& m) { report(m, true); });
+  connect(data_, &DataPanel::learned, this, [this](std::shared_ptr<const Model> m) {
+    useModel(std::move(m), tr("learned from %n file(s)", nullptr, static_cast<int>(data_->files().size())));
+  });
+  connect(controls_, &ControlPanel::scenarioChosen, this, [this](const QString& path) { openScenario(path); });
+  connect(controls_, &ControlPanel::avatarCountChosen, this, [this](int n) {
+    if (!scenario_.generator) return;
+    try {
+      scenario_ = with_avatar_count(scenario_, n, scenario_path_.toStdString());
+      startScenario();
+    } catch (const std::exception& e) {
+      report(QString::fromStdString(e.what()), true);
+    }
+  });
+  connect(controls_, &ControlPanel::trailsToggled, this, [this](bool on) {
+    scene_->setTrailLength(on ? 600 : 0);
+    view_->requestRender();
+  });
+  connect(controls_, &ControlPanel::antiAliasingToggled, this, [this](bool on) { view_->setMultiSamples(on ? 4 : 0); });
+  connect(controls_, &ControlPanel::followToggled, this, [this](bool on) {
+    scene_->setFollowed(on ? driver_->selected() : -1);
+    scene_->setSelected(driver_->selected());
+  });
+  connect(controls_, &ControlPanel::resetCameraRequested, this, [this] {
+    scene_->resetCamera();
+    view_->requestRender();
+  });
+}
+
+void StudioWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("Add capture files…"), this, [this] {
+    const QStringList paths = QFileDialog::getOpenFileNames(this, tr("Add capture files"), QString(),
+                                                            tr("Motion capture (*.bvh *.amc);;All files (*)"));
+    data_->addFiles(paths);
+    for (const QString& p : paths) addRecent(p);
+  });
+  file->addAction(tr("Open model…"), QKeySequence::Open, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open model"), QString(),
+                                                      tr("Synergy models (*.synergy.json);;JSON (*.json)"));
+    if (!path.isEmpty()) openModel(path);
+  });
+  file->addAction(tr("Save model as…"), QKeySequence::SaveAs, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save model"), QStringLiteral("model.synergy.json"),
+                                                      tr("Synergy models (*.synergy.json)"));
+    if (!path.isEmpty()) saveModel(path);
+  });
+  file->addAction(tr("Open scenario…"), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open scenario"), QString(), tr("Scenarios (*.json)"));
+    if (!path.isEmpty()) openScenario(path);
+  });
+  recent_menu_ = file->addMenu(tr("Recent files"));
+  rebuildRecentMenu();
+  file->addSeparator();
+  file->addAction(tr("Export video…"), this, &StudioWindow::exportVideoWithDialog);
+  file->addAction(tr("Save screenshot…"), this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save screenshot"), QStringLiteral("synergy-studio.png"),
+                                                      tr("PNG image (*.png)"));
+    if (!path.isEmpty()) saveScreenshot(path);
+  });
+  file->addSeparator();
+  file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("About Synergy Studio"), this, [this] {
+    QDialog dialog(this);
+    dialog.setWindowTitle(tr("About Synergy Studio"));
+    auto* layout = new QVBoxLayout(&dialog);
+    layout->addWidget(new AboutPanel(&dialog));
+    dialog.exec();
+  });
+}
+
+void StudioWindow::addRecent(const QString& path) {
+  if (!options_.restore_settings) return;
+  QSettings settings;
+  QStringList recent = settings.value(QStringLiteral("files/recent")).toStringList();
+  recent.removeAll(path);
+  recent.prepend(path);
+  while (recent.size() > kMaxRecent) recent.removeLast();
+  settings.setValue(QStringLiteral("files/recent"), recent);
+  rebuildRecentMenu();
+}
+
+void StudioWindow::rebuildRecentMenu() {
+  recent_menu_->clear();
+  const QStringList recent = options_.restore_settings ? QSettings().value(QStringLiteral("files/recent")).toStringList()
+                                                       : QStringList();
+  for (const QString& path : recent) {
+    recent_menu_->addAction(path, this, [this, path] {
+      if (path.endsWith(QLatin1String(".synergy.json"))) openModel(path);
+      else if (path.endsWith(QLatin1String(".json"))) openScenario(path);
+      else data_->addFiles({path});
+    });
+  }
+  recent_menu_->setEnabled(!recent.isEmpty());
+}
+
+void StudioWindow::report(const QString& text, bool error) {
+  last_message_ = text;
+  const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("HH:mm:ss"));
+  messages_->appendPlainText(QStringLiteral("%1  %2%3").arg(stamp, error ? tr("error: ") : QString(), text));
+  statusBar()->showMessage(text, 8000);
+}
+
+bool StudioWindow::openModel(const QString& path) {
+  try {
+    auto model = std::make_shared<const Model>(load_model(path.toStdString()));
+    useModel(std::move(model), path);
+    addRecent(path);
+    if (options_.restore_settings) QSettings().setValue(QStringLiteral("model/last"), QFileInfo(path).absoluteFilePath());
+    return true;
+  } catch (const std::exception& e) {
+    report(QString::fromStdString(e.what()), true);
+    return false;
+  }
+}
+
+void StudioWindow::useModel(std::shared_ptr<const Model> model, const QString& origin) {
+  if (maps_watcher_.isRunning()) maps_watcher_.waitForFinished();
+  pending_ = model;
+  model_origin_ = origin;
+  // The plots that need no maps show the new model at once.
+  const ModelData partial{model, nullptr};
+  sources_->setModel(partial);
+  delays_->setModel(partial);
+  weights_->setModel(partial);
+  vaf_->setModel(partial);
+  report(tr("Model %1: %2 styles, %3 sources, VAF %4; training the phase-space maps…")
+             .arg(origin)
+             .arg(model->styles.size())
+             .arg(model->source_count())
+             .arg(model->vaf, 0, 'f', 4));
+  maps_error_.clear();
+  maps_watcher_.setFuture(QtConcurrent::run([model, this]() -> std::shared_ptr<const std::vector<PhaseMaps>> {
+    try {
+      return std::make_shared<const std::vector<PhaseMaps>>(train_maps(*model, style_mix(*model, neutral_style(*model))));
+    } catch (const std::exception& e) {
+      maps_error_ = QString::fromStdString(e.what());  // read only after the future finished
+      return nullptr;
+    }
+  }));
+}
+
+void StudioWindow::mapsTrained() {
+  auto maps = maps_watcher_.result();
+  if (!maps) {
+    report(tr("Cannot train the phase-space maps of %1: %2").arg(model_origin_, maps_error_), true);
+    return;
+  }
+  model_ = ModelData{pending_, maps};
+  double worst = 0;
+  for (const PhaseMaps& m : *maps) worst = std::max(worst, m.residual_rms().maxCoeff());
+  report(tr("Phase-space maps trained: largest residual %1 % of a source's standard deviation").arg(100 * worst, 0, 'f', 2));
+  sources_->setModel(model_);
+  svr_->setModel(model_);
+  portraits_->setModel(model_);
+  startScenario();
+}
+
+bool StudioWindow::saveModel(const QString& path) {
+  if (!model_.model && !pending_) {
+    report(tr("No model to save"), true);
+    return false;
+  }
+  try {
+    save_model(model_.model ? *model_.model : *pending_, path.toStdString());
+    report(tr("Saved model %1").arg(path));
+    addRecent(path);
+    return true;
+  } catch (const std::exception& e) {
+    report(QString::fromStdString(e.what()), true);
+    return false;
+  }
+}
+
+bool StudioWindow::openScenario(const QString& path) {
+  try {
+    Scenario s = load_scenario(path.toStdString());
+    scenario_ = std::move(s);
+    scenario_path_ = path;
+    scenario_loaded_ = true;
+    controls_->setCurrentScenario(path);
+    report(tr("Scenario %1: %2 avatars, %3 s").arg(QFileInfo(path).completeBaseName()).arg(scenario_.avatars.size()).arg(scenario_.duration_s));
+    if (model_.maps) startScenario();
+    return true;
+  } catch (const std::exception& e) {
+    report(QString::fromStdString(e.what()), true);
+    return false;
+  }
+}
+
+void StudioWindow::startScenario() {
+  if (!scenario_loaded_ || !model_.maps) return;
+  try {
+    const bool was_playing = driver_->playing() || !driver_->running();
+    driver_->pause();
+    driver_->start(model_, scenario_);
+    if (was_playing) driver_->play();
+    view_->requestRender();
+  } catch (const std::exception& e) {
+    report(QString::fromStdString(e.what()), true);
+  }
+}
+
+bool StudioWindow::sceneReady() const { return driver_->running() && model_.maps != nullptr; }
+
+bool StudioWindow::waitUntilReady(int timeout_ms) {
+  QElapsedTimer clock;
+  clock.start();
+  while (!sceneReady() && clock.elapsed() < timeout_ms) QApplication::processEvents(QEventLoop::AllEvents, 50);
+  return sceneReady();
+}
+
+void StudioWindow::onStepped() {
+  view_->requestRender();
+  const Simulation* sim = driver_->simulation();
+  if (!sim || !portraits_->isVisible()) return;
+  const int a = driver_->selected();
+  if (a < 0 || a >= sim->size()) return;
+  const double w = sim->omega0(a);
+  portraits_->pushStates(sim->oscillators(a), {w, w, w});
+  portraits_->setAvatarLabel(tr("avatar #%1").arg(a));
+}
+
+bool StudioWindow::saveScreenshot(const QString& path) {
+  const QImage image = grab().toImage();
+  if (image.isNull() || !image.save(path, "PNG")) {
+    report(tr("%1: cannot write the screenshot").arg(path), true);
+    return false;
+  }
+  report(tr("Saved screenshot %1").arg(path));
+  return true;
+}
+
+bool StudioWindow::exportVideo(const VideoSettings& settings, bool show_progress) {
+  if (!model_.maps || !scenario_loaded_) {
+    report(tr("%1: no scene to export yet").arg(QString::fromStdString(settings.path)), true);
+    return false;
+  }
+  const bool was_playing = driver_->playing();
+  driver_->pause();
+  std::unique_ptr<QProgressDialog> dialog;
+  if (show_progress) {
+    dialog = std::make_unique<QProgressDialog>(tr("Rendering %1…").arg(QString::fromStdString(settings.path)), tr("Cancel"),
+                                               0, 1000, this);
+    dialog->setWindowModality(Qt::WindowModal);
+    dialog->setMinimumDuration(0);
+  }
+  bool ok = true;
+  try {
+    const VideoResult r = export_video(model_, scenario_, settings, [&](int frame, int total) {
+      if (!dialog) return true;
+      dialog->setValue(static_cast<int>(1000.0 * frame / std::max(1, total)));
+      QApplication::processEvents();
+      return !dialog->wasCanceled();
+    });
+    if (r.cancelled)
+      report(tr("Video export cancelled: %1 keeps the %2 of %3 frames written (finalised, playable)")
+                 .arg(QString::fromStdString(settings.path))
+                 .arg(r.frames)
+                 .arg(r.frames_planned));
+    else
+      report(tr("Saved video %1: %2 frames %3x%4 at %5 fps, rendered at %6 frames/s")
+                 .arg(QString::fromStdString(settings.path))
+                 .arg(r.frames)
+                 .arg(settings.width)
+                 .arg(settings.height)
+                 .arg(settings.fps)
+                 .arg(r.render_fps(), 0, 'f', 1));
+  } catch (const std::exception& e) {
+    report(QString::fromStdString(e.what()), true);
+    ok = false;
+  }
+  if (was_playing) driver_->play();
+  return ok;
+}
+
+void StudioWindow::exportVideoWithDialog() {
+  QDialog dialog(this);
+  dialog.setWindowTitle(tr("Export video"));
+  auto* form = new QFormLayout(&dialog);
+  auto* path = new QLineEdit(QDir::home().filePath(QFileInfo(scenario_path_).completeBaseName() + QStringLiteral(".mp4")), &dialog);
+  auto* browse = new QPushButton(tr("…"), &dialog);
+  auto* path_row = new QHBoxLayout;
+  path_row->addWidget(path, 1);
+  path_row->addWidget(browse);
+  form->addRow(tr("File"), path_row);
+  auto* size = new QComboBox(&dialog);
+  size->addItems({QStringLiteral("1280x720"), QStringLiteral("1920x1080"), QStringLiteral("960x540"), QStringLiteral("640x360")});
+  form->addRow(tr("Size"), size);
+  auto* fps = new QSpinBox(&dialog);
+  fps->setRange(1, 240);
+  fps->setValue(30);
+  form->addRow(tr("Frames per second"), fps);
+  auto* duration = new QDoubleSpinBox(&dialog);
+  duration->setRange(0.1, 3600);
+  duration->setValue(std::min(20.0, scenario_.duration_s));
+  duration->setSuffix(tr(" s"));
+  form->addRow(tr("Duration (simulated)"), duration);
+  auto* codec = new QComboBox(&dialog);
+  codec->addItem(tr("H.264 (avc1, .mp4)"), QStringLiteral("avc1"));
+  codec->addItem(tr("MPEG-4 part 2 (mp4v, .mp4)"), QStringLiteral("mp4v"));
+  codec->addItem(tr("Motion JPEG (MJPG, .avi)"), QStringLiteral("MJPG"));
+  codec->addItem(tr("VP8 (VP80, .webm)"), QStringLiteral("VP80"));
+  codec->addItem(tr("FFV1 lossless (FFV1, .mkv)"), QStringLiteral("FFV1"));
+  form->addRow(tr("Codec"), codec);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+  form->addRow(buttons);
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  connect(browse, &QPushButton::clicked, &dialog, [&] {
+    const QString p = QFileDialog::getSaveFileName(&dialog, tr("Export video"), path->text(),
+                                                   tr("Video (*.mp4 *.avi *.webm *.mkv)"));
+    if (!p.isEmpty()) path->setText(p);
+  });
+  if (dialog.exec() != QDialog::Accepted) return;
+  VideoSettings s;
+  s.path = path->text().toStdString();
+  const QStringList wh = size->currentText().split(QLatin1Char('x'));
+  s.width = wh[0].toInt();
+  s.height = wh[1].toInt();
+  s.fps = fps->value();
+  s.duration_s = duration->value();
+  s.codec = codec->currentData().toString().toStdString();
+  s.alpha = driver_->alpha();
+  exportVideo(s, true);
+}
+
+void StudioWindow::closeEvent(QCloseEvent* event) {
+  if (options_.restore_settings) {
+    QSettings settings;
+    settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+    settings.setValue(QStringLiteral("window/state"), saveState());
+  }
+  data_->cancel();
+  data_->waitForLearning();
+  driver_->pause();
+  QMainWindow::closeEvent(event);
+}
+
+}  // namespace synergy

@@ -1,0 +1,101 @@
+// The inspection panels of a learned model (paper section 2.2 and 3.1):
+//   SourcesPanel  the sources over one cycle and, for a chosen signal, their delayed copies
+//   DelaysPanel   the delays tau_ij (signals x sources) as a heat map
+//   WeightsPanel  the weights w_ij of a style, or their difference to the neutral style
+//   VafPanel      VAF versus number of components: anechoic, PCA, ICA, Fourier
+//   SvrPanel      target vs SVR prediction of one map over the cycle, and all maps' residuals
+#pragma once
+
+#include <QComboBox>
+#include <QtCharts/QChartView>
+
+#include "matrix_view.h"
+#include "model_data.h"
+#include "plot_panel.h"
+
+class QCheckBox;
+
+namespace synergy {
+
+class SourcesPanel : public PlotPanel {
+  Q_OBJECT
+ public:
+  explicit SourcesPanel(QWidget* parent = nullptr);
+  void setModel(const ModelData& data);
+  void setSignal(int signal);  // -1: sources only
+  QString csv() const override;
+  QChart* chart() const { return view_->chart(); }
+
+ private:
+  void rebuild();
+  ModelData data_;
+  QComboBox* signal_;
+  QChartView* view_;
+};
+
+class DelaysPanel : public PlotPanel {
+  Q_OBJECT
+ public:
+  explicit DelaysPanel(QWidget* parent = nullptr);
+  void setModel(const ModelData& data);
+  QString csv() const override;
+  MatrixView* matrix() const { return matrix_; }
+
+ private:
+  MatrixView* matrix_;
+};
+
+class WeightsPanel : public PlotPanel {
+  Q_OBJECT
+ public:
+  explicit WeightsPanel(QWidget* parent = nullptr);
+  void setModel(const ModelData& data);
+  void setStyle(int style);
+  void setDifference(bool difference);
+  QString csv() const override;
+  MatrixView* matrix() const { return matrix_; }
+
+ private:
+  void rebuild();
+  ModelData data_;
+  QComboBox* style_;
+  QCheckBox* difference_;
+  MatrixView* matrix_;
+};
+
+class VafPanel : public PlotPanel {
+  Q_OBJECT
+ public:
+  explicit VafPanel(QWidget* parent = nullptr);
+  void setModel(const ModelData& data);
+  QString csv() const override;
+  QChart* chart() const { return view_->chart(); }
+
+ private:
+  ModelData data_;
+  QChartView* view_;
+};
+
+class SvrPanel : public PlotPanel {
+  Q_OBJECT
+ public:
+  explicit SvrPanel(QWidget* parent = nullptr);
+  void setModel(const ModelData& data);
+  void select(int signal, int source);
+  QString csv() const override;
+  QChart* chart() const { return view_->chart(); }
+  MatrixView* residuals() const { return residuals_; }
+
+ private:
+  void rebuild();
+  ModelData data_;
+  QComboBox* signal_;
+  QComboBox* source_;
+  QChartView* view_;
+  MatrixView* residuals_;
+};
+
+// Index of the neutral style ("neutral" or "normal"), else 0; -1 for a model without styles.
+int neutral_style(const Model& model);
+
+}  // namespace synergy

@@ -1,0 +1,49 @@
+// Renders a scenario to a video file offline: the simulation advances by a fixed number of
+// steps per video frame (not wall-clock), each frame is drawn by VTK into an off-screen window
+// of the requested size and written with OpenCV's VideoWriter (H.264 "avc1" in .mp4 by default).
+//
+// The file is written under a temporary name and renamed when done, so a failed export never
+// leaves a broken file under the requested name. A cancelled export is finalised and kept
+// (playable, with the frames written so far) and says so. Needs an X display (Debian's VTK has no
+// EGL/OSMesa): headless machines run it under xvfb-run.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "crowd/scenario.h"
+#include "crowd/simulation.h"
+#include "model_data.h"
+
+namespace synergy {
+
+struct VideoSettings {
+  std::string path;           // output file (.mp4, .avi, .mkv, .webm)
+  int width = 1280, height = 720;
+  double fps = 30;
+  double duration_s = 10;     // simulated seconds
+  std::string codec = "avc1"; // FourCC: avc1 (H.264), mp4v, MJPG, VP80, FFV1
+  int threads = 2;            // crowd step threads
+  int multi_samples = 0;      // anti-aliasing
+  double alpha = 0.5;         // intra-avatar coupling
+};
+
+struct VideoResult {
+  int frames = 0;         // written
+  int frames_planned = 0;
+  bool cancelled = false;
+  double seconds = 0;     // wall-clock time of the export
+  double render_fps() const { return seconds > 0 ? frames / seconds : 0; }
+};
+
+// Writes the video. `progress(frame, total)` is called after every frame; returning false
+// cancels. Throws std::runtime_error naming the file on a bad setting, a codec that cannot be
+// opened or a write failure (no file is left under settings.path then).
+VideoResult export_video(const ModelData& data, const Scenario& scenario, const VideoSettings& settings,
+                         const std::function<bool(int, int)>& progress = {});
+
+// Checks the settings (size 16..7680 x 16..4320 and even, fps 1..240, duration > 0 and at most
+// an hour, FourCC of 4 characters). Returns an empty string when valid, else the reason.
+std::string check_video_settings(const VideoSettings& settings);
+
+}  // namespace synergy
