@@ -14,6 +14,7 @@
 #include "mocap/bvh.h"
 #include "mocap/rotation.h"
 #include "crowd/crowd.h"
+#include "crowd/simulation.h"
 #include "drive/phase_map.h"
 #include "synergy/learn.h"
 #include "util/file_io.h"
@@ -25,6 +26,7 @@ const char* const kBenchHelp =
     "       synergy bench learn [--json] FILE...\n"
     "       synergy bench maps [--model MODEL] [--style NAME] [--json]\n"
     "       synergy bench runtime [--avatars 1,100,1000,10000] [--threads T] [--seconds S] [--json]\n"
+    "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S] [--json]\n"
     "\n"
     "io   BVH parse throughput in MB/s (best of N runs). Without files it parses a generated\n"
     "     BVH of SIZE megabytes (default 50) with the Bandai clips' layout: 22 joints with 6\n"
@@ -42,6 +44,11 @@ const char* const kBenchHelp =
     "     propagation) of the bundled model for each avatar count, with 1 and T threads\n"
     "     (default: the machine's cores), each measured for S seconds (default 1), and the bytes\n"
     "     of state per avatar.\n"
+    "\n"
+    "navigation  Crowd simulation steps (synergy simulate's) of a plaza with one avatar per\n"
+    "     25 m2 walking between random goals: milliseconds per step of the neighbour grid plus\n"
+    "     navigation (eq. 11-13, emotion, follower, coupling forces), of the whole step\n"
+    "     (synthesis included), and whole steps per second, for each avatar count with T threads.\n"
     "\n"
     "Options:\n"
     "  --mb SIZE     Size of the generated BVH in MB (1..2000, default 50)\n"
@@ -312,16 +319,73 @@ int bench_runtime(const Args& args) {
   return 0;
 }
 
+int bench_navigation(const Args& args) {
+  const Model m = load_model(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = args.integer("--threads", hw, 1, 256);
+  const double seconds = args.number("--seconds", 2.0, 0.05, 600);
+  const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style("normal") >= 0 ? m.find_style("normal") : 0));
+  std::vector<int> counts;
+  {
+    const std::string list = args.value("--avatars", "5000,10000");
+    size_t start = 0;
+    for (;;) {
+      const size_t k = list.find(',', start);
+      const std::string item = list.substr(start, k == std::string::npos ? std::string::npos : k - start);
+      int v = 0;
+      auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+      if (ec != std::errc() || p != item.data() + item.size() || v < 1 || v > 1000000)
+        throw UsageError("--avatars: expected counts 1..1000000 separated by commas, got '" + item + "'");
+      counts.push_back(v);
+      if (k == std::string::npos) break;
+      start = k + 1;
+    }
+  }
+  nlohmann::json results = nlohmann::json::array();
+  for (int n : counts) {
+    Scenario s;
+    s.name = "bench-plaza";
+    ScenarioGenerator g;
+    g.type = "plaza";
+    g.avatars = n;
+    g.size_m = std::sqrt(25.0 * n);
+    g.styles = {"normal", "happy", "sad"};
+    s.avatars = generate_avatars(g, 1);
+    s.generator = g;
+    Simulation sim(m, s, maps);
+    sim.step(threads);  // warm-up
+    const SimulationTiming before = sim.timing();
+    const auto t0 = std::chrono::steady_clock::now();
+    long steps = 0;
+    while (seconds_since(t0) < seconds || steps < 3) {
+      sim.step(threads);
+      ++steps;
+    }
+    const double wall = seconds_since(t0);
+    const SimulationTiming& t = sim.timing();
+    const double nav_ms = 1e3 * (t.grid_s - before.grid_s + t.navigation_s - before.navigation_s) / steps;
+    const double step_ms = 1e3 * wall / steps;
+    results.push_back({{"avatars", n}, {"threads", threads}, {"navigation_ms_per_step", nav_ms},
+                       {"step_ms", step_ms}, {"steps_per_s", steps / wall}});
+    if (!args.flag("--json"))
+      std::printf("%6d avatars, %d thread(s): grid + navigation %.3f ms/step; whole step %.2f ms = %.1f steps/s\n", n,
+                  threads, nav_ms, step_ms, steps / wall);
+  }
+  if (args.flag("--json")) std::cout << nlohmann::json{{"bench", "navigation"}, {"results", results}}.dump(2) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int run_bench(const std::vector<std::string>& argv) {
   Args args(argv, {"--json"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds"});
-  if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, maps, runtime)");
+  if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, maps, runtime, navigation)");
   if (args.positional()[0] == "io") return bench_io(args);
   if (args.positional()[0] == "learn") return bench_learn(args);
   if (args.positional()[0] == "maps") return bench_maps(args);
   if (args.positional()[0] == "runtime") return bench_runtime(args);
-  throw UsageError("unknown benchmark '" + args.positional()[0] + "' (io, learn, maps, runtime)");
+  if (args.positional()[0] == "navigation") return bench_navigation(args);
+  throw UsageError("unknown benchmark '" + args.positional()[0] + "' (io, learn, maps, runtime, navigation)");
 }
 
 }  // namespace synergy::cli

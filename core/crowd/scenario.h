@@ -80,6 +80,7 @@ struct Scenario {
   double dt_s = 1.0 / 120;
   std::string left_style = "turn-left", right_style = "turn-right";
   double beta = 0;  // eq. 14's balance of the left and right curved walks
+  std::optional<double> alpha;  // intra-avatar coupling of eq. 8 (default: SimulationOptions)
   std::vector<ScenarioAvatar> avatars;
   std::vector<Obstacle> obstacles;
   std::vector<Coupling> couplings;

@@ -116,7 +116,7 @@ void Simulation::build_avatars() {
   goal_index_.assign(n, 0);
   scale_.resize(n);
   speed_.resize(n);
-  alpha_.assign(n, options_.alpha);
+  alpha_.assign(n, scenario_.alpha ? *scenario_.alpha : options_.alpha);
   mu_.assign(n, 0);
   mu_target_.assign(n, 0);
   mu_override_.assign(n, kNone);

@@ -3,6 +3,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QTemporaryDir>
 #include <QtTest>
 
 #include "test_support.h"
@@ -221,6 +222,31 @@ class TestCli : public QObject {
     QCOMPARE(o["bench"].toString(), QString("io"));
     QVERIFY(o["bytes"].toDouble() > 1.9e6);
     QVERIFY(o["mb_per_s"].toDouble() > 0);
+  }
+
+  void simulatePrintsMetricsAndExports() {
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    QTemporaryDir dir;
+    Run r = run_synergy({"simulate", scenario, "--duration", "3", "--json", "--out", dir.path() + "/out"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject o = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    for (const char* key : {"avatars", "steps", "collisions", "min_distance_m", "goals_reached", "sync_cycles",
+                            "follow_distance_error", "seconds"})
+      QVERIFY2(o.contains(key), key);
+    QCOMPARE(o["avatars"].toInt(), 4);
+    QCOMPARE(o["steps"].toInt(), 360);
+    QVERIFY(o["sync_cycles"].isNull());
+    QVERIFY(QFile::exists(dir.path() + "/out/avatar_3.bvh"));
+    QVERIFY(QFile::exists(dir.path() + "/out/paths.csv"));
+    Run info = run_synergy({"info", dir.path() + "/out/avatar_0.bvh"});
+    QCOMPARE(info.code, 0);
+
+    Run bad = run_synergy({"simulate", QString::fromStdString(synergy::test::test_data_dir() + "/bad/scenarios/crossing.json")});
+    QCOMPARE(bad.code, 1);
+    QVERIFY2(bad.err.trimmed().endsWith("crossing.json: avatars[3].goal: expected [x, y]"), qPrintable(bad.err));
+    Run count = run_synergy({"simulate", scenario, "--avatars", "10"});
+    QCOMPARE(count.code, 1);
+    QVERIFY2(count.err.contains("generator: this scenario lists its avatars"), qPrintable(count.err));
   }
 };
 

@@ -1,0 +1,111 @@
+// Navigation maths (eq. 11-13, section 4.3) as pure functions, and the grid against brute force.
+#include <QtTest>
+#include <numbers>
+#include <random>
+
+#include "crowd/grid.h"
+#include "crowd/navigation.h"
+#include "crowd/simulation.h"
+#include "synthesis/synthesis.h"
+
+using namespace synergy;
+
+class TestNavigation : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void goalTermTurnsTowardTheGoal() {
+    // Heading east, goal to the north-east: positive rate (left turn); to the south-east: negative.
+    QVERIFY(h_goal(0, {0, 0}, {5, 5}) > 0.7);
+    QVERIFY(h_goal(0, {0, 0}, {5, -5}) < -0.7);
+    QCOMPARE(h_goal(0, {0, 0}, {5, 0}), 0.0);
+    QVERIFY(std::abs(h_goal(0.3, {1, 1}, {1 + std::cos(0.8), 1 + std::sin(0.8)}) - std::sin(0.5)) < 1e-12);
+  }
+
+  void avoidanceTermMatchesEq12AndItsCutOffs() {
+    const NavigationParams n;
+    // Obstacle slightly to the right of the heading (phi_ij < phi_i): turn left, eq. 12's value.
+    const double dphi = 0.2, d = 2.0;
+    const Eigen::Vector2d dir(std::cos(-dphi), std::sin(-dphi));
+    const double expected = std::sin(dphi) * std::exp(-dphi * dphi / (2 * n.sigma_phi_rad * n.sigma_phi_rad)) *
+                            std::exp(-d * d / (2 * n.sigma_d_m * n.sigma_d_m));
+    QVERIFY(std::abs(h_avoid(0, dir, d, n) - expected) < 1e-12);
+    QVERIFY(h_avoid(0, Eigen::Vector2d(std::cos(dphi), std::sin(dphi)), d, n) < 0);  // on the left: turn right
+    QCOMPARE(h_avoid(0, dir, 4.01, n), 0.0);                                       // beyond 4 m
+    QCOMPARE(h_avoid(0, Eigen::Vector2d(-1, 0.1), 1.0, n), 0.0);                      // behind
+  }
+
+  void predictedCollisionOnlyWhenApproaching() {
+    const NavigationParams n;
+    // Head-on, j slightly to the right (y < 0): i turns left.
+    const double h = h_pcoll(0, {0, 0}, {1, 0}, {10, -0.5}, {-1, 0}, n);
+    QVERIFY2(h > 0, qPrintable(QString::number(h)));
+    // Moving apart: nothing.
+    QCOMPARE(h_pcoll(0, {0, 0}, {1, 0}, {-10, -0.5}, {-1, 0}, n), 0.0);
+    // Predicted point farther than 8 m: nothing.
+    QCOMPARE(h_pcoll(0, {0, 0}, {1, 0}, {40, -0.5}, {-1, 0}, n), 0.0);
+  }
+
+  void headingControlLowPassAndFeedback() {
+    NavigationParams n;
+    // A constant desired rate: the filtered heading lags by about rate x cycle, the command turns
+    // the same way; an actual heading to the left of the filtered one commands a right turn.
+    HeadingState s{0, 0, 0};
+    HeadingStep st{};
+    for (int k = 0; k < 1200; ++k) st = heading_control(st.state, 0.2, st.state.filtered_rad, 1.0, 0.01, n);
+    QVERIFY(std::abs(st.state.desired_rad - 2.4) < 1e-9);
+    QVERIFY(std::abs(st.state.desired_rad - st.state.filtered_rad - 0.2) < 0.01);
+    QVERIFY(std::abs(st.turn - 0.2 / n.max_turn_rate_rad_s) < 0.02);
+    const HeadingStep r = heading_control(s, 0, 0.3, 1.0, 0.01, n);
+    QVERIFY(r.turn < -0.5);
+    QVERIFY(std::abs(heading_control(s, 100, -3, 0.01, 1, n).turn) <= 1.0);
+  }
+
+  void emotionAndFollowerControls() {
+    QCOMPARE(emotion_of_distance(1.0, 2.0, 1.0), 1.0);
+    QCOMPARE(emotion_of_distance(3.5, 2.0, 1.0), 0.0);
+    QVERIFY(std::abs(emotion_of_distance(2.5, 2.0, 1.0) - 0.5) < 1e-12);
+    QVERIFY(follower_control(0, 6, 2, 0.01).omega_scale > 1.5);   // far behind: faster
+    QVERIFY(follower_control(0, 1, 2, 0.01).omega_scale < 1.0);   // too close: slower
+    QCOMPARE(follower_control(0, 2, 2, 0.01).omega_scale, 1.0);
+  }
+
+  void mixCoefficientsEqualTheComposedMorphs() {
+    const Model m = load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json");
+    const StyleMix a = style_mix(m, m.find_style("sad")), b = style_mix(m, m.find_style("happy")),
+                   l = style_mix(m, m.find_style("turn-left")), r = style_mix(m, m.find_style("turn-right"));
+    for (double mu : {0.0, 0.3, 1.0})
+      for (double beta : {-0.5, 0.0, 0.4})
+        for (double turn : {-1.0, -0.4, 0.0, 0.7, 1.0}) {
+          const StyleMix ref = turn_mix(balanced_mix(morph(b, a, mu), l, r, beta), l, r, turn);
+          const auto c = mix_coefficients(mu, beta, turn);
+          const Eigen::MatrixXd w = c[0] * a.weights + c[1] * b.weights + c[2] * l.weights + c[3] * r.weights;
+          QVERIFY((w - ref.weights).cwiseAbs().maxCoeff() < 1e-12);
+          QVERIFY(std::abs(c[0] * a.omega0 + c[1] * b.omega0 + c[2] * l.omega0 + c[3] * r.omega0 - ref.omega0) < 1e-12);
+        }
+  }
+
+  void gridEqualsBruteForce() {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-60, 60);
+    for (int trial = 0; trial < 3; ++trial) {
+      std::vector<Eigen::Vector2d> p(trial == 2 ? 1 : 800);
+      for (auto& q : p) q = {u(rng), u(rng) * (trial == 1 ? 10 : 1)};  // trial 1: a sparse, long crowd
+      if (trial == 0) p[5] = p[6];                                     // two at the same place
+      UniformGrid g;
+      g.build(p, 8);
+      for (int i = 0; i < static_cast<int>(p.size()); ++i) {
+        std::vector<int> got;
+        g.for_each_neighbour(i, 8, [&](int j) { got.push_back(j); });
+        std::sort(got.begin(), got.end());
+        QCOMPARE(got, brute_force_neighbours(p, i, 8));
+        got.clear();
+        g.for_each_neighbour(i, 3.5, [&](int j) { got.push_back(j); });
+        std::sort(got.begin(), got.end());
+        QCOMPARE(got, brute_force_neighbours(p, i, 3.5));
+      }
+    }
+  }
+};
+
+QTEST_GUILESS_MAIN(TestNavigation)
+#include "test_navigation.moc"

@@ -1,0 +1,77 @@
+// Scenario files: the bundled ones load; bad ones give the exact file: field: reason message.
+#include <QtTest>
+#include <filesystem>
+
+#include "crowd/simulation.h"
+#include "test_support.h"
+
+using namespace synergy;
+
+namespace {
+std::string bad(const char* name) { return synergy::test::test_data_dir() + "/bad/scenarios/" + name; }
+std::string message_of(const std::string& path) {
+  try {
+    load_scenario(path);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+class TestScenario : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void bundledScenariosLoad() {
+    for (const char* name : {"lockstep-crowd", "follow-the-leader", "meeting-emotions", "crossing-groups", "circle-swap", "plaza"}) {
+      const Scenario s = load_scenario(std::string(SYNERGY_RESOURCES_DIR "/scenarios/") + name + ".json");
+      QCOMPARE(s.name, std::string(name));
+      QVERIFY(!s.avatars.empty());
+    }
+  }
+
+  void badFieldsAreNamed() {
+    QCOMPARE(message_of(bad("crossing.json")), bad("crossing.json") + ": avatars[3].goal: expected [x, y]");
+    QCOMPARE(message_of(bad("bad_scale.json")), bad("bad_scale.json") + ": avatars[0].scale: expected a number in 0.2 .. 5, found -1");
+    QCOMPARE(message_of(bad("bad_mode.json")),
+             bad("bad_mode.json") + ": couplings[0].mode: expected \"symmetric\" or \"leader\", found \"sideways\"");
+    QCOMPARE(message_of(bad("bad_leader.json")), bad("bad_leader.json") + ": avatars[0].follow.leader: no avatar 4 (there are 1)");
+    QCOMPARE(message_of(bad("not_scenario.json")),
+             bad("not_scenario.json") + ": format: not a scenario (expected \"synergy-scenario\")");
+    QVERIFY(message_of(bad("truncated.json")).rfind(bad("truncated.json") + ": not valid JSON", 0) == 0);
+    QCOMPARE(message_of(bad("absent.json")), bad("absent.json") + ": cannot open: No such file or directory");
+  }
+
+  void unknownStyleIsNamedWhenTheSimulationIsBuilt() {
+    const Model m = load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json");
+    const Scenario s = load_scenario(bad("unknown_style.json"));
+    const std::vector<PhaseMaps> none;
+    try {
+      std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, 0));
+      Simulation sim(m, s, maps);
+      QFAIL("no error");
+    } catch (const ScenarioError& e) {
+      QVERIFY2(std::string(e.what()).rfind(bad("unknown_style.json") + ": avatars[0].style: no style 'moonwalk' in the model", 0) == 0,
+               e.what());
+    }
+  }
+
+  void circleSwapGeneratorAndAvatarCount() {
+    const Scenario s = circle_swap_scenario(100);
+    QCOMPARE(static_cast<int>(s.avatars.size()), 100);
+    for (const auto& a : s.avatars) QVERIFY((a.goals_m[0] + a.start_m).norm() < 1e-9);
+    const Scenario t = with_avatar_count(s, 1000, "x.json");
+    QCOMPARE(static_cast<int>(t.avatars.size()), 1000);
+    QVERIFY(t.duration_s > s.duration_s);
+    Scenario hand;
+    try {
+      with_avatar_count(hand, 5, "hand.json");
+      QFAIL("no error");
+    } catch (const ScenarioError& e) {
+      QVERIFY(std::string(e.what()).rfind("hand.json: generator:", 0) == 0);
+    }
+  }
+};
+
+QTEST_GUILESS_MAIN(TestScenario)
+#include "test_scenario.moc"
