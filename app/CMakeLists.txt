@@ -10,6 +10,7 @@ add_executable(synergy
   cli/cmd_export_csv.cpp
   cli/cmd_evaluate.cpp
   cli/cmd_simulate.cpp
+  cli/cmd_render.cpp
   cli/args.cpp
 )
 target_link_libraries(synergy PRIVATE synergy_core nlohmann_json::nlohmann_json synergy_warnings)
@@ -18,6 +19,9 @@ target_compile_definitions(synergy PRIVATE
   SYNERGY_DEFAULT_MODEL="${CMAKE_SOURCE_DIR}/resources/models/default.synergy.json")
 
 if(SYNERGY_BUILD_GUI)
+  # synergy render / bench video: the VTK + OpenCV renderer (no Qt).
+  target_link_libraries(synergy PRIVATE synergy_render)
+  target_compile_definitions(synergy PRIVATE SYNERGY_WITH_RENDER)
   find_package(Qt6 REQUIRED COMPONENTS Widgets)
   add_executable(synergy-studio studio/main.cpp)
   target_link_libraries(synergy-studio PRIVATE synergy_widgets Qt6::Widgets synergy_warnings)

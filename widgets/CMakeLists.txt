@@ -9,24 +9,33 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore Re
              InteractionStyle)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
+# The renderer: the crowd scene in VTK and the video export with OpenCV, without Qt, so the
+# CLI (synergy render) uses the same drawing as the studio.
+add_library(synergy_render STATIC
+  crowd_scene.cpp
+  figures.cpp
+  video_export.cpp
+)
+target_include_directories(synergy_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(synergy_render PUBLIC synergy_core ${VTK_LIBRARIES} PRIVATE ${OpenCV_LIBS} synergy_warnings)
+target_include_directories(synergy_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+vtk_module_autoinit(TARGETS synergy_render MODULES ${VTK_LIBRARIES})
+
 add_library(synergy_widgets STATIC
   about_panel.cpp
   vtk_view.cpp
-  crowd_scene.cpp
   plot_panel.cpp
   matrix_view.cpp
   synergy_panels.cpp
   phase_portrait.cpp
-  figures.cpp
   scene_driver.cpp
-  video_export.cpp
   data_panel.cpp
   control_panel.cpp
   studio_window.cpp
 )
 target_include_directories(synergy_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(synergy_widgets
-  PUBLIC synergy_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Concurrent Qt6::Svg
+  PUBLIC synergy_core synergy_render Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Concurrent Qt6::Svg
          ${VTK_LIBRARIES}
   PRIVATE ${OpenCV_LIBS} synergy_warnings)
 target_include_directories(synergy_widgets SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

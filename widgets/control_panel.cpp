@@ -24,7 +24,7 @@ constexpr int kSteps = 1000;
 QSlider* make_slider(QWidget* parent) {
   auto* s = new QSlider(Qt::Horizontal, parent);
   s->setRange(0, kSteps);
-  s->setMinimumWidth(140);
+  s->setMinimumWidth(90);
   return s;
 }
 double to_value(const QSlider* s, double lo, double hi) { return lo + (hi - lo) * s->value() / kSteps; }

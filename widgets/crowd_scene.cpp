@@ -264,11 +264,17 @@ void CrowdScene::setFloor(const Eigen::Vector2d& centre, double half_size_m, dou
   grid_->Modified();
 }
 
+void CrowdScene::setHome(const Eigen::Vector2d& centre, double radius_m) {
+  home_centre_ = centre;
+  home_radius_ = std::max(2.0, radius_m);
+}
+
 void CrowdScene::resetCamera() {
   vtkCamera* camera = renderer_->GetActiveCamera();
-  const double h = floor_half_size_;
-  camera->SetFocalPoint(floor_centre_.x(), 0.8, floor_centre_.y());
-  camera->SetPosition(floor_centre_.x() + 0.9 * h, 0.9 * h + 2, floor_centre_.y() + 1.4 * h + 2);
+  // A 35 degree view angle sees a circle of radius r whole from about 2.2 r away.
+  const double d = 2.2 * home_radius_ + 2;
+  camera->SetFocalPoint(home_centre_.x(), 0.8, home_centre_.y());
+  camera->SetPosition(home_centre_.x() + 0.45 * d, 0.55 * d, home_centre_.y() + 0.7 * d);
   camera->SetViewUp(0, 1, 0);
   camera->SetViewAngle(35);
   renderer_->ResetCameraClippingRange();

@@ -53,7 +53,9 @@ class CrowdScene {
   // Floor of +-half_size metres around the centre, grid lines every `cell` metres.
   void setFloor(const Eigen::Vector2d& centre, double half_size_m, double cell_m = 1.0);
 
-  // Camera framing the floor from an oblique view.
+  // Where the camera looks by default: a floor circle (the crowd's start), seen obliquely.
+  void setHome(const Eigen::Vector2d& centre, double radius_m);
+  // Camera back to the home view.
   void resetCamera();
   // Follows an avatar (keeps the camera's offset to its root); -1 stops following.
   void setFollowed(int avatar) { followed_ = avatar; }
@@ -112,6 +114,8 @@ class CrowdScene {
   vtkNew<vtkPolyDataMapper> trails_mapper_;
   vtkNew<vtkActor> trails_actor_;
 
+  Eigen::Vector2d home_centre_{0, 0};
+  double home_radius_ = 5;
   Eigen::Vector2d floor_centre_{0, 0};
   double floor_half_size_ = 10;
 };

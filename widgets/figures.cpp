@@ -26,7 +26,7 @@ Rgb style_colour(const std::string& name) {
   struct Entry { const char* name; Rgb rgb; };
   static const Entry kTable[] = {
       {"happy", {250, 170, 20}},  {"sad", {40, 90, 200}},      {"angry", {210, 30, 30}},
-      {"neutral", {120, 120, 120}}, {"normal", {120, 120, 120}}, {"proud", {150, 60, 170}},
+      {"neutral", {40, 150, 150}}, {"normal", {40, 150, 150}}, {"proud", {150, 60, 170}},
       {"tired", {90, 130, 110}},  {"old", {140, 110, 80}},      {"not-confident", {80, 160, 200}},
       {"active", {230, 100, 30}}, {"childish", {240, 120, 170}}, {"feminine", {220, 80, 140}},
       {"masculinity", {60, 60, 140}}, {"musical", {40, 170, 120}}, {"giant", {110, 80, 40}},
@@ -94,6 +94,13 @@ void setup_scene(CrowdScene& scene, const Simulation& sim, const DisplaySkeleton
   const Eigen::Vector2d centre = 0.5 * (lo + hi);
   const double half = std::ceil(0.5 * (hi - lo).maxCoeff() + 3);
   scene.setFloor(centre, half, std::max(1.0, std::round(half / 40)));
+  // The camera looks at where the crowd starts.
+  Eigen::Vector2d mean(0, 0);
+  for (int a = 0; a < sim.size(); ++a) mean += sim.root_m(a);
+  if (sim.size() > 0) mean /= sim.size();
+  double radius = 3;
+  for (int a = 0; a < sim.size(); ++a) radius = std::max(radius, (sim.root_m(a) - mean).norm() + 1.5);
+  scene.setHome(mean, radius);
   scene.resetCamera();
 }
 

@@ -14,7 +14,7 @@ constexpr int kLeft = 90, kTop = 22, kRight = 70, kBottom = 8;
 
 MatrixView::MatrixView(QWidget* parent) : QWidget(parent) {
   setMouseTracking(true);
-  setMinimumSize(240, 200);
+  setMinimumSize(200, 160);
 }
 
 void MatrixView::setMatrix(const Eigen::MatrixXd& values, const QStringList& rows,

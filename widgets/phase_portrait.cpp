@@ -14,7 +14,7 @@ constexpr size_t kHistory = 240;  // states kept per oscillator (two seconds at 
 class PortraitCanvas : public QWidget {
  public:
   explicit PortraitCanvas(PhasePortraitPanel* panel) : QWidget(panel), panel_(panel) {
-    setMinimumSize(360, 140);
+    setMinimumSize(300, 110);
   }
 
  protected:

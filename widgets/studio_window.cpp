@@ -52,7 +52,7 @@ StudioWindow::StudioWindow(const StudioOptions& options, QWidget* parent)
   setWindowTitle(tr("Synergy Studio"));
   setObjectName(QStringLiteral("StudioWindow"));
   view_ = new VtkView(this);
-  view_->setMinimumSize(480, 360);
+  view_->setMinimumSize(320, 240);
   setCentralWidget(view_);
   scene_ = std::make_unique<CrowdScene>(view_->renderer());
   driver_ = new SceneDriver(this);

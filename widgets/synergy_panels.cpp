@@ -30,7 +30,7 @@ QChartView* make_chart_view(QWidget* parent) {
   chart->setMargins(QMargins(4, 4, 4, 4));
   auto* view = new QChartView(chart, parent);
   view->setRenderHint(QPainter::Antialiasing);
-  view->setMinimumSize(320, 220);
+  view->setMinimumSize(240, 180);
   return view;
 }
 
@@ -77,20 +77,13 @@ QString matrix_csv(const MatrixView* m) {
   out << '\n';
   for (int i = 0; i < m->values().rows(); ++i) {
     out << (i < m->rowLabels().size() ? m->rowLabels()[i] : QString::number(i));
-    for (int j = 0; j < m->values().cols(); ++j) out << ',' << QString::number(m->values()(i, j), 'g', 10);
+    for (int j = 0; j < m->values().cols(); ++j) out << ',' << QString::number(m->values()(i, j), 'g', 17);
     out << '\n';
   }
   return text;
 }
 
 }  // namespace
-
-int neutral_style(const Model& model) {
-  if (model.styles.empty()) return -1;
-  for (const char* name : {"neutral", "normal"})
-    if (model.find_style(name) >= 0) return model.find_style(name);
-  return 0;
-}
 
 // ---- SourcesPanel ------------------------------------------------------------------------------
 
@@ -161,9 +154,9 @@ QString SourcesPanel::csv() const {
   }
   out << '\n';
   for (int t = 0; t < m.sample_count(); ++t) {
-    out << QString::number(static_cast<double>(t) / m.sample_count(), 'g', 10);
-    for (int j = 0; j < m.source_count(); ++j) out << ',' << QString::number(m.sources(t, j), 'g', 10);
-    for (const Eigen::VectorXd& d : shifted) out << ',' << QString::number(d(t), 'g', 10);
+    out << QString::number(static_cast<double>(t) / m.sample_count(), 'g', 17);
+    for (int j = 0; j < m.source_count(); ++j) out << ',' << QString::number(m.sources(t, j), 'g', 17);
+    for (const Eigen::VectorXd& d : shifted) out << ',' << QString::number(d(t), 'g', 17);
     out << '\n';
   }
   return text;
@@ -280,7 +273,7 @@ QString VafPanel::csv() const {
   QTextStream out(&text);
   out << "components,anechoic,pca,ica,fourier\n";
   auto cell = [](const std::vector<double>& v, size_t k) {
-    return k < v.size() ? QString::number(v[k], 'g', 10) : QString();
+    return k < v.size() ? QString::number(v[k], 'g', 17) : QString();
   };
   for (size_t k = 0; k < k_max; ++k)
     out << k + 1 << ',' << cell(t.anechoic, k) << ',' << cell(t.pca, k) << ',' << cell(t.ica, k) << ','
@@ -377,8 +370,8 @@ QString SvrPanel::csv() const {
   QTextStream out(&text);
   out << "phase,target,prediction\n";
   for (int l = 0; l < maps.cycle_samples(); ++l)
-    out << QString::number(static_cast<double>(l) / maps.cycle_samples(), 'g', 10) << ','
-        << QString::number(target(l, i), 'g', 10) << ',' << QString::number(predicted(l, i), 'g', 10) << '\n';
+    out << QString::number(static_cast<double>(l) / maps.cycle_samples(), 'g', 17) << ','
+        << QString::number(target(l, i), 'g', 17) << ',' << QString::number(predicted(l, i), 'g', 17) << '\n';
   return text;
 }
 

@@ -95,7 +95,4 @@ class SvrPanel : public PlotPanel {
   MatrixView* residuals_;
 };
 
-// Index of the neutral style ("neutral" or "normal"), else 0; -1 for a model without styles.
-int neutral_style(const Model& model);
-
 }  // namespace synergy

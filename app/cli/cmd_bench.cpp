@@ -27,6 +27,7 @@ const char* const kBenchHelp =
     "       synergy bench maps [--model MODEL] [--style NAME] [--json]\n"
     "       synergy bench runtime [--avatars 1,100,1000,10000] [--threads T] [--seconds S] [--json]\n"
     "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S] [--json]\n"
+    "       synergy bench video [--avatars 50] [--size 1280x720] [--frames 150] [--codec avc1] [--json]\n"
     "\n"
     "io   BVH parse throughput in MB/s (best of N runs). Without files it parses a generated\n"
     "     BVH of SIZE megabytes (default 50) with the Bandai clips' layout: 22 joints with 6\n"
@@ -49,6 +50,10 @@ const char* const kBenchHelp =
     "     25 m2 walking between random goals: milliseconds per step of the neighbour grid plus\n"
     "     navigation (eq. 11-13, emotion, follower, coupling forces), of the whole step\n"
     "     (synthesis included), and whole steps per second, for each avatar count with T threads.\n"
+    "\n"
+    "video  Frames per second of the offline video export (simulation, VTK off-screen render,\n"
+    "     read-back, encoding) for the plaza scenario with N avatars; needs an X display\n"
+    "     (xvfb-run on a headless machine).\n"
     "\n"
     "Options:\n"
     "  --mb SIZE     Size of the generated BVH in MB (1..2000, default 50)\n"
@@ -378,14 +383,15 @@ int bench_navigation(const Args& args) {
 }  // namespace
 
 int run_bench(const std::vector<std::string>& argv) {
+  if (!argv.empty() && argv[0] == "video") return run_bench_video({argv.begin() + 1, argv.end()});
   Args args(argv, {"--json"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds"});
-  if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, maps, runtime, navigation)");
+  if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, maps, runtime, navigation, video)");
   if (args.positional()[0] == "io") return bench_io(args);
   if (args.positional()[0] == "learn") return bench_learn(args);
   if (args.positional()[0] == "maps") return bench_maps(args);
   if (args.positional()[0] == "runtime") return bench_runtime(args);
   if (args.positional()[0] == "navigation") return bench_navigation(args);
-  throw UsageError("unknown benchmark '" + args.positional()[0] + "' (io, learn, maps, runtime, navigation)");
+  throw UsageError("unknown benchmark '" + args.positional()[0] + "' (io, learn, maps, runtime, navigation, video)");
 }
 
 }  // namespace synergy::cli

@@ -14,6 +14,8 @@ int run_compare(const std::vector<std::string>& args);
 int run_export_csv(const std::vector<std::string>& args);
 int run_evaluate(const std::vector<std::string>& args);
 int run_simulate(const std::vector<std::string>& args);
+int run_render(const std::vector<std::string>& args);
+int run_bench_video(const std::vector<std::string>& args);
 
 extern const char* const kInfoHelp;
 extern const char* const kBenchHelp;
@@ -22,5 +24,6 @@ extern const char* const kCompareHelp;
 extern const char* const kExportCsvHelp;
 extern const char* const kEvaluateHelp;
 extern const char* const kSimulateHelp;
+extern const char* const kRenderHelp;
 
 }  // namespace synergy::cli

@@ -24,7 +24,8 @@ const char* const kHelp =
     "  export-csv  Write a model's sources, delays, weights and means as CSV\n"
     "  evaluate    How faithful synthesized walking (oscillators, SVR maps) is to the capture\n"
     "  simulate    Run a crowd scenario: coupled, navigating, emotional avatars; print metrics\n"
-    "  bench       Measure the speed of parts of the program (io: BVH parsing; learn: demixing)\n"
+    "  render      Render a scenario to a video file (H.264 .mp4 by default; needs an X display)\n"
+    "  bench       Measure the speed of parts of the program (io, learn, maps, runtime, video)\n"
     "\n"
     "Options:\n"
     "  -h, --help     Show this help (synergy COMMAND --help for a command's own)\n"
@@ -43,6 +44,7 @@ const Command kCommands[] = {
     {"export-csv", synergy::cli::run_export_csv, synergy::cli::kExportCsvHelp},
     {"evaluate", synergy::cli::run_evaluate, synergy::cli::kEvaluateHelp},
     {"simulate", synergy::cli::run_simulate, synergy::cli::kSimulateHelp},
+    {"render", synergy::cli::run_render, synergy::cli::kRenderHelp},
     {"bench", synergy::cli::run_bench, synergy::cli::kBenchHelp},
 };
 

@@ -335,4 +335,11 @@ Model load_model(const std::string& path) {
   return model_from_json(read_text_file(path, 1ull << 30), path);
 }
 
+int neutral_style(const Model& model) {
+  if (model.styles.empty()) return -1;
+  for (const char* name : {"neutral", "normal"})
+    if (model.find_style(name) >= 0) return model.find_style(name);
+  return 0;
+}
+
 }  // namespace synergy

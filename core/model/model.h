@@ -89,6 +89,10 @@ struct Model {
   int find_style(const std::string& name) const;  // -1 if absent
 };
 
+// Index of the neutral style ("neutral", or Bandai's "normal"), else 0; -1 without styles. The
+// reference of difference views and of the phase-space maps' training oscillator.
+int neutral_style(const Model& model);
+
 std::string model_to_json(const Model& model);
 // Parses and validates (format, version, types, sizes, ranges). `file` names it in errors.
 Model model_from_json(const std::string& text, const std::string& file);

@@ -30,12 +30,12 @@ class TestAboutPanel : public QObject {
     const QString png = QDir::temp().filePath("synergy_studio_test_shot.png");
     QFile::remove(png);
     QProcess p;
-    p.start(QStringLiteral(SYNERGY_STUDIO), {"--screenshot", png});
+    p.start(QStringLiteral(SYNERGY_STUDIO), {"--screenshot", png, "--quit-after", "1", "--size", "1280x760"});
     QVERIFY(p.waitForFinished(60000));
     QCOMPARE(p.exitCode(), 0);
     QImage img(png);
     QVERIFY(!img.isNull());
-    QCOMPARE(img.size(), QSize(900, 600));
+    QCOMPARE(img.size(), QSize(1280, 760));
     // Not blank: the text is drawn in a colour that differs from the background.
     QSet<QRgb> colours;
     for (int y = 0; y < img.height(); y += 3)

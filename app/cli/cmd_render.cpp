@@ -1,0 +1,163 @@
+// synergy render: a scenario to a video file, headless (VTK off-screen + OpenCV); and
+// synergy bench video: how fast that is.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <iostream>
+
+#include "args.h"
+#include "commands.h"
+#include "crowd/scenario.h"
+#include "synthesis/synthesis.h"
+
+#ifdef SYNERGY_WITH_RENDER
+#include <unistd.h>
+
+#include "model_data.h"
+#include "video_export.h"
+#endif
+
+namespace synergy::cli {
+
+const char* const kRenderHelp =
+    "Usage: synergy render SCENARIO -o VIDEO [--model M] [--size WxH] [--fps F] [--duration S]\n"
+    "                      [--codec FOURCC] [--avatars N] [--threads T] [--json]\n"
+    "\n"
+    "Renders the scenario offline to a video: the simulation advances a fixed number of steps per\n"
+    "frame (not wall-clock), so the video is smooth on any machine. The file is written under a\n"
+    "temporary name and renamed when complete; on an error no file is left.\n"
+    "Needs an X display (Debian's VTK has no EGL/OSMesa): on a machine without one, run it as\n"
+    "  xvfb-run -a -s '-screen 0 1280x800x24' synergy render ...\n"
+    "\n"
+    "Options:\n"
+    "  -o, --output VIDEO  Output file: .mp4 (default codec avc1 = H.264), .avi (MJPG), .webm (VP80),\n"
+    "                      .mkv (FFV1)\n"
+    "  --model M           Model file (default: the bundled default model)\n"
+    "  --size WxH          Frame size, even numbers (default 1280x720)\n"
+    "  --fps F             Frames per second, 1..240 (default 30)\n"
+    "  --duration S        Simulated seconds (default: the scenario's duration)\n"
+    "  --codec FOURCC      avc1, mp4v, MJPG, VP80, FFV1 (default: by the extension)\n"
+    "  --avatars N         Avatar count of a generated scenario (circle-swap, plaza)\n"
+    "  --threads T         Crowd step threads (default 2)\n"
+    "  --json              Print the result as JSON\n";
+
+#ifdef SYNERGY_WITH_RENDER
+
+namespace {
+
+std::string default_codec(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".avi") return "MJPG";
+  if (ext == ".webm") return "VP80";
+  if (ext == ".mkv") return "FFV1";
+  return "avc1";
+}
+
+void parse_size(const std::string& text, int& w, int& h) {
+  const size_t x = text.find('x');
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    size_t used = 0;
+    w = std::stoi(text.substr(0, x), &used);
+    if (used != x) throw std::invalid_argument("width");
+    const std::string hs = text.substr(x + 1);
+    h = std::stoi(hs, &used);
+    if (used != hs.size()) throw std::invalid_argument("height");
+  } catch (const std::exception&) {
+    throw UsageError("--size: expected WxH (e.g. 1280x720), got '" + text + "'");
+  }
+}
+
+ModelData load_model_data(const std::string& path) {
+  auto model = std::make_shared<const Model>(load_model(path));
+  const int reference = neutral_style(*model);
+  auto maps = std::make_shared<const std::vector<PhaseMaps>>(train_maps(*model, style_mix(*model, reference)));
+  return {model, maps};
+}
+
+}  // namespace
+
+int run_render(const std::vector<std::string>& argv) {
+  Args args(argv, {"--json"},
+            {"-o", "--output", "--model", "--size", "--fps", "--duration", "--codec", "--avatars", "--threads"});
+  if (args.positional().size() != 1) throw UsageError("expected one scenario file");
+  const std::string output = args.value("-o", args.value("--output"));
+  if (output.empty()) throw UsageError("-o VIDEO is required");
+  const std::string scenario_path = args.positional()[0];
+  Scenario scenario = load_scenario(scenario_path);
+  if (args.has("--avatars"))
+    scenario = with_avatar_count(scenario, args.integer("--avatars", 0, 1, 1000000), scenario_path);
+  VideoSettings s;
+  s.path = output;
+  parse_size(args.value("--size", "1280x720"), s.width, s.height);
+  s.fps = args.number("--fps", 30, 1, 240);
+  s.duration_s = args.number("--duration", scenario.duration_s, 0.01, 3600);
+  s.codec = args.value("--codec", default_codec(output));
+  s.threads = args.integer("--threads", 2, 1, 64);
+  const std::string bad = check_video_settings(s);
+  if (!bad.empty()) throw UsageError(bad);
+  const ModelData data = load_model_data(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const bool tty = !args.flag("--json");
+  const VideoResult r = export_video(data, scenario, s, [tty](int frame, int total) {
+    if (tty && (frame % 30 == 0 || frame == total)) {
+      std::fprintf(stderr, "\rrendering frame %d of %d", frame, total);
+      if (frame == total) std::fputc('\n', stderr);
+    }
+    return true;
+  });
+  if (args.flag("--json")) {
+    std::cout << nlohmann::json{{"output", output},       {"frames", r.frames}, {"width", s.width},
+                                {"height", s.height},     {"fps", s.fps},       {"codec", s.codec},
+                                {"seconds", r.seconds},   {"render_fps", r.render_fps()}}
+                     .dump()
+              << "\n";
+  } else {
+    std::printf("%s: %d frames %dx%d at %g fps (%s), rendered in %.1f s (%.1f frames/s)\n", output.c_str(), r.frames,
+                s.width, s.height, s.fps, s.codec.c_str(), r.seconds, r.render_fps());
+  }
+  return 0;
+}
+
+// Video export speed: N avatars of the plaza scenario at WxH for a few seconds of video.
+int run_bench_video(const std::vector<std::string>& argv) {
+  Args args(argv, {"--json"}, {"--avatars", "--size", "--frames", "--model", "--codec"});
+  const int avatars = args.integer("--avatars", 50, 1, 10000);
+  const int frames = args.integer("--frames", 150, 1, 100000);
+  VideoSettings s;
+  parse_size(args.value("--size", "1280x720"), s.width, s.height);
+  s.codec = args.value("--codec", "avc1");
+  s.fps = 30;
+  s.duration_s = frames / s.fps;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  s.path = (dir / ("synergy-bench-video-" + std::to_string(::getpid()) + ".mp4")).string();
+  const std::string plaza = std::string(SYNERGY_DEFAULT_MODEL).substr(0, std::string(SYNERGY_DEFAULT_MODEL).rfind("/models/")) +
+                            "/scenarios/plaza.json";
+  Scenario scenario = with_avatar_count(load_scenario(plaza), avatars, plaza);
+  const ModelData data = load_model_data(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const VideoResult r = export_video(data, scenario, s);
+  std::error_code ignore;
+  std::filesystem::remove(s.path, ignore);
+  if (args.flag("--json"))
+    std::cout << nlohmann::json{{"bench", "video"}, {"avatars", avatars}, {"width", s.width}, {"height", s.height},
+                                {"frames", r.frames}, {"seconds", r.seconds}, {"frames_per_s", r.render_fps()}, {"codec", s.codec}}
+                     .dump()
+              << "\n";
+  else
+    std::printf("video export: %d avatars, %dx%d %s: %d frames in %.2f s = %.1f frames/s\n", avatars, s.width,
+                s.height, s.codec.c_str(), r.frames, r.seconds, r.render_fps());
+  return 0;
+}
+
+#else
+
+int run_render(const std::vector<std::string>&) {
+  throw std::runtime_error("this build has no renderer (configure with -DSYNERGY_BUILD_GUI=ON)");
+}
+int run_bench_video(const std::vector<std::string>&) {
+  throw std::runtime_error("this build has no renderer (configure with -DSYNERGY_BUILD_GUI=ON)");
+}
+
+#endif
+
+}  // namespace synergy::cli

@@ -1,0 +1,144 @@
+// The inspection panels hold the model's data and export it as PNG, SVG and CSV.
+#include <QApplication>
+#include <QFile>
+#include <QImage>
+#include <QTemporaryDir>
+#include <QtCharts/QChart>
+#include <QtCharts/QLineSeries>
+#include <QtTest>
+
+#include "model/model.h"
+#include "phase_portrait.h"
+#include "synergy_panels.h"
+#include "synthesis/synthesis.h"
+
+using namespace synergy;
+
+class TestPlots : public QObject {
+  Q_OBJECT
+  ModelData data_;
+
+ private Q_SLOTS:
+  void initTestCase() {
+    auto model = std::make_shared<const Model>(load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json"));
+    auto maps = std::make_shared<const std::vector<PhaseMaps>>(train_maps(*model, style_mix(*model, neutral_style(*model))));
+    data_ = {model, maps};
+  }
+
+  void sourcesShowEveryCycleSampleAndTheDelayedCopies() {
+    SourcesPanel panel;
+    panel.setModel(data_);
+    const Model& m = *data_.model;
+    QCOMPARE(panel.chart()->series().size(), m.source_count());
+    auto* s1 = qobject_cast<QLineSeries*>(panel.chart()->series().first());
+    QVERIFY(s1);
+    QCOMPARE(s1->count(), m.sample_count() + 1);  // the cycle closed
+    QCOMPARE(s1->at(5).y(), m.sources(5, 0));
+    panel.setSignal(10);
+    QCOMPARE(panel.chart()->series().size(), 2 * m.source_count());
+    const QStringList lines = panel.csv().split('\n', Qt::SkipEmptyParts);
+    QCOMPARE(lines.size(), m.sample_count() + 1);
+    QVERIFY(lines[0].startsWith("phase,s1,s2,s3,s1_delayed_for_"));
+  }
+
+  void delaysAndWeightsAreTheModelsMatrices() {
+    const Model& m = *data_.model;
+    DelaysPanel delays;
+    delays.setModel(data_);
+    QCOMPARE(delays.matrix()->values().rows(), m.signal_count());
+    QCOMPARE(delays.matrix()->values()(7, 2), m.delays(7, 2));
+    QVERIFY(delays.matrix()->describeCell(7, 2).startsWith(QString::fromStdString(m.signal_names[7]) + ", s3: "));
+
+    WeightsPanel weights;
+    weights.setModel(data_);
+    const int sad = m.find_style("sad");
+    QVERIFY(sad >= 0);
+    weights.setStyle(sad);
+    QCOMPARE(weights.matrix()->values()(3, 1), m.styles[static_cast<size_t>(sad)].weights(3, 1));
+    weights.setDifference(true);
+    const int neutral = neutral_style(m);
+    QCOMPARE(weights.matrix()->values()(3, 1),
+             m.styles[static_cast<size_t>(sad)].weights(3, 1) - m.styles[static_cast<size_t>(neutral)].weights(3, 1));
+  }
+
+  void vafHasFourModels() {
+    VafPanel vaf;
+    vaf.setModel(data_);
+    const QStringList lines = vaf.csv().split('\n', Qt::SkipEmptyParts);
+    QCOMPARE(lines[0], QString("components,anechoic,pca,ica,fourier"));
+    QCOMPARE(lines.size(), 1 + static_cast<int>(data_.model->vaf_table.pca.size()));
+    QCOMPARE(lines[3].split(',')[1].toDouble(), data_.model->vaf_table.anechoic[2]);
+  }
+
+  void svrShowsTargetPredictionAndAllResiduals() {
+    SvrPanel svr;
+    svr.setModel(data_);
+    svr.select(12, 1);
+    QCOMPARE(svr.chart()->series().size(), 2);
+    QCOMPARE(svr.residuals()->values().rows(), data_.model->signal_count());
+    QCOMPARE(svr.residuals()->values()(12, 1), (*data_.maps)[1].residual_rms()(12));
+    const QStringList lines = svr.csv().split('\n', Qt::SkipEmptyParts);
+    QCOMPARE(lines.size(), 1 + (*data_.maps)[1].cycle_samples());
+    // The prediction column is libsvm's fit: close to the target.
+    double worst = 0;
+    for (int l = 1; l < lines.size(); ++l) {
+      const QStringList c = lines[l].split(',');
+      worst = std::max(worst, std::abs(c[1].toDouble() - c[2].toDouble()));
+    }
+    QVERIFY2(worst < 0.1, qPrintable(QString::number(worst)));
+  }
+
+  void phasePortraitKeepsNormalisedStates() {
+    PhasePortraitPanel panel;
+    panel.setModel(data_);
+    QVERIFY(panel.csv().isEmpty());
+    const PhaseMaps& m = (*data_.maps)[0];
+    const double w = 6.0;
+    panel.pushStates({m.cycle_state(0, w), m.cycle_state(10, w), m.cycle_state(20, w)}, {w, w, w});
+    QCOMPARE(panel.history(0).size(), size_t{1});
+    // On the cycle, the normalised state is the cycle's own input (near the unit circle).
+    QVERIFY((panel.history(1).back() - m.cycle_input(10)).norm() < 0.05 ||
+            std::abs(panel.history(1).back().norm() - 1) < 0.1);
+    QVERIFY(!panel.csv().isEmpty());
+  }
+
+  void exportsPngSvgCsvAndNamesTheFileOnFailure() {
+    QTemporaryDir dir;
+    SourcesPanel panel;
+    panel.setModel(data_);
+    panel.resize(500, 400);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel) || QGuiApplication::platformName() == "offscreen");
+    QString error;
+    QVERIFY2(panel.exportTo(dir.filePath("s.png"), &error), qPrintable(error));
+    QVERIFY(!QImage(dir.filePath("s.png")).isNull());
+    QVERIFY2(panel.exportTo(dir.filePath("s.svg"), &error), qPrintable(error));
+    QFile svg(dir.filePath("s.svg"));
+    QVERIFY(svg.open(QIODevice::ReadOnly));
+    const QByteArray text = svg.readAll();
+    QVERIFY(text.contains("<svg"));
+    QVERIFY(text.contains("<path") || text.contains("<polyline"));
+    QVERIFY2(panel.exportTo(dir.filePath("s.csv"), &error), qPrintable(error));
+    QFile csv(dir.filePath("s.csv"));
+    QVERIFY(csv.open(QIODevice::ReadOnly));
+    QCOMPARE(QString::fromUtf8(csv.readAll()), panel.csv());
+
+    QVERIFY(!panel.exportTo(dir.filePath("s.gif"), &error));
+    QVERIFY(error.contains("s.gif") && error.contains("unknown format"));
+    QVERIFY(!panel.exportTo(dir.filePath("missing/dir/s.csv"), &error));
+    QVERIFY2(error.startsWith(dir.filePath("missing/dir/s.csv") + ": "), qPrintable(error));
+    QVERIFY(!panel.exportTo(dir.filePath("missing/dir/s.png"), &error));
+    QVERIFY(error.contains("missing/dir/s.png"));
+  }
+};
+
+int main(int argc, char** argv) {
+  // Charts draw without OpenGL: the offscreen platform serves when there is no display.
+  if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+  QApplication app(argc, argv);
+  TestPlots test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_plots.moc"

@@ -1,0 +1,297 @@
+// The studio end to end, on the xcb platform under xvfb-run: startup on the bundled default,
+// learning from shared clips, the live coupling slider, the rendered scene, video export and
+// bad files. Images of failed render checks are saved for a person to look at.
+#include <QApplication>
+#include <QCheckBox>
+#include <QDir>
+#include <QImage>
+#include <QSet>
+#include <QSlider>
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QtCharts/QChart>
+#include <QtTest>
+#include <opencv2/videoio.hpp>
+#include <vtkRenderer.h>
+
+#include "control_panel.h"
+#include "crowd_scene.h"
+#include "data_panel.h"
+#include "phase_portrait.h"
+#include "scene_driver.h"
+#include "studio_window.h"
+#include "synergy_panels.h"
+#include "test_support.h"
+#include "video_export.h"
+#include "vtk_view.h"
+
+using namespace synergy;
+
+namespace {
+
+StudioOptions test_options(const QString& scenario = {}) {
+  StudioOptions o;
+  o.resources = SYNERGY_RESOURCES_DIR;
+  o.scenario = scenario.isEmpty() ? QString() : QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/") + scenario + ".json";
+  o.restore_settings = false;
+  return o;
+}
+
+QString keep_image(const QImage& image, const QString& name) {
+  const QString path = QDir::temp().filePath(name);
+  image.save(path);
+  return path;
+}
+
+}  // namespace
+
+class TestStudio : public QObject {
+  Q_OBJECT
+
+ private Q_SLOTS:
+  void initTestCase() {
+    if (QGuiApplication::platformName() != QLatin1String("xcb"))
+      QSKIP("the studio's 3D view needs the xcb platform: run under xvfb-run with QT_QPA_PLATFORM=xcb (scripts/check does)");
+  }
+
+  void startsOnTheBundledDefaultWithTheSceneWalking() {
+    StudioWindow w(test_options());
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY2(w.waitUntilReady(60000), qPrintable(w.lastMessage()));
+    QVERIFY(w.modelData().model->styles.size() >= 15);
+    QVERIFY(w.driver()->playing());
+    const Simulation* sim = w.driver()->simulation();
+    QVERIFY(sim->size() >= 2);
+    const Eigen::Vector2d start = sim->root_m(0);
+    QTest::qWait(1500);
+    QVERIFY2(sim->time_s() > 0.5, qPrintable(QString::number(sim->time_s())));
+    QVERIFY2((sim->root_m(0) - start).norm() > 0.3, "the first avatar walked less than 30 cm in 1.5 s");
+    // Every panel is filled.
+    QCOMPARE(w.sources()->chart()->series().size(), 3);
+    QVERIFY(w.delays()->matrix()->values().size() > 0);
+    QVERIFY(w.weights()->matrix()->values().size() > 0);
+    QVERIFY(!w.vaf()->csv().isEmpty());
+    QVERIFY(w.svr()->residuals()->values().size() > 0);
+    QVERIFY(!w.portraits()->csv().isEmpty());
+  }
+
+  void rendersTheCrowdInItsColours() {
+    StudioWindow w(test_options("lockstep-crowd"));
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY2(w.waitUntilReady(60000), qPrintable(w.lastMessage()));
+    w.driver()->pause();
+    w.driver()->advance(1.0);
+    w.view()->update();
+    QTest::qWait(300);
+    const QImage image = w.view()->grabFramebuffer();
+    QVERIFY(!image.isNull());
+    QSet<QRgb> colours;
+    for (int y = 0; y < image.height(); y += 3)
+      for (int x = 0; x < image.width(); x += 3) colours.insert(image.pixel(x, y) & 0xffffff);
+    // Sky gradient, floor, grid, shaded figures: a blank or single-colour frame has a handful.
+    QVERIFY2(colours.size() > 100, qPrintable(QString("%1 colours; image %2").arg(colours.size()).arg(keep_image(image, "test_studio_few_colours.png"))));
+    // Where an avatar's root projects, its colour is drawn (within a few pixels).
+    const Simulation* sim = w.driver()->simulation();
+    const double ratio = w.view()->devicePixelRatioF();
+    int found = 0, tried = 0;
+    for (int a = 0; a < sim->size(); ++a) {
+      const Eigen::Vector3f root = w.scene()->root(a);
+      double p[4] = {root.x(), root.y(), root.z(), 1};
+      vtkRenderer* r = w.view()->renderer();
+      r->SetWorldPoint(p);
+      r->WorldToDisplay();
+      double d[3];
+      r->GetDisplayPoint(d);
+      const int px = static_cast<int>(d[0] / ratio), py = static_cast<int>(image.height() - 1 - d[1] / ratio);
+      if (px < 5 || py < 5 || px >= image.width() - 5 || py >= image.height() - 5) continue;
+      ++tried;
+      const Rgb want = avatar_colour(*sim, a);
+      bool hit = false;
+      for (int dy = -4; dy <= 4 && !hit; ++dy)
+        for (int dx = -4; dx <= 4 && !hit; ++dx) {
+          const QColor c = image.pixelColor(px + dx, py + dy);
+          // Lit geometry: the hue of the avatar's colour, brightness may vary.
+          const double dr = c.red() - want[0], dg = c.green() - want[1], db = c.blue() - want[2];
+          hit = std::sqrt(dr * dr + dg * dg + db * db) < 90 && std::abs(c.red() - c.blue()) > 0.5 * std::abs(int(want[0]) - int(want[2]));
+        }
+      found += hit;
+    }
+    qInfo("%lld distinct colours; %d of %d avatars seen in their colour", static_cast<long long>(colours.size()), found, tried);
+    QVERIFY(tried >= 5);
+    QVERIFY2(found >= tried * 8 / 10, qPrintable(QString("%1 of %2 avatars seen in their colour; image %3")
+                                                     .arg(found).arg(tried).arg(keep_image(image, "test_studio_colours.png"))));
+  }
+
+  void couplingSliderLocksThePhases() {
+    StudioWindow w(test_options("lockstep-crowd"));
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY2(w.waitUntilReady(60000), qPrintable(w.lastMessage()));
+    SceneDriver* d = w.driver();
+    d->pause();
+    ControlPanel* c = w.controls();
+    c->lockStep()->setChecked(false);
+    QVERIFY(!d->simulation()->coupling_on());
+    d->advance(2.0);
+    const int group = d->simulation()->group(0);
+    const double before = d->simulation()->phase_spread(group);
+    QVERIFY2(before > 0.5, qPrintable(QString::number(before)));  // started out of phase
+    c->couplingSlider()->setValue(0);
+    c->lockStep()->setChecked(true);
+    QVERIFY(d->simulation()->coupling_on());
+    d->advance(4.0);
+    const double weak = d->simulation()->phase_spread(group);
+    c->couplingSlider()->setValue(c->couplingSlider()->maximum());
+    QCOMPARE(d->couplingStrength(), ControlPanel::kCouplingMax);
+    d->advance(6.0);
+    const double strong = d->simulation()->phase_spread(group);
+    qInfo("Oc1 phase spread: %.3f rad uncoupled, %.3f after 4 s at zero strength, %.3f after 6 s at full strength",
+          before, weak, strong);
+    QVERIFY2(strong < 0.5 * weak, qPrintable(QString("zero coupling %1, full %2").arg(weak).arg(strong)));
+  }
+
+  void learnsFromSharedClipsAndFillsThePlots() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    StudioWindow w(test_options());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.waitUntilReady(60000));
+    QStringList files;
+    for (const char* style : {"happy", "sad", "normal"})
+      for (const std::string& f : test::bandai_clips(std::string("dataset-1_walk_") + style)) files << QString::fromStdString(f);
+    for (const std::string& f : test::bandai_clips("dataset-2_walk-turn")) files << QString::fromStdString(f);
+    QVERIFY(files.size() >= 5);
+    w.data()->addFiles(files);
+    w.data()->addFiles(files);  // duplicates ignored
+    QCOMPARE(w.data()->files().size(), files.size());
+    w.data()->learn();
+    QVERIFY(w.data()->learning());
+    // The window stays responsive while learning: the scene keeps stepping.
+    const double t0 = w.driver()->simulation()->time_s();
+    QTest::qWait(500);
+    QVERIFY(w.driver()->simulation()->time_s() > t0);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.data()->learning(), 120000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.modelData().model && w.modelData().model->inputs.size() == static_cast<size_t>(files.size()), 60000);
+    const Model& m = *w.modelData().model;
+    QVERIFY(m.find_style("happy") >= 0 && m.find_style("sad") >= 0);
+    QVERIFY(m.vaf > 0.9);
+    QCOMPARE(w.sources()->chart()->series().size(), 3);
+    QCOMPARE(w.delays()->matrix()->values().rows(), m.signal_count());
+    QVERIFY(w.svr()->residuals()->values().size() > 0);
+    QTRY_VERIFY_WITH_TIMEOUT(w.sceneReady(), 30000);
+  }
+
+  void cancelledLearningLeavesTheModel() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    StudioWindow w(test_options());
+    QVERIFY(w.waitUntilReady(60000));
+    const auto before = w.modelData().model;
+    QStringList files;
+    for (const std::string& f : test::bandai_clips("dataset-1_walk")) files << QString::fromStdString(f);
+    w.data()->addFiles(files);
+    w.data()->learn();
+    w.data()->cancel();
+    w.data()->waitForLearning();
+    QTRY_VERIFY_WITH_TIMEOUT(!w.data()->learning(), 10000);
+    QTest::qWait(100);
+    QCOMPARE(w.modelData().model, before);
+  }
+
+  void exportsAVideoThatReadsBack() {
+    StudioWindow w(test_options("follow-the-leader"));
+    QVERIFY(w.waitUntilReady(60000));
+    QTemporaryDir dir;
+    VideoSettings s;
+    s.path = dir.filePath("scene.mp4").toStdString();
+    s.width = 320;
+    s.height = 240;
+    s.fps = 10;
+    s.duration_s = 2;
+    QVERIFY2(w.exportVideo(s, false), qPrintable(w.lastMessage()));
+    cv::VideoCapture video(s.path);
+    QVERIFY(video.isOpened());
+    QCOMPARE(static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)), 320);
+    QCOMPARE(static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT)), 240);
+    int frames = 0;
+    cv::Mat frame;
+    while (video.read(frame)) ++frames;
+    QCOMPARE(frames, 20);
+    QVERIFY(!QFile::exists(dir.filePath(".scene.partial.mp4")));
+
+    // A codec that cannot be opened: a message naming the file, and no file left behind.
+    s.path = dir.filePath("bad.mp4").toStdString();
+    s.codec = "ZZZZ";
+    QVERIFY(!w.exportVideo(s, false));
+    QVERIFY2(w.lastMessage().contains("bad.mp4") && w.lastMessage().contains("codec"), qPrintable(w.lastMessage()));
+    QVERIFY(!QFile::exists(dir.filePath("bad.mp4")));
+    QVERIFY(!QFile::exists(dir.filePath(".bad.partial.mp4")));
+  }
+
+  void cancelledVideoIsFinalisedAndPlayable() {
+    StudioWindow w(test_options("follow-the-leader"));
+    QVERIFY(w.waitUntilReady(60000));
+    QTemporaryDir dir;
+    VideoSettings s;
+    s.path = dir.filePath("cut.mp4").toStdString();
+    s.width = 320;
+    s.height = 240;
+    s.fps = 10;
+    s.duration_s = 5;
+    const VideoResult r = export_video(w.modelData(), w.driver()->scenario(), s, [](int frame, int) { return frame < 7; });
+    QVERIFY(r.cancelled);
+    QCOMPARE(r.frames, 7);
+    cv::VideoCapture video(s.path);
+    QVERIFY(video.isOpened());
+    int frames = 0;
+    cv::Mat frame;
+    while (video.read(frame)) ++frames;
+    QCOMPARE(frames, 7);
+  }
+
+  void badFilesAreReportedAndTheWindowCarriesOn() {
+    StudioWindow w(test_options());
+    w.show();
+    QVERIFY(w.waitUntilReady(60000));
+    QTemporaryDir dir;
+    const QString bad_model = dir.filePath("broken.synergy.json");
+    QFile f(bad_model);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("{\"format\": \"synergy-model\", \"version\": 1");
+    f.close();
+    QVERIFY(!w.openModel(bad_model));
+    QVERIFY2(w.lastMessage().contains("broken.synergy.json"), qPrintable(w.lastMessage()));
+    QVERIFY(!w.openModel(dir.filePath("absent.synergy.json")));
+    QVERIFY2(w.lastMessage().contains("absent.synergy.json"), qPrintable(w.lastMessage()));
+    QVERIFY(!w.openScenario(dir.path()));  // a directory
+    QVERIFY(!w.lastMessage().isEmpty());
+    // Learning from a file that is not a capture: its error, the old model stays.
+    const QString junk = dir.filePath("junk.bvh");
+    QFile j(junk);
+    QVERIFY(j.open(QIODevice::WriteOnly));
+    j.write("HIERARCHY\nROOT Hips\n{\n");
+    j.close();
+    const auto before = w.modelData().model;
+    w.data()->addFiles({junk});
+    w.data()->learn();
+    QTRY_VERIFY_WITH_TIMEOUT(!w.data()->learning(), 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastMessage().contains("junk.bvh"), 5000);
+    QCOMPARE(w.modelData().model, before);
+    // Still running.
+    const double t0 = w.driver()->simulation()->time_s();
+    QTest::qWait(400);
+    QVERIFY(w.driver()->simulation()->time_s() > t0);
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(VtkView::defaultFormat());
+  QApplication app(argc, argv);
+  TestStudio test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_studio.moc"
