@@ -91,6 +91,15 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   avatar_label_->setWordWrap(true);
   form->addRow(tr("Selected"), avatar_label_);
 
+  auto* styles_row = new QHBoxLayout;
+  style_from_ = new QComboBox(method_box);
+  style_to_ = new QComboBox(method_box);
+  style_from_->setToolTip(tr("Style at μ = 0"));
+  style_to_->setToolTip(tr("Style at μ = 1"));
+  styles_row->addWidget(style_from_, 1);
+  styles_row->addWidget(new QLabel(QStringLiteral("→"), method_box));
+  styles_row->addWidget(style_to_, 1);
+  form->addRow(tr("Styles"), styles_row);
   emotion_on_ = new QCheckBox(tr("override g(d)"), method_box);
   emotion_on_->setToolTip(tr("Set the emotion morph by hand instead of the scenario's distance rule"));
   form->addRow(tr("Emotion μ"), emotion_on_);
@@ -158,7 +167,12 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
     driver_->setCouplingStrength(to_value(coupling_, 0, kCouplingMax));
     refresh();
   });
-  connect(driver_, &SceneDriver::started, this, &ControlPanel::refresh);
+  connect(style_from_, &QComboBox::activated, this, &ControlPanel::applyStyles);
+  connect(style_to_, &QComboBox::activated, this, &ControlPanel::applyStyles);
+  connect(driver_, &SceneDriver::started, this, [this] {
+    fillStyles();
+    refresh();
+  });
   refresh();
 }
 
@@ -179,6 +193,33 @@ void ControlPanel::applyEmotion() {
 void ControlPanel::applyOmega() {
   driver_->setOmegaScale(to_value(omega_, kOmegaScaleMin, kOmegaScaleMax), target());
   refresh();
+}
+
+void ControlPanel::applyStyles() {
+  driver_->setStyles(style_from_->currentText(), style_to_->currentText(), target());
+  refresh();
+}
+
+void ControlPanel::fillStyles() {
+  const QSignalBlocker b1(style_from_), b2(style_to_);
+  style_from_->clear();
+  style_to_->clear();
+  const ModelData& data = driver_->model();
+  if (!data.model) return;
+  for (const StyleModel& s : data.model->styles) {
+    style_from_->addItem(QString::fromStdString(s.name));
+    style_to_->addItem(QString::fromStdString(s.name));
+  }
+  showSelectedStyles();
+}
+
+void ControlPanel::showSelectedStyles() {
+  const Simulation* sim = driver_->simulation();
+  const int a = driver_->selected();
+  if (!sim || a < 0 || a >= sim->size()) return;
+  const QSignalBlocker b1(style_from_), b2(style_to_);
+  style_from_->setCurrentText(QString::fromStdString(sim->style_from(a)));
+  style_to_->setCurrentText(QString::fromStdString(sim->style_to(a)));
 }
 
 void ControlPanel::setScenarios(const QStringList& names, const QStringList& paths) {
@@ -220,6 +261,10 @@ void ControlPanel::refresh() {
     lockstep_->setChecked(sim->coupling_on());
   }
   const int a = driver_->selected();
+  if (a != shown_avatar_) {
+    shown_avatar_ = a;
+    showSelectedStyles();
+  }
   if (a >= 0 && a < sim->size()) {
     avatar_label_->setText(tr("#%1 — %2 → %3, μ %4, %5 Hz")
                                .arg(a)

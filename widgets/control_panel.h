@@ -43,6 +43,9 @@ class ControlPanel : public QWidget {
   QCheckBox* lockStep() const { return lockstep_; }
   QCheckBox* emotionOverride() const { return emotion_on_; }
   QRadioButton* applyToAll() const { return all_; }
+  QRadioButton* applyToSelected() const { return selected_; }
+  QComboBox* styleFrom() const { return style_from_; }
+  QComboBox* styleTo() const { return style_to_; }
 
  Q_SIGNALS:
   void scenarioChosen(const QString& path);
@@ -57,6 +60,9 @@ class ControlPanel : public QWidget {
   void applyAlpha();
   void applyEmotion();
   void applyOmega();
+  void applyStyles();
+  void fillStyles();
+  void showSelectedStyles();
 
   SceneDriver* driver_;
   QComboBox* scenario_;
@@ -69,6 +75,8 @@ class ControlPanel : public QWidget {
   QRadioButton* all_;
   QRadioButton* selected_;
   QLabel* avatar_label_;
+  QComboBox* style_from_;
+  QComboBox* style_to_;
   QCheckBox* emotion_on_;
   QSlider* emotion_;
   QLabel* emotion_label_;
@@ -80,6 +88,7 @@ class ControlPanel : public QWidget {
   QSlider* coupling_;
   QLabel* coupling_label_;
   QLabel* spread_label_;
+  int shown_avatar_ = -1;
 };
 
 }  // namespace synergy

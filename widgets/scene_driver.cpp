@@ -110,6 +110,17 @@ void SceneDriver::setOmegaScale(double scale, int avatar) {
   else if (avatar < sim_->size()) sim_->set_speed(avatar, scale);
 }
 
+void SceneDriver::setStyles(const QString& from, const QString& to, int avatar) {
+  if (!sim_) return;
+  try {
+    if (avatar < 0) sim_->set_styles(from.toStdString(), to.toStdString());
+    else if (avatar < sim_->size()) sim_->set_styles(avatar, from.toStdString(), to.toStdString());
+  } catch (const std::exception& e) {
+    Q_EMIT error(QString::fromStdString(e.what()));
+  }
+  pushFrame();
+}
+
 void SceneDriver::select(int avatar) {
   if (!sim_ || avatar < 0 || avatar >= sim_->size()) return;
   selected_ = avatar;

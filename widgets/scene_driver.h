@@ -55,6 +55,8 @@ class SceneDriver : public QObject {
   void setCouplingStrength(double strength);
   void setEmotion(std::optional<double> mu, int avatar = -1);
   void setOmegaScale(double scale, int avatar = -1);
+  // The two styles mu morphs between (eq. 9-10). Errors go to error().
+  void setStyles(const QString& from, const QString& to, int avatar = -1);
   double alpha() const { return alpha_; }
   double couplingStrength() const { return coupling_strength_; }
   bool couplingOn() const { return coupling_on_; }

@@ -5,6 +5,7 @@
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
+#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QSurfaceFormat>
 #include <QTimer>
@@ -20,9 +21,10 @@
 namespace {
 
 // --benchmark: the scene's frame rate with N avatars of a generated scenario, printed.
-void run_benchmark(synergy::StudioWindow& window, int avatars, double seconds, const QString& resources) {
+void run_benchmark(synergy::StudioWindow& window, int avatars, double seconds, const QString& resources,
+                   QSize view_size) {
   window.openScenario(QDir(resources).filePath(QStringLiteral("scenarios/plaza.json")));
-  QTimer::singleShot(0, &window, [&window, avatars, seconds] {
+  QTimer::singleShot(0, &window, [&window, avatars, seconds, view_size] {
     if (!window.waitUntilReady(60000)) {
       std::fprintf(stderr, "synergy-studio: the scene did not start: %s\n", qPrintable(window.lastMessage()));
       QApplication::exit(1);
@@ -30,6 +32,12 @@ void run_benchmark(synergy::StudioWindow& window, int avatars, double seconds, c
     }
     Q_EMIT window.controls()->avatarCountChosen(avatars);
     window.waitUntilReady(60000);
+    // The 3D view alone at the requested size: docks hidden, the window grown around the view.
+    for (QDockWidget* dock : window.findChildren<QDockWidget*>()) dock->hide();
+    QApplication::processEvents();
+    window.resize(view_size.width() + window.width() - window.view()->width(),
+                  view_size.height() + window.height() - window.view()->height());
+    QApplication::processEvents();
     auto* frames = new int(0);
     auto* clock = new QElapsedTimer;
     QObject::connect(window.view(), &synergy::VtkView::framePainted, &window, [frames] { ++*frames; });
@@ -70,7 +78,8 @@ int main(int argc, char** argv) {
   const QCommandLineOption quit_after(QStringLiteral("quit-after"),
                                       QStringLiteral("With --screenshot: let the scene run <seconds> first (default 3)."),
                                       QStringLiteral("seconds"), QStringLiteral("3"));
-  const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Window size <w>x<h> (default 1440x900)."),
+  const QCommandLineOption size(QStringLiteral("size"),
+                                QStringLiteral("Window size <w>x<h> (default 1440x900); with --benchmark the 3D view's."),
                                 QStringLiteral("wxh"), QStringLiteral("1440x900"));
   const QCommandLineOption bench(QStringLiteral("benchmark"),
                                  QStringLiteral("Print the scene's frame rate with --avatars avatars (plaza scenario)."));
@@ -118,7 +127,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "synergy-studio: --avatars must be 1..10000 and --seconds 0..600\n");
       return 2;
     }
-    run_benchmark(window, n, s, options.resources);
+    run_benchmark(window, n, s, options.resources, QSize(wh.value(0).toInt(), wh.value(1).toInt()));
   }
   return QApplication::exec();
 }

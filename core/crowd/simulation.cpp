@@ -72,18 +72,13 @@ Simulation::~Simulation() = default;
 void Simulation::build_styles() {
   const std::string file = scenario_.source.empty() ? scenario_.name : scenario_.source;
   auto add = [&](const std::string& name, const std::string& field) {
-    for (size_t i = 0; i < style_names_.size(); ++i)
-      if (style_names_[i] == name) return static_cast<int>(i);
-    const int s = model_.find_style(name);
+    const int s = style_index(name);
     if (s < 0) {
       std::string have;
       for (const auto& st : model_.styles) have += (have.empty() ? "" : ", ") + st.name;
       throw ScenarioError(file, field, "no style '" + name + "' in the model (it has " + have + ")");
     }
-    styles_.push_back(style_mix(model_, s, options_.drive));
-    style_names_.push_back(name);
-    style_period_s_.push_back(1.0 / model_.styles[static_cast<size_t>(s)].frequency_hz);
-    return static_cast<int>(styles_.size()) - 1;
+    return s;
   };
   left_ = add(scenario_.left_style, "turn_left_style");
   right_ = add(scenario_.right_style, "turn_right_style");
@@ -100,6 +95,30 @@ void Simulation::build_styles() {
         break;
       }
   }
+}
+
+int Simulation::style_index(const std::string& name) {
+  for (size_t i = 0; i < style_names_.size(); ++i)
+    if (style_names_[i] == name) return static_cast<int>(i);
+  const int s = model_.find_style(name);
+  if (s < 0) return -1;
+  styles_.push_back(style_mix(model_, s, options_.drive));
+  style_names_.push_back(name);
+  style_period_s_.push_back(1.0 / model_.styles[static_cast<size_t>(s)].frequency_hz);
+  return static_cast<int>(styles_.size()) - 1;
+}
+
+void Simulation::set_styles(const std::string& from, const std::string& to) {
+  for (int a = 0; a < n_; ++a) set_styles(a, from, to);
+}
+
+void Simulation::set_styles(int a, const std::string& from, const std::string& to) {
+  const int f = style_index(from), t = style_index(to);
+  if (f < 0 || t < 0)
+    throw std::invalid_argument("no style '" + (f < 0 ? from : to) + "' in the model");
+  style_a_.at(idx(a)) = f;
+  style_b_.at(idx(a)) = t;
+  rule_.at(idx(a)) = -1;
 }
 
 void Simulation::build_avatars() {

@@ -125,6 +125,11 @@ class Simulation {
   void set_emotion_override(int a, std::optional<double> mu);
   void set_speed(double omega_scale);        // omega0 scale of every avatar
   void set_speed(int a, double omega_scale);
+  // The two styles an avatar morphs between (mu = 0: `from`, 1: `to`), for every avatar or one.
+  // The avatar's distance rule no longer applies (mu follows the override, else stays). Throws
+  // std::invalid_argument for a style the model does not have.
+  void set_styles(const std::string& from, const std::string& to);
+  void set_styles(int a, const std::string& from, const std::string& to);
   // Spread of the Oc1 phases of a group: the largest distance (rad) of a member's phase from the
   // group's circular mean; 0 for groups of fewer than two.
   double phase_spread(int group) const;
@@ -136,6 +141,7 @@ class Simulation {
   static size_t idx(int a) { return static_cast<size_t>(a); }
   struct Scratch;
   void build_styles();
+  int style_index(const std::string& name);  // adds the style's mix on first use; -1 if absent
   void build_avatars();
   void run_blocks(int threads, void (Simulation::*part)(int, int, Scratch&));
   void navigate_range(int begin, int end, Scratch& s);

@@ -3,6 +3,8 @@
 // bad files. Images of failed render checks are saved for a person to look at.
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
+#include <QRadioButton>
 #include <QDir>
 #include <QImage>
 #include <QSet>
@@ -152,6 +154,36 @@ class TestStudio : public QObject {
     qInfo("Oc1 phase spread: %.3f rad uncoupled, %.3f after 4 s at zero strength, %.3f after 6 s at full strength",
           before, weak, strong);
     QVERIFY2(strong < 0.5 * weak, qPrintable(QString("zero coupling %1, full %2").arg(weak).arg(strong)));
+  }
+
+  void emotionControlsMorphTheSelectedAvatar() {
+    StudioWindow w(test_options("lockstep-crowd"));
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY2(w.waitUntilReady(60000), qPrintable(w.lastMessage()));
+    SceneDriver* d = w.driver();
+    d->pause();
+    ControlPanel* c = w.controls();
+    d->select(3);
+    c->refresh();
+    c->applyToSelected()->setChecked(true);
+    QVERIFY(!c->applyToAll()->isChecked());
+    c->styleFrom()->setCurrentText("happy");
+    Q_EMIT c->styleFrom()->activated(c->styleFrom()->currentIndex());
+    c->styleTo()->setCurrentText("sad");
+    Q_EMIT c->styleTo()->activated(c->styleTo()->currentIndex());
+    const Simulation* sim = d->simulation();
+    QCOMPARE(sim->style_from(3), std::string("happy"));
+    QCOMPARE(sim->style_to(3), std::string("sad"));
+    QCOMPARE(sim->style_from(2), std::string("normal"));
+    c->emotionSlider()->setValue(c->emotionSlider()->maximum());
+    QVERIFY(c->emotionOverride()->isChecked());
+    d->advance(5.0);
+    QVERIFY2(sim->emotion(3) > 0.95, qPrintable(QString::number(sim->emotion(3))));
+    QVERIFY(sim->emotion(2) < 0.05);
+    // Its colour is now sad's.
+    const Rgb sad = style_colour("sad"), now = avatar_colour(*sim, 3);
+    QVERIFY(std::abs(int(sad[2]) - int(now[2])) < 20);
   }
 
   void learnsFromSharedClipsAndFillsThePlots() {

@@ -141,6 +141,27 @@ class TestSimulation : public QObject {
     QVERIFY(sim.emotion(1) > 0.9);
   }
 
+  void stylesCanBeChosenWhileRunning() {
+    Scenario s;
+    s.avatars = {walker({0, 0}, 0, {{30, 0}}, 0), walker({0, 3}, 0, {{30, 3}}, 0)};
+    Simulation sim(*model_, s, *maps_);
+    run(sim, 2);
+    sim.set_styles(0, "happy", "sad");
+    QCOMPARE(sim.style_from(0), std::string("happy"));
+    QCOMPARE(sim.style_to(0), std::string("sad"));
+    QCOMPARE(sim.style_from(1), std::string("normal"));  // the other avatar keeps its styles
+    sim.set_emotion_override(0, 0.0);
+    run(sim, 4);
+    const double happy_cycle = sim.cycle_s(0);
+    sim.set_emotion_override(0, 1.0);
+    run(sim, 6);
+    QVERIFY(sim.emotion(0) > 0.95);
+    // The gait period follows the morph: sad walks slower (1.66 s captured) than happy.
+    QVERIFY2(sim.cycle_s(0) > happy_cycle + 0.1, qPrintable(QString("%1 vs %2").arg(sim.cycle_s(0)).arg(happy_cycle)));
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, sim.set_styles(0, "happy", "no-such-style"));
+    QCOMPARE(sim.style_to(0), std::string("sad"));
+  }
+
   void bitIdenticalForAnyThreadCount() {
     Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/plaza.json");
     s = with_avatar_count(s, 70, "plaza.json");
