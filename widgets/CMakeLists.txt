@@ -30,6 +30,7 @@ add_library(synergy_widgets STATIC
   phase_portrait.cpp
   scene_driver.cpp
   data_panel.cpp
+  clip_preview.cpp
   control_panel.cpp
   studio_window.cpp
 )

@@ -265,12 +265,27 @@ void CrowdScene::setFloor(const Eigen::Vector2d& centre, double half_size_m, dou
 }
 
 void CrowdScene::setHome(const Eigen::Vector2d& centre, double radius_m) {
+  home_view_ = false;
   home_centre_ = centre;
   home_radius_ = std::max(2.0, radius_m);
 }
 
+void CrowdScene::setHomeView(const Eigen::Vector3d& position, const Eigen::Vector3d& focal) {
+  home_view_ = true;
+  home_position_ = position;
+  home_focal_ = focal;
+}
+
 void CrowdScene::resetCamera() {
   vtkCamera* camera = renderer_->GetActiveCamera();
+  if (home_view_) {
+    camera->SetFocalPoint(home_focal_.data());
+    camera->SetPosition(home_position_.data());
+    camera->SetViewUp(0, 1, 0);
+    camera->SetViewAngle(35);
+    renderer_->ResetCameraClippingRange();
+    return;
+  }
   // A 35 degree view angle sees a circle of radius r whole from about 2.2 r away.
   const double d = 2.2 * home_radius_ + 2;
   camera->SetFocalPoint(home_centre_.x(), 0.8, home_centre_.y());

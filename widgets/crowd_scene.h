@@ -57,6 +57,8 @@ class CrowdScene {
   void setHome(const Eigen::Vector2d& centre, double radius_m);
   // Camera back to the home view.
   void resetCamera();
+  // A fixed home view instead: camera at `position` looking at `focal` (metres, Y up).
+  void setHomeView(const Eigen::Vector3d& position, const Eigen::Vector3d& focal);
   // Follows an avatar (keeps the camera's offset to its root); -1 stops following.
   void setFollowed(int avatar) { followed_ = avatar; }
   int followed() const { return followed_; }
@@ -116,6 +118,8 @@ class CrowdScene {
 
   Eigen::Vector2d home_centre_{0, 0};
   double home_radius_ = 5;
+  bool home_view_ = false;
+  Eigen::Vector3d home_position_{0, 0, 0}, home_focal_{0, 0, 0};
   Eigen::Vector2d floor_centre_{0, 0};
   double floor_half_size_ = 10;
 };

@@ -11,11 +11,14 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QSplitter>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include "clip_preview.h"
 #include "mocap/style_label.h"
+#include "synthesis/evaluate.h"
 
 namespace synergy {
 
@@ -31,7 +34,13 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
   table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
   table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
-  layout->addWidget(table_, 1);
+  preview_ = new ClipPreview(this);
+  auto* split = new QSplitter(Qt::Vertical, this);
+  split->addWidget(table_);
+  split->addWidget(preview_);
+  split->setStretchFactor(0, 1);
+  split->setStretchFactor(1, 2);
+  layout->addWidget(split, 1);
 
   auto* row = new QHBoxLayout;
   add_ = new QPushButton(tr("Add files…"), this);
@@ -68,6 +77,7 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
     std::sort(indices.rbegin(), indices.rend());
     for (int r : indices) table_->removeRow(r);
   });
+  connect(table_, &QTableWidget::currentCellChanged, this, [this](int row) { preview(row); });
   connect(learn_, &QPushButton::clicked, this, &DataPanel::learn);
   connect(cancel_, &QPushButton::clicked, this, &DataPanel::cancel);
   connect(&watcher_, &QFutureWatcher<Outcome>::finished, this, &DataPanel::finished);
@@ -95,6 +105,31 @@ void DataPanel::addFiles(const QStringList& paths) {
 }
 
 void DataPanel::clearFiles() { table_->setRowCount(0); }
+
+void DataPanel::setModel(std::shared_ptr<const Model> model) {
+  model_ = std::move(model);
+  if (table_->currentRow() >= 0) preview(table_->currentRow());
+}
+
+void DataPanel::preview(int row) {
+  if (row < 0 || row >= table_->rowCount()) return;
+  if (!model_) {
+    preview_->clear(tr("No model yet."));
+    return;
+  }
+  const QString path = table_->item(row, 0)->data(Qt::UserRole).toString();
+  const QString label = table_->item(row, 1)->text().trimmed();
+  try {
+    LearnOptions options;
+    options.labels = {label.toStdString()};
+    const std::vector<LabelledClip> clips = load_clips({path.toStdString()}, options);
+    preview_->show(model_, compare_cycle(*model_, clips));
+  } catch (const std::exception& e) {
+    const QString why = QString::fromStdString(e.what());
+    preview_->clear(tr("Cannot compare %1 with the model: %2").arg(QFileInfo(path).fileName(), why));
+    Q_EMIT message(why);
+  }
+}
 
 QStringList DataPanel::files() const {
   QStringList out;

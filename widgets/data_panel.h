@@ -19,6 +19,8 @@ class QTableWidget;
 
 namespace synergy {
 
+class ClipPreview;
+
 class DataPanel : public QWidget {
   Q_OBJECT
  public:
@@ -38,6 +40,12 @@ class DataPanel : public QWidget {
   bool learning() const { return watcher_.isRunning(); }
   // Waits for a running learn to finish (tests and shutdown).
   void waitForLearning();
+
+  // The model the selected clip is compared with in 3D (the one the studio shows).
+  void setModel(std::shared_ptr<const Model> model);
+  // Shows row `row`'s clip beside the model's reconstruction of its style.
+  void preview(int row);
+  ClipPreview* clipPreview() const { return preview_; }
 
  Q_SIGNALS:
   void learned(std::shared_ptr<const Model> model);
@@ -61,6 +69,8 @@ class DataPanel : public QWidget {
   QSpinBox* sources_;
   QProgressBar* progress_;
   QLabel* status_;
+  ClipPreview* preview_;
+  std::shared_ptr<const Model> model_;
   struct Outcome {
     std::shared_ptr<const Model> model;
     QString error;

@@ -46,6 +46,20 @@ Rgb avatar_colour(const Simulation& sim, int avatar) {
   return out;
 }
 
+Eigen::Vector3d to_display(const Eigen::Vector3d& p, int up) {
+  if (up == 2) return {p.x(), p.z(), -p.y()};
+  if (up == 0) return {p.y(), p.x(), -p.z()};
+  return p;
+}
+
+Eigen::Vector2d floor_to_scene(const Eigen::Vector2d& floor, int up) {
+  Eigen::Vector3d p(0, 0, 0);
+  p((up + 1) % 3) = floor.x();
+  p((up + 2) % 3) = floor.y();
+  const Eigen::Vector3d d = to_display(p, up);
+  return {d.x(), d.z()};
+}
+
 void fill_figures(const Simulation& sim, const Model& model, const DisplaySkeleton& skeleton,
                   double units_per_m, std::vector<Eigen::Vector3f>& positions, std::vector<Rgb>& colours) {
   const size_t n = static_cast<size_t>(sim.size()), joints = skeleton.joints.size();
@@ -57,11 +71,7 @@ void fill_figures(const Simulation& sim, const Model& model, const DisplaySkelet
     const Pose& pose = sim.pose(static_cast<int>(a));
     for (size_t j = 0; j < joints; ++j) {
       const Eigen::Vector3d& p = pose.positions[static_cast<size_t>(skeleton.joints[j])];
-      Eigen::Vector3f q;
-      if (up == 2) q = Eigen::Vector3f(static_cast<float>(p.x()), static_cast<float>(p.z()), static_cast<float>(-p.y()));
-      else if (up == 0) q = Eigen::Vector3f(static_cast<float>(p.y()), static_cast<float>(p.x()), static_cast<float>(-p.z()));
-      else q = p.cast<float>();
-      q *= s;
+      Eigen::Vector3f q = to_display(p, up).cast<float>() * s;
       // Never hand the renderer a non-finite point (the runtime recovers; the drawing must not break).
       if (!q.allFinite()) q.setZero();
       positions[a * joints + j] = q;
@@ -72,22 +82,24 @@ void fill_figures(const Simulation& sim, const Model& model, const DisplaySkelet
 
 void setup_scene(CrowdScene& scene, const Simulation& sim, const DisplaySkeleton& skeleton) {
   scene.setSkeleton(skeleton.parents, sim.size());
+  const int up = sim.model().up_axis;
   std::vector<Eigen::Vector2d> goals;
   Eigen::Vector2d lo(-3, -3), hi(3, 3);
+  auto grow = [&](const Eigen::Vector2d& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
   for (int a = 0; a < sim.size(); ++a) {
-    lo = lo.cwiseMin(sim.root_m(a));
-    hi = hi.cwiseMax(sim.root_m(a));
+    grow(floor_to_scene(sim.root_m(a), up));
     for (const Eigen::Vector2d& g : sim.goals(a)) {
-      goals.push_back(g);
-      lo = lo.cwiseMin(g);
-      hi = hi.cwiseMax(g);
+      goals.push_back(floor_to_scene(g, up));
+      grow(goals.back());
     }
   }
   std::vector<SceneCircle> circles;
   for (const Obstacle& o : sim.obstacles()) {
-    circles.push_back({o.center_m, o.radius_m});
-    lo = lo.cwiseMin(o.center_m);
-    hi = hi.cwiseMax(o.center_m);
+    circles.push_back({floor_to_scene(o.center_m, up), o.radius_m});
+    grow(circles.back().centre);
   }
   scene.setGoals(goals);
   scene.setObstacles(circles);
@@ -96,10 +108,10 @@ void setup_scene(CrowdScene& scene, const Simulation& sim, const DisplaySkeleton
   scene.setFloor(centre, half, std::max(1.0, std::round(half / 40)));
   // The camera looks at where the crowd starts.
   Eigen::Vector2d mean(0, 0);
-  for (int a = 0; a < sim.size(); ++a) mean += sim.root_m(a);
+  for (int a = 0; a < sim.size(); ++a) mean += floor_to_scene(sim.root_m(a), up);
   if (sim.size() > 0) mean /= sim.size();
   double radius = 3;
-  for (int a = 0; a < sim.size(); ++a) radius = std::max(radius, (sim.root_m(a) - mean).norm() + 1.5);
+  for (int a = 0; a < sim.size(); ++a) radius = std::max(radius, (floor_to_scene(sim.root_m(a), up) - mean).norm() + 1.5);
   scene.setHome(mean, radius);
   scene.resetCamera();
 }

@@ -25,6 +25,12 @@ Rgb style_colour(const std::string& name);
 // The avatar's colour: its two styles' colours mixed by its emotion mu.
 Rgb avatar_colour(const Simulation& sim, int avatar);
 
+// A model-space point (units as given) in the scene's frame: Y up, the same handedness.
+Eigen::Vector3d to_display(const Eigen::Vector3d& p, int up_axis);
+// A floor point (the model's two non-up axes in heading order, as in scenarios) on the scene's
+// floor plane: (scene x, scene z).
+Eigen::Vector2d floor_to_scene(const Eigen::Vector2d& floor, int up_axis);
+
 // Fills positions (avatars x displayed joints, metres, Y up) and colours for CrowdScene.
 void fill_figures(const Simulation& sim, const Model& model, const DisplaySkeleton& skeleton,
                   double units_per_m, std::vector<Eigen::Vector3f>& positions, std::vector<Rgb>& colours);

@@ -340,6 +340,7 @@ void StudioWindow::mapsTrained() {
     return;
   }
   model_ = ModelData{pending_, maps};
+  data_->setModel(model_.model);
   double worst = 0;
   for (const PhaseMaps& m : *maps) worst = std::max(worst, m.residual_rms().maxCoeff());
   report(tr("Phase-space maps trained: largest residual %1 % of a source's standard deviation").arg(100 * worst, 0, 'f', 2));

@@ -120,4 +120,25 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   return e;
 }
 
+CycleComparison compare_cycle(const Model& m, const std::vector<LabelledClip>& clips) {
+  const TrialSet set = build_trials(clips, &m.reference_rotations);
+  if (set.trials.empty()) throw std::invalid_argument("no clips to compare");
+  const Trial& trial = set.trials.front();
+  const int s = m.find_style(trial.name);
+  if (s < 0) throw std::invalid_argument("the model has no style '" + trial.name + "'");
+  if (trial.cycle.rows() != m.sample_count() || trial.cycle.cols() != m.signal_count())
+    throw std::invalid_argument(trial.name + ": the clips' cycles do not match the model's shape");
+  AnechoicFit fit;
+  fit.sources = m.sources;
+  fit.delays = m.delays;
+  fit.weights = {m.styles[static_cast<size_t>(s)].weights};
+  CycleComparison out;
+  out.style = trial.name;
+  out.captured = trial.cycle;
+  out.model = reconstruct(fit)[0].rowwise() + m.styles[static_cast<size_t>(s)].means.transpose();
+  out.vaf = vaf({out.captured}, {out.model});
+  out.period_s = trial.frequency_hz > 0 ? 1.0 / trial.frequency_hz : 1.0;
+  return out;
+}
+
 }  // namespace synergy

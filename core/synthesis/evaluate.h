@@ -29,4 +29,18 @@ StyleEvaluation evaluate_style(const Model& model, const TrialSet& set, int tria
                                const std::vector<LabelledClip>& clips,
                                const DriveParameters& drive = {});
 
+// A captured style next to its model (paper eq. 1): the averaged cycle of the clips, expressed
+// against the model's reference rotations, and the model's reconstruction of the same style.
+struct CycleComparison {
+  std::string style;
+  Eigen::MatrixXd captured;  // N x I, with means
+  Eigen::MatrixXd model;     // N x I, m_i + sum_j w_ij s_j(t - tau_ij)
+  double vaf = 0;            // model vs captured
+  double period_s = 0;       // of the capture
+};
+
+// Throws std::invalid_argument when the model has no style of the clips' label or its shape does
+// not match, AnalysisError as build_trials does.
+CycleComparison compare_cycle(const Model& model, const std::vector<LabelledClip>& clips);
+
 }  // namespace synergy

@@ -10,12 +10,14 @@
 #include <QSet>
 #include <QSlider>
 #include <QSurfaceFormat>
+#include <QTabWidget>
 #include <QTemporaryDir>
 #include <QtCharts/QChart>
 #include <QtTest>
 #include <opencv2/videoio.hpp>
 #include <vtkRenderer.h>
 
+#include "clip_preview.h"
 #include "control_panel.h"
 #include "crowd_scene.h"
 #include "data_panel.h"
@@ -215,6 +217,17 @@ class TestStudio : public QObject {
     QCOMPARE(w.delays()->matrix()->values().rows(), m.signal_count());
     QVERIFY(w.svr()->residuals()->values().size() > 0);
     QTRY_VERIFY_WITH_TIMEOUT(w.sceneReady(), 30000);
+    // A clip beside the model's reconstruction of its style.
+    w.resize(1400, 900);
+    w.findChild<QTabWidget*>("inspection")->setCurrentWidget(w.data());
+    w.data()->preview(0);
+    ClipPreview* preview = w.data()->clipPreview();
+    QVERIFY(preview->showing());
+    QCOMPARE(QString::fromStdString(preview->comparison().style), w.data()->labels()[0]);
+    QVERIFY2(preview->comparison().vaf > 0.85, qPrintable(QString::number(preview->comparison().vaf)));
+    qInfo("%s: model VAF on its averaged cycle %.3f", preview->comparison().style.c_str(), preview->comparison().vaf);
+    QTest::qWait(300);
+    keep_image(preview->view()->grabFramebuffer(), "test_studio_clip_preview.png");
   }
 
   void cancelledLearningLeavesTheModel() {
