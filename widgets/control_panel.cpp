@@ -124,8 +124,8 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   form->addRow(tr("Between avatars"), lockstep_);
   coupling_ = make_slider(method_box);
   coupling_label_ = new QLabel(method_box);
-  coupling_->setToolTip(tr("Strength of the Oc1 coupling between avatars (section 3.3)"));
-  coupling_->setValue(to_position(1.0, 0, kCouplingMax));
+  coupling_->setToolTip(tr("Strength of the Oc1 coupling between avatars, 1/s (section 3.3)"));
+  coupling_->setValue(to_position(2.0, 0, kCouplingMax));
   form->addRow(tr("α between"), with_label(coupling_, coupling_label_, method_box));
   spread_label_ = new QLabel(method_box);
   form->addRow(tr("Oc1 spread"), spread_label_);
@@ -171,6 +171,7 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   connect(style_to_, &QComboBox::activated, this, &ControlPanel::applyStyles);
   connect(driver_, &SceneDriver::started, this, [this] {
     fillStyles();
+    showRunningValues();
     refresh();
   });
   refresh();
@@ -220,6 +221,12 @@ void ControlPanel::showSelectedStyles() {
   const QSignalBlocker b1(style_from_), b2(style_to_);
   style_from_->setCurrentText(QString::fromStdString(sim->style_from(a)));
   style_to_->setCurrentText(QString::fromStdString(sim->style_to(a)));
+}
+
+void ControlPanel::showRunningValues() {
+  const QSignalBlocker b1(alpha_), b2(coupling_);
+  alpha_->setValue(to_position(driver_->alpha(), 0, kAlphaMax));
+  coupling_->setValue(to_position(driver_->couplingStrength(), 0, kCouplingMax));
 }
 
 void ControlPanel::setScenarios(const QStringList& names, const QStringList& paths) {

@@ -33,7 +33,7 @@ class ControlPanel : public QWidget {
 
   // Ranges (documented in docs/gui.md and enforced by the sliders).
   static constexpr double kAlphaMax = 3.0;          // intra-avatar coupling
-  static constexpr double kCouplingMax = 3.0;       // inter-avatar coupling strength
+  static constexpr double kCouplingMax = 12.0;      // inter-avatar coupling strength, 1/s
   static constexpr double kOmegaScaleMin = 0.5, kOmegaScaleMax = 1.6;
 
   QSlider* alphaSlider() const { return alpha_; }
@@ -63,6 +63,7 @@ class ControlPanel : public QWidget {
   void applyStyles();
   void fillStyles();
   void showSelectedStyles();
+  void showRunningValues();  // the sliders show the scenario's alpha and coupling
 
   SceneDriver* driver_;
   QComboBox* scenario_;

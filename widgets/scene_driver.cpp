@@ -23,7 +23,6 @@ SceneDriver::~SceneDriver() = default;
 void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
   if (!data.model || !data.maps) throw std::invalid_argument("no model or maps to run the scene with");
   SimulationOptions options;
-  options.alpha = alpha_;
   units_per_m_ = 1.0 / guess_metres_per_unit(data.model->hip_height);
   options.units_per_m = units_per_m_;
   auto sim = std::make_unique<Simulation>(*data.model, scenario, *data.maps, options);
@@ -42,7 +41,7 @@ void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
 
 void SceneDriver::applySettings() {
   if (!sim_) return;
-  sim_->set_alpha(alpha_);
+  if (alpha_touched_) sim_->set_alpha(alpha_);
   if (emotion_) sim_->set_emotion_override(emotion_);
   if (omega_scale_ != 1) sim_->set_speed(omega_scale_);
   if (coupling_strength_ >= 0) sim_->set_coupling_strength(coupling_strength_);
@@ -78,8 +77,21 @@ void SceneDriver::reset() {
 
 void SceneDriver::setSpeedFactor(double factor) { speed_factor_ = std::clamp(factor, 0.05, 8.0); }
 
+double SceneDriver::alpha() const {
+  if (alpha_touched_ || !sim_ || sim_->size() == 0) return alpha_;
+  return sim_->alpha(0);
+}
+
+double SceneDriver::couplingStrength() const {
+  if (coupling_strength_ >= 0 || !sim_ || sim_->scenario().couplings.empty()) return std::max(0.0, coupling_strength_ >= 0 ? coupling_strength_ : Coupling{}.strength);
+  return sim_->scenario().couplings.front().strength;
+}
+
 void SceneDriver::setAlpha(double alpha, int avatar) {
-  if (avatar < 0) alpha_ = alpha;
+  if (avatar < 0) {
+    alpha_ = alpha;
+    alpha_touched_ = true;
+  }
   if (!sim_) return;
   if (avatar < 0) sim_->set_alpha(alpha);
   else if (avatar < sim_->size()) sim_->set_alpha(avatar, alpha);

@@ -57,8 +57,9 @@ class SceneDriver : public QObject {
   void setOmegaScale(double scale, int avatar = -1);
   // The two styles mu morphs between (eq. 9-10). Errors go to error().
   void setStyles(const QString& from, const QString& to, int avatar = -1);
-  double alpha() const { return alpha_; }
-  double couplingStrength() const { return coupling_strength_; }
+  // The running values: the scenario's own until the user changes them.
+  double alpha() const;
+  double couplingStrength() const;
   bool couplingOn() const { return coupling_on_; }
   std::optional<double> emotion() const { return emotion_; }
   double omegaScale() const { return omega_scale_; }
@@ -97,7 +98,8 @@ class SceneDriver : public QObject {
   double alpha_ = 0.5;
   double coupling_strength_ = -1;  // < 0: the scenario's own
   bool coupling_on_ = false;
-  bool coupling_touched_ = false;  // the user switched coupling: keep it over resets
+  bool coupling_touched_ = false;
+  bool alpha_touched_ = false;  // the user set alpha: keep it over resets and scenarios  // the user switched coupling: keep it over resets
   std::optional<double> emotion_;
   double omega_scale_ = 1;
   std::vector<Eigen::Vector3f> positions_;

@@ -39,10 +39,10 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
   const auto t0 = std::chrono::steady_clock::now();
 
   SimulationOptions options;
-  options.alpha = settings.alpha;
   const double units_per_m = 1.0 / guess_metres_per_unit(data.model->hip_height);
   options.units_per_m = units_per_m;
   Simulation sim(*data.model, scenario, *data.maps, options);
+  if (settings.alpha) sim.set_alpha(*settings.alpha);
   const DisplaySkeleton skeleton = display_skeleton(*data.model);
 
   vtkNew<vtkRenderer> renderer;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "crowd/scenario.h"
@@ -25,7 +26,7 @@ struct VideoSettings {
   std::string codec = "avc1"; // FourCC: avc1 (H.264), mp4v, MJPG, VP80, FFV1
   int threads = 2;            // crowd step threads
   int multi_samples = 0;      // anti-aliasing
-  double alpha = 0.5;         // intra-avatar coupling
+  std::optional<double> alpha;  // intra-avatar coupling; default: the scenario's
 };
 
 struct VideoResult {

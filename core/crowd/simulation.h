@@ -115,6 +115,7 @@ class Simulation {
   // --- live controls ---
   void set_alpha(double alpha);              // every avatar's intra-avatar coupling
   void set_alpha(int a, double alpha);
+  double alpha(int a) const { return alpha_[idx(a)]; }
   // Oc1 coupling between avatars: on/off and strength of every coupling of the scenario. Without
   // any, switching on adds a symmetric coupling for every group of two or more avatars.
   void set_coupling(bool on);

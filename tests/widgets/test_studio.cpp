@@ -124,6 +124,15 @@ class TestStudio : public QObject {
         }
       found += hit;
     }
+    // The drawn figures stand where the simulation says they are on the floor (and so where the
+    // goals and obstacles are drawn, through the same floor_to_scene).
+    for (int a = 0; a < sim->size(); ++a) {
+      const Eigen::Vector3f root = w.scene()->root(a);
+      const Eigen::Vector2d floor = floor_to_scene(sim->root_m(a), sim->model().up_axis);
+      QVERIFY2((Eigen::Vector2d(root.x(), root.z()) - floor).norm() < 0.3,
+               qPrintable(QString("avatar %1 drawn at (%2, %3), on the floor at (%4, %5)")
+                              .arg(a).arg(root.x()).arg(root.z()).arg(floor.x()).arg(floor.y())));
+    }
     qInfo("%lld distinct colours; %d of %d avatars seen in their colour", static_cast<long long>(colours.size()), found, tried);
     QVERIFY(tried >= 5);
     QVERIFY2(found >= tried * 8 / 10, qPrintable(QString("%1 of %2 avatars seen in their colour; image %3")
@@ -155,7 +164,14 @@ class TestStudio : public QObject {
     const double strong = d->simulation()->phase_spread(group);
     qInfo("Oc1 phase spread: %.3f rad uncoupled, %.3f after 4 s at zero strength, %.3f after 6 s at full strength",
           before, weak, strong);
-    QVERIFY2(strong < 0.5 * weak, qPrintable(QString("zero coupling %1, full %2").arg(weak).arg(strong)));
+    QVERIFY2(strong < 0.1 && strong < 0.5 * weak, qPrintable(QString("zero coupling %1, full %2").arg(weak).arg(strong)));
+    // The within-avatar alpha slider starts at the scenario's value and drives the running one.
+    const double scenario_alpha = d->simulation()->scenario().alpha.value_or(0.5);
+    QVERIFY(std::abs(d->alpha() - scenario_alpha) < 1e-12);
+    QCOMPARE(c->alphaSlider()->value(),
+             static_cast<int>(std::lround(scenario_alpha / ControlPanel::kAlphaMax * c->alphaSlider()->maximum())));
+    c->alphaSlider()->setValue(c->alphaSlider()->maximum() / 3);
+    QVERIFY(std::abs(d->simulation()->alpha(5) - ControlPanel::kAlphaMax / 3) < 0.01);
   }
 
   void emotionControlsMorphTheSelectedAvatar() {
