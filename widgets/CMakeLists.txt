@@ -31,6 +31,7 @@ add_library(synergy_widgets STATIC
   scene_driver.cpp
   data_panel.cpp
   clip_preview.cpp
+  live_recorder.cpp
   control_panel.cpp
   studio_window.cpp
 )

@@ -27,12 +27,14 @@
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTimer>
+#include <QToolBar>
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "about_panel.h"
 #include "control_panel.h"
 #include "crowd_scene.h"
 #include "data_panel.h"
+#include "live_recorder.h"
 #include "phase_portrait.h"
 #include "scene_driver.h"
 #include "synergy_panels.h"
@@ -58,6 +60,8 @@ StudioWindow::StudioWindow(const StudioOptions& options, QWidget* parent)
   driver_ = new SceneDriver(this);
   driver_->setScene(scene_.get());
 
+  recorder_ = new LiveRecorder(driver_, view_, this);
+  connect(recorder_, &LiveRecorder::failed, this, [this](const QString& m) { report(m, true); });
   buildDocks();
   buildMenus();
   status_ = new QLabel(this);
@@ -245,6 +249,29 @@ void StudioWindow::buildMenus() {
   rebuildRecentMenu();
   file->addSeparator();
   file->addAction(tr("Export video…"), this, &StudioWindow::exportVideoWithDialog);
+  record_action_ = file->addAction(tr("Record live view"));
+  record_action_->setCheckable(true);
+  record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  record_action_->setToolTip(tr("Record the 3D view as it runs, with your live changes, one frame per 1/30 s of "
+                                "simulated time"));
+  connect(record_action_, &QAction::toggled, this, [this](bool on) {
+    if (on == recorder_->recording()) return;
+    if (!on) {
+      stopRecording();
+      return;
+    }
+    const QString path = QFileDialog::getSaveFileName(this, tr("Record live view"),
+                                                      QDir::home().filePath(QStringLiteral("synergy-live.mp4")),
+                                                      tr("Video (*.mp4 *.avi *.webm *.mkv)"));
+    if (path.isEmpty() || !startRecording(path)) {
+      const QSignalBlocker block(record_action_);
+      record_action_->setChecked(false);
+    }
+  });
+  QToolBar* tools = addToolBar(tr("Video"));
+  tools->setObjectName(QStringLiteral("video-toolbar"));
+  tools->addAction(record_action_);
+  tools->addAction(tr("Export video…"), this, &StudioWindow::exportVideoWithDialog);
   file->addAction(tr("Save screenshot…"), this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, tr("Save screenshot"), QStringLiteral("synergy-studio.png"),
                                                       tr("PNG image (*.png)"));
@@ -519,7 +546,39 @@ void StudioWindow::exportVideoWithDialog() {
   exportVideo(s, true);
 }
 
+bool StudioWindow::startRecording(const QString& path, double fps, const QString& codec) {
+  QString error;
+  if (!recorder_->start(path, fps, codec, &error)) {
+    report(error, true);
+    return false;
+  }
+  {
+    const QSignalBlocker block(record_action_);
+    record_action_->setChecked(true);
+  }
+  record_action_->setText(tr("Stop recording"));
+  report(tr("Recording the live view to %1…").arg(path));
+  return true;
+}
+
+int StudioWindow::stopRecording() {
+  if (!recorder_->recording()) return 0;
+  const QString path = recorder_->path();
+  const int frames = recorder_->stop();
+  {
+    const QSignalBlocker block(record_action_);
+    record_action_->setChecked(false);
+  }
+  record_action_->setText(tr("Record live view"));
+  if (frames > 0)
+    report(tr("Saved recording %1: %2 frames").arg(path).arg(frames));
+  else
+    report(tr("Recording stopped before the first frame: no file written"));
+  return frames;
+}
+
 void StudioWindow::closeEvent(QCloseEvent* event) {
+  stopRecording();
   if (options_.restore_settings) {
     QSettings settings;
     settings.setValue(QStringLiteral("window/geometry"), saveGeometry());

@@ -16,6 +16,7 @@ class QTabWidget;
 namespace synergy {
 
 class ControlPanel;
+class LiveRecorder;
 class CrowdScene;
 class DataPanel;
 class DelaysPanel;
@@ -51,6 +52,9 @@ class StudioWindow : public QMainWindow {
   // Exports a video of the current scenario (see export_video); errors go to the message area.
   bool exportVideo(const VideoSettings& settings, bool show_progress = true);
   bool saveScreenshot(const QString& path);
+  // Records the live view (see LiveRecorder); stopRecording returns the frames kept.
+  bool startRecording(const QString& path, double fps = 30, const QString& codec = QStringLiteral("avc1"));
+  int stopRecording();
 
   // True once a model's maps are trained and its scene is running.
   bool sceneReady() const;
@@ -104,6 +108,8 @@ class StudioWindow : public QMainWindow {
   QPlainTextEdit* messages_ = nullptr;
   QLabel* status_ = nullptr;
   QMenu* recent_menu_ = nullptr;
+  LiveRecorder* recorder_ = nullptr;
+  QAction* record_action_ = nullptr;
 
   ModelData model_;          // shown in the panels and running in the scene
   QString model_origin_;

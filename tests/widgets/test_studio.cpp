@@ -292,6 +292,40 @@ class TestStudio : public QObject {
     QVERIFY(!QFile::exists(dir.filePath(".bad.partial.mp4")));
   }
 
+  void recordsTheLiveViewAtSimulatedTime() {
+    StudioWindow w(test_options("lockstep-crowd"));
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.waitUntilReady(60000));
+    QTemporaryDir dir;
+    const QString path = dir.filePath("live.mp4");
+    SceneDriver* d = w.driver();
+    d->pause();
+    QVERIFY2(w.startRecording(path, 10), qPrintable(w.lastMessage()));
+    // Two seconds of simulated time in small ticks, with a slider change in the middle.
+    for (int k = 0; k < 20; ++k) {
+      d->advance(0.1);
+      if (k == 10) w.controls()->omegaSlider()->setValue(w.controls()->omegaSlider()->maximum());
+    }
+    const int frames = w.stopRecording();
+    QVERIFY2(frames >= 20 && frames <= 21, qPrintable(QString::number(frames)));
+    cv::VideoCapture video(path.toStdString());
+    QVERIFY(video.isOpened());
+    QCOMPARE(static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)) % 2, 0);
+    QCOMPARE(static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)), w.view()->width() & ~1);
+    int read = 0;
+    cv::Mat frame;
+    while (video.read(frame)) ++read;
+    QCOMPARE(read, frames);
+    QVERIFY(!QFile::exists(dir.filePath(".live.partial.mp4")));
+    // Stopping before any frame leaves no file.
+    QVERIFY(w.startRecording(dir.filePath("empty.mp4"), 10));
+    QCOMPARE(w.stopRecording(), 0);
+    QVERIFY(!QFile::exists(dir.filePath("empty.mp4")));
+    QVERIFY(!QFile::exists(dir.filePath(".empty.partial.mp4")));
+  }
+
   void cancelledVideoIsFinalisedAndPlayable() {
     StudioWindow w(test_options("follow-the-leader"));
     QVERIFY(w.waitUntilReady(60000));
