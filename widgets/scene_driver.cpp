@@ -83,8 +83,9 @@ double SceneDriver::alpha() const {
 }
 
 double SceneDriver::couplingStrength() const {
-  if (coupling_strength_ >= 0 || !sim_ || sim_->scenario().couplings.empty()) return std::max(0.0, coupling_strength_ >= 0 ? coupling_strength_ : Coupling{}.strength);
-  return sim_->scenario().couplings.front().strength;
+  if (coupling_strength_ >= 0) return coupling_strength_;
+  if (sim_ && !sim_->scenario().couplings.empty()) return sim_->scenario().couplings.front().strength;
+  return Coupling{}.strength;
 }
 
 void SceneDriver::setAlpha(double alpha, int avatar) {
