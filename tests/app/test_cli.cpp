@@ -140,9 +140,10 @@ class TestCli : public QObject {
 
   void learnCompareAndExport() {
     SYNERGY_REQUIRE_SHARED_DATA();
-    const QString dir = QDir::temp().filePath("synergy_test_cli_learn");
-    QDir(dir).removeRecursively();
-    QDir().mkpath(dir);
+    // A fresh directory per run: several checkouts may run this test at once.
+    QTemporaryDir temp;
+    QVERIFY(temp.isValid());
+    const QString dir = temp.path();
     const QString model = dir + "/m.synergy.json";
     QStringList clips;
     for (const char* s : {"normal", "sad", "happy", "angry"})
@@ -170,14 +171,14 @@ class TestCli : public QObject {
     QFile w(dir + "/csv/weights.csv");
     QVERIFY(w.open(QIODevice::ReadOnly));
     QCOMPARE(w.readAll().count('\n'), 1 + 4 * 64);  // header + styles x signals
-    QDir(dir).removeRecursively();
   }
 
   void learnRejectsBadInput() {
     Run none = run_synergy({"learn", good()});
     QCOMPARE(none.code, 2);
     QVERIFY(none.err.contains("no output file"));
-    Run bad_file = run_synergy({"learn", "-o", QDir::temp().filePath("x.synergy.json"), bad("short_row.bvh")});
+    QTemporaryDir temp;
+    Run bad_file = run_synergy({"learn", "-o", temp.filePath("x.synergy.json"), bad("short_row.bvh")});
     QCOMPARE(bad_file.code, 1);
     QVERIFY2(bad_file.err.contains("short_row.bvh:25: frame 2 has 11 values"), qPrintable(bad_file.err));
     Run range = run_synergy({"learn", "--sources", "0", "-o", "x.json", good()});

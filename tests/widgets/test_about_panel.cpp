@@ -3,6 +3,7 @@
 #include <QImage>
 #include <QLabel>
 #include <QProcess>
+#include <QTemporaryDir>
 #include <QtTest>
 
 #include "about_panel.h"
@@ -27,8 +28,8 @@ class TestAboutPanel : public QObject {
   void studioTakesAScreenshot() {
     if (qEnvironmentVariableIsEmpty("DISPLAY"))
       QSKIP("no X display: run the GUI tests under xvfb-run (scripts/check does)");
-    const QString png = QDir::temp().filePath("synergy_studio_test_shot.png");
-    QFile::remove(png);
+    QTemporaryDir temp;
+    const QString png = temp.filePath("synergy_studio_test_shot.png");
     QProcess p;
     p.start(QStringLiteral(SYNERGY_STUDIO), {"--screenshot", png, "--quit-after", "1", "--size", "1280x760"});
     QVERIFY(p.waitForFinished(60000));
@@ -41,7 +42,6 @@ class TestAboutPanel : public QObject {
     for (int y = 0; y < img.height(); y += 3)
       for (int x = 0; x < img.width(); x += 3) colours.insert(img.pixel(x, y));
     QVERIFY(colours.size() > 4);
-    QFile::remove(png);
   }
 };
 
