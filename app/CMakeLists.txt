@@ -12,11 +12,13 @@ add_executable(synergy
   cli/cmd_simulate.cpp
   cli/cmd_render.cpp
   cli/args.cpp
+  cli/resources.cpp
 )
 target_link_libraries(synergy PRIVATE synergy_core nlohmann_json::nlohmann_json synergy_warnings)
-# Until the install layout lands (release issue), the CLI finds the bundled model in the source tree.
+# Both programs find their resources with util/resources.h: $SYNERGY_RESOURCES_DIR, the install
+# layout (<bindir>/../share/synergy-studio), else the source tree's resources/ compiled in here.
 target_compile_definitions(synergy PRIVATE
-  SYNERGY_DEFAULT_MODEL="${CMAKE_SOURCE_DIR}/resources/models/default.synergy.json")
+  SYNERGY_BUILD_TREE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
 
 if(SYNERGY_BUILD_GUI)
   # synergy render / bench video: the VTK + OpenCV renderer (no Qt).

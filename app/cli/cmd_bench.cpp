@@ -11,6 +11,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "resources.h"
 #include "mocap/bvh.h"
 #include "mocap/rotation.h"
 #include "crowd/crowd.h"
@@ -232,7 +233,7 @@ EvaluatorTiming time_evaluators(const PhaseMaps& p, const char* who) {
 }
 
 int bench_maps(const Args& args) {
-  const std::string path = args.value("--model", SYNERGY_DEFAULT_MODEL);
+  const std::string path = args.value("--model", default_model_path());
   const Model m = load_model(path);
   const std::string style = args.value("--style", "normal");
   const int s = m.find_style(style);
@@ -265,7 +266,7 @@ int bench_maps(const Args& args) {
 }
 
 int bench_runtime(const Args& args) {
-  const Model m = load_model(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const Model m = load_model(args.value("--model", default_model_path()));
   std::vector<int> counts;
   {
     const std::string list = args.value("--avatars", "1,100,1000,10000");
@@ -325,7 +326,7 @@ int bench_runtime(const Args& args) {
 }
 
 int bench_navigation(const Args& args) {
-  const Model m = load_model(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const Model m = load_model(args.value("--model", default_model_path()));
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = args.integer("--threads", hw, 1, 256);
   const double seconds = args.number("--seconds", 2.0, 0.05, 600);

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "resources.h"
 #include "learn_args.h"
 #include "synthesis/evaluate.h"
 
@@ -29,7 +30,7 @@ int run_evaluate(const std::vector<std::string>& argv) {
   options.push_back("--model");
   Args a(argv, {"--json", "--per-cycle"}, options);
   if (a.positional().empty()) throw UsageError("no input file");
-  const Model model = load_model(a.value("--model", SYNERGY_DEFAULT_MODEL));
+  const Model model = load_model(a.value("--model", default_model_path()));
   LearnOptions o = learn_options(a, a.positional());
   o.parameters.samples = model.sample_count();
   const std::vector<LabelledClip> clips = load_clips(a.positional(), o);

@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "resources.h"
 #include "crowd/scenario.h"
 #include "synthesis/synthesis.h"
 
@@ -97,7 +98,7 @@ int run_render(const std::vector<std::string>& argv) {
   s.threads = args.integer("--threads", 2, 1, 64);
   const std::string bad = check_video_settings(s);
   if (!bad.empty()) throw UsageError(bad);
-  const ModelData data = load_model_data(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const ModelData data = load_model_data(args.value("--model", default_model_path()));
   const bool tty = !args.flag("--json");
   const VideoResult r = export_video(data, scenario, s, [tty](int frame, int total) {
     if (tty && (frame % 30 == 0 || frame == total)) {
@@ -131,10 +132,9 @@ int run_bench_video(const std::vector<std::string>& argv) {
   s.duration_s = frames / s.fps;
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
   s.path = (dir / ("synergy-bench-video-" + std::to_string(::getpid()) + ".mp4")).string();
-  const std::string plaza = std::string(SYNERGY_DEFAULT_MODEL).substr(0, std::string(SYNERGY_DEFAULT_MODEL).rfind("/models/")) +
-                            "/scenarios/plaza.json";
+  const std::string plaza = scenario_path("plaza.json");
   Scenario scenario = with_avatar_count(load_scenario(plaza), avatars, plaza);
-  const ModelData data = load_model_data(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const ModelData data = load_model_data(args.value("--model", default_model_path()));
   const VideoResult r = export_video(data, scenario, s);
   std::error_code ignore;
   std::filesystem::remove(s.path, ignore);

@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "resources.h"
 #include "crowd/export.h"
 #include "crowd/simulation.h"
 
@@ -57,7 +58,7 @@ int run_simulate(const std::vector<std::string>& argv) {
   Scenario scenario = load_scenario(path);
   if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0, 1, 1000000), path);
   if (args.has("--duration")) scenario.duration_s = args.number("--duration", 0, 0.01, 1e6);
-  const Model model = load_model(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const Model model = load_model(args.value("--model", default_model_path()));
   const int reference = model.find_style("normal") >= 0 ? model.find_style("normal") : 0;
   const std::vector<PhaseMaps> maps = train_maps(model, style_mix(model, reference));
   Simulation sim(model, scenario, maps);
