@@ -20,7 +20,9 @@ const char* const kCompareHelp =
     "\n"
     "Options:\n"
     "  --max-sources K     Largest number of components (1..12, default 8)\n"
-    "  --json, --csv       Output format (default: a table)\n";
+    "  --json, --csv       Output format (default: a table)\n"
+    "Learning options (as for synergy learn; --sources is replaced by 1..K):\n"
+    SYNERGY_LEARN_OPTIONS_HELP;
 
 int run_compare(const std::vector<std::string>& argv) {
   std::vector<std::string> options = kLearnOptionNames;

@@ -23,7 +23,8 @@ const char* const kEvaluateHelp =
     "Options:\n"
     "  --model MODEL       Model file (default: the bundled default model)\n"
     "  --json              {\"styles\": [{\"name\", \"model_vaf\", \"synthesis_vaf\", ...}]}\n"
-    "  --label, --left-foot, --right-foot, --amc-fps, --samples: as for synergy learn\n";
+    "  --label, --left-foot, --right-foot, --amc-fps: as for synergy learn (the cycles are\n"
+    "                      resampled to the model's samples per cycle)\n";
 
 int run_evaluate(const std::vector<std::string>& argv) {
   std::vector<std::string> options = kLearnOptionNames;

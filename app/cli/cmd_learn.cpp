@@ -22,7 +22,8 @@ const char* const kLearnHelp =
     "\n"
     "Options:\n"
     "  -o, --output FILE   Model file to write (required)\n"
-    "  --json              Print the summary as JSON\n";
+    "  --json              Print the summary as JSON\n"
+    SYNERGY_LEARN_OPTIONS_HELP;
 
 int run_learn(const std::vector<std::string>& argv) {
   std::vector<std::string> options = kLearnOptionNames;

@@ -41,17 +41,18 @@ inline LearnOptions learn_options(const Args& a, const std::vector<std::string>&
   return o;
 }
 
-inline const char* const kLearnOptionsHelp =
-    "  --sources J         Number of sources (1..16, default 3)\n"
-    "  --samples N         Samples per resampled gait cycle (16..1000, default 100)\n"
-    "  --delay-window W    Largest |delay| in cycles (0..0.5, default 0.5: any shift)\n"
-    "  --seed S            Seed of the restarts (default 1); results are deterministic\n"
-    "  --restarts R        Restarts of the demixing, the best is kept (default 6)\n"
-    "  --iterations M      Iteration cap of the demixing (default 150)\n"
-    "  --per-cycle         Fit sources and delays to every cycle as its own trial\n"
-    "  --label A,B,...     Style label per file (empty: from the file name)\n"
-    "  --left-foot NAME    Left foot joint (default: found by name)\n"
-    "  --right-foot NAME   Right foot joint (default: found by name)\n"
-    "  --amc-fps HZ        Frame rate of AMC files (default 120)\n";
+// The help lines of those options (a string literal, so the commands' help texts can append it).
+#define SYNERGY_LEARN_OPTIONS_HELP \
+    "  --sources J         Number of sources (1..16, default 3)\n" \
+    "  --samples N         Samples per resampled gait cycle (16..1000, default 100)\n" \
+    "  --delay-window W    Largest |delay| in cycles (0..0.5, default 0.5: any shift)\n" \
+    "  --seed S            Seed of the restarts (default 1); results are deterministic\n" \
+    "  --restarts R        Restarts of the demixing, the best is kept (default 6)\n" \
+    "  --iterations M      Iteration cap of the demixing (default 150)\n" \
+    "  --per-cycle         Fit sources and delays to every cycle as its own trial\n" \
+    "  --label A,B,...     Style label per file (empty: from the file name)\n" \
+    "  --left-foot NAME    Left foot joint (default: found by name)\n" \
+    "  --right-foot NAME   Right foot joint (default: found by name)\n" \
+    "  --amc-fps HZ        Frame rate of AMC files (default 120)\n"
 
 }  // namespace synergy::cli

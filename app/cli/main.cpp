@@ -25,11 +25,16 @@ const char* const kHelp =
     "  evaluate    How faithful synthesized walking (oscillators, SVR maps) is to the capture\n"
     "  simulate    Run a crowd scenario: coupled, navigating, emotional avatars; print metrics\n"
     "  render      Render a scenario to a video file (H.264 .mp4 by default; needs an X display)\n"
-    "  bench       Measure the speed of parts of the program (io, learn, maps, runtime, video)\n"
+    "  bench       Measure the speed of parts of the program (io, learn, maps, runtime, navigation,\n"
+    "              video)\n"
     "\n"
     "Options:\n"
     "  -h, --help     Show this help (synergy COMMAND --help for a command's own)\n"
-    "  --version      Print the version\n";
+    "  --version      Print the version\n"
+    "\n"
+    "Environment:\n"
+    "  SYNERGY_RESOURCES_DIR  Directory with the bundled models/ and scenarios/ (default: the\n"
+    "                         installed share/synergy-studio beside the program's bin/)\n";
 
 struct Command {
   const char* name;
