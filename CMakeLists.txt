@@ -4,6 +4,11 @@ cmake_minimum_required(VERSION 3.25)
 project(SynergyStudio VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Self-organized character animation from learned motion-capture synergies")
 
+# The date of that version's release: the metainfo's <release> and the Debian changelog.
+set(SYNERGY_RELEASE_DATE "2026-12-13")
+
+include(GNUInstallDirs)
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -40,6 +45,9 @@ if(SYNERGY_BUILD_GUI)
   add_subdirectory(widgets)
 endif()
 add_subdirectory(app)
+# Install layout (resources, desktop entry, metainfo, icons, man pages) and the Debian package.
+add_subdirectory(packaging)
+include(packaging/cpack.cmake)
 
 if(SYNERGY_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -15,6 +15,7 @@ add_executable(synergy
   cli/resources.cpp
 )
 target_link_libraries(synergy PRIVATE synergy_core nlohmann_json::nlohmann_json synergy_warnings)
+install(TARGETS synergy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
 # Both programs find their resources with util/resources.h: $SYNERGY_RESOURCES_DIR, the install
 # layout (<bindir>/../share/synergy-studio), else the source tree's resources/ compiled in here.
 target_compile_definitions(synergy PRIVATE
@@ -29,4 +30,5 @@ if(SYNERGY_BUILD_GUI)
   target_link_libraries(synergy-studio PRIVATE synergy_widgets Qt6::Widgets synergy_warnings)
   target_compile_definitions(synergy-studio PRIVATE
     SYNERGY_BUILD_TREE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
+  install(TARGETS synergy-studio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
 endif()
