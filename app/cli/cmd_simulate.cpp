@@ -34,7 +34,7 @@ const char* const kSimulateHelp =
     "  --out DIR       Write avatar_<i>.bvh per avatar and paths.csv of the root paths to DIR\n"
     "  --fps HZ        Frame rate of the exported animation (default 30)\n"
     "  --threads T     Worker threads (default: the machine's cores)\n"
-    "  --json          One JSON object: {\"scenario\", \"avatars\", \"steps\", \"collisions\",\n"
+    "  --json          One JSON object: {\"scenario\", \"model\", \"avatars\", \"steps\", \"collisions\",\n"
     "                  \"min_distance_m\", \"goals_reached\", \"goals_total\", \"sync_cycles\",\n"
     "                  \"follow_distance_error\", \"seconds\", \"wall_seconds\"}\n";
 
@@ -58,7 +58,8 @@ int run_simulate(const std::vector<std::string>& argv) {
   Scenario scenario = load_scenario(path);
   if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0, 1, 1000000), path);
   if (args.has("--duration")) scenario.duration_s = args.number("--duration", 0, 0.01, 1e6);
-  const Model model = load_model(args.value("--model", default_model_path()));
+  const std::string model_path = args.value("--model", default_model_path());
+  const Model model = load_model(model_path);
   const int reference = model.find_style("normal") >= 0 ? model.find_style("normal") : 0;
   const std::vector<PhaseMaps> maps = train_maps(model, style_mix(model, reference));
   Simulation sim(model, scenario, maps);
@@ -81,6 +82,7 @@ int run_simulate(const std::vector<std::string>& argv) {
   const SimulationMetrics m = sim.metrics();
   if (args.flag("--json")) {
     std::cout << nlohmann::json{{"scenario", scenario.name},
+                                {"model", model_path},
                                 {"avatars", m.avatars},
                                 {"steps", m.steps},
                                 {"collisions", m.collisions},
@@ -96,6 +98,7 @@ int run_simulate(const std::vector<std::string>& argv) {
     return 0;
   }
   std::printf("scenario               %s\n", scenario.name.c_str());
+  std::printf("model                  %s\n", model_path.c_str());
   std::printf("avatars                %d\n", m.avatars);
   std::printf("steps                  %lld (%.1f s simulated in %.1f s, %d thread(s))\n", m.steps, m.seconds, wall, threads);
   std::printf("collisions             %lld (roots closer than 0.5 m)\n", m.collisions);

@@ -248,6 +248,32 @@ class TestCli : public QObject {
     QCOMPARE(count.code, 1);
     QVERIFY2(count.err.contains("generator: this scenario lists its avatars"), qPrintable(count.err));
   }
+
+  // An installed synergy (<prefix>/bin/synergy) takes its default model from
+  // <prefix>/share/synergy-studio, whatever the prefix, and SYNERGY_RESOURCES_DIR overrides it.
+  void resourcesFromInstallPrefix() {
+    QTemporaryDir prefix;
+    QVERIFY(QDir(prefix.path()).mkpath("bin") && QDir(prefix.path()).mkpath("share/synergy-studio/models"));
+    const QString exe = prefix.path() + "/bin/synergy";
+    const QString model = prefix.path() + "/share/synergy-studio/models/default.synergy.json";
+    QVERIFY(QFile::copy(QStringLiteral(SYNERGY_CLI), exe));
+    QVERIFY(QFile::copy(QStringLiteral(SYNERGY_RESOURCES_DIR "/models/default.synergy.json"), model));
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    const QStringList args{"simulate", scenario, "--duration", "0.1", "--json"};
+    auto model_used = [&](const QString& resources_env) {
+      QProcess p;
+      QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+      env.remove("SYNERGY_RESOURCES_DIR");
+      if (!resources_env.isEmpty()) env.insert("SYNERGY_RESOURCES_DIR", resources_env);
+      p.setProcessEnvironment(env);
+      p.start(exe, args);
+      if (!p.waitForFinished(120000) || p.exitCode() != 0) return QString("failed: ") + p.readAllStandardError();
+      return QJsonDocument::fromJson(p.readAllStandardOutput()).object()["model"].toString();
+    };
+    QCOMPARE(QFileInfo(model_used({})).canonicalFilePath(), QFileInfo(model).canonicalFilePath());
+    QCOMPARE(model_used(QStringLiteral(SYNERGY_RESOURCES_DIR)),
+             QStringLiteral(SYNERGY_RESOURCES_DIR "/models/default.synergy.json"));
+  }
 };
 
 QTEST_GUILESS_MAIN(TestCli)
