@@ -23,10 +23,9 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins")
 # `synergy render` on a machine without a display runs under xvfb-run.
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "xvfb, xauth")
-# Debian's control file: the synopsis, then the extended description (CPack indents it).
+# The control file's extended description (its synopsis is CPACK_PACKAGE_DESCRIPTION_SUMMARY).
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-"animate walking crowds with synergies learned from motion capture
-Synergy Studio learns movement synergies from motion capture: a few source
+"Synergy Studio learns movement synergies from motion capture: a few source
 signals, shifted by joint-specific delays and mixed with style-specific
 weights, that reproduce full-body walking in many styles. Van der Pol
 oscillators drive the sources in real time, and couplings between them make
