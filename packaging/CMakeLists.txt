@@ -19,7 +19,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/scenarios/
 
 set(out ${CMAKE_CURRENT_BINARY_DIR})
 
-# Documentation: the Debian copyright and changelog files, the README and the user guide.
+# Documentation: the Debian copyright and changelog files, the README, the user guide and docs.
 set(docdir ${CMAKE_INSTALL_DATADIR}/doc/synergy-studio)
 find_program(SYNERGY_GZIP gzip REQUIRED)
 # The changelog's date (RFC 2822) from SYNERGY_RELEASE_DATE; the weekday by Sakamoto's method.
@@ -48,7 +48,10 @@ add_custom_command(OUTPUT ${out}/changelog.gz
   DEPENDS ${out}/changelog VERBATIM)
 add_custom_target(synergy_changelog ALL DEPENDS ${out}/changelog.gz)
 install(FILES debian/copyright ${out}/changelog.gz DESTINATION ${docdir} COMPONENT Documentation)
+# docs/ as it is (user-guide.md, the other documents it links to, images/), beside the README.
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${docdir} COMPONENT Documentation)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${docdir} COMPONENT Documentation
+        FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
 
 # Bash completion of the synergy CLI.
 install(FILES bash-completion/synergy DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
