@@ -11,6 +11,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "resources.h"
 #include "mocap/bvh.h"
 #include "mocap/rotation.h"
 #include "crowd/crowd.h"
@@ -29,37 +30,44 @@ const char* const kBenchHelp =
     "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S] [--json]\n"
     "       synergy bench video [--avatars 50] [--size 1280x720] [--frames 150] [--codec avc1] [--json]\n"
     "\n"
-    "io   BVH parse throughput in MB/s (best of N runs). Without files it parses a generated\n"
-    "     BVH of SIZE megabytes (default 50) with the Bandai clips' layout: 22 joints with 6\n"
-    "     channels each, values written with 9 significant digits.\n"
-    "\n"
-    "learn  Time of learning a 3-source model from the files' averaged cycles (the default\n"
-    "     options of synergy learn), and how it grows with the number of styles, of signals\n"
-    "     and of samples per cycle (N). Loading and cycle cutting are timed separately.\n"
-    "\n"
-    "maps   Time of training the SVR phase-space maps of all sources of a model (default: the\n"
-    "     bundled one, style normal), their worst residual, and the speed of the shared-kernel\n"
-    "     evaluator against calling libsvm's svm_predict once per map.\n"
-    "\n"
-    "runtime  Full crowd steps per second (oscillators + maps + synthesis + kinematics +\n"
-    "     propagation) of the bundled model for each avatar count, with 1 and T threads\n"
-    "     (default: the machine's cores), each measured for S seconds (default 1), and the bytes\n"
-    "     of state per avatar.\n"
-    "\n"
-    "navigation  Crowd simulation steps (synergy simulate's) of a plaza with one avatar per\n"
-    "     25 m2 walking between random goals: milliseconds per step of the neighbour grid plus\n"
-    "     navigation (eq. 11-13, emotion, follower, coupling forces), of the whole step\n"
-    "     (synthesis included), and whole steps per second, for each avatar count with T threads.\n"
-    "\n"
-    "video  Frames per second of the offline video export (simulation, VTK off-screen render,\n"
-    "     read-back, encoding) for the plaza scenario with N avatars; needs an X display\n"
-    "     (xvfb-run on a headless machine).\n"
+    "Benchmarks:\n"
+    "  io          BVH parse throughput in MB/s (best of N runs). Without files it parses a\n"
+    "              generated BVH of SIZE megabytes (default 50) with the Bandai clips' layout:\n"
+    "              22 joints with 6 channels each, values written with 9 significant digits.\n"
+    "  learn       Time of learning a 3-source model from the files' averaged cycles (the\n"
+    "              default options of synergy learn), and how it grows with the number of\n"
+    "              styles, of signals and of samples per cycle (N). Loading and cycle cutting\n"
+    "              are timed separately.\n"
+    "  maps        Time of training the SVR phase-space maps of all sources of a model (default:\n"
+    "              the bundled one, style normal), their worst residual, and the speed of the\n"
+    "              shared-kernel evaluator against calling libsvm's svm_predict once per map.\n"
+    "  runtime     Full crowd steps per second (oscillators + maps + synthesis + kinematics +\n"
+    "              propagation) of the bundled model for each avatar count, with 1 and T threads\n"
+    "              (default: the machine's cores), each measured for S seconds (default 1), and\n"
+    "              the bytes of state per avatar.\n"
+    "  navigation  Crowd simulation steps (synergy simulate's) of a plaza with one avatar per\n"
+    "              25 m2 walking between random goals: milliseconds per step of the neighbour\n"
+    "              grid plus navigation (eq. 11-13, emotion, follower, coupling forces), of the\n"
+    "              whole step (synthesis included), and whole steps per second, for each avatar\n"
+    "              count with T threads.\n"
+    "  video       Frames per second of the offline video export (simulation, VTK off-screen\n"
+    "              render, read-back, encoding) for the plaza scenario with N avatars; needs an\n"
+    "              X display (xvfb-run on a headless machine).\n"
     "\n"
     "Options:\n"
-    "  --mb SIZE     Size of the generated BVH in MB (1..2000, default 50)\n"
-    "  --repeat N    Runs per input, the best is reported (1..100, default 3)\n"
-    "  --json        One JSON object: io {\"bench\", \"bytes\", \"seconds\", \"mb_per_s\"};\n"
-    "                learn {\"bench\", \"load_seconds\", \"learn_seconds\", \"vaf\", \"scaling\": [...]}\n";
+    "  --mb SIZE       Size of the generated BVH in MB (1..2000, default 50)\n"
+    "  --repeat N      Runs per input, the best is reported (1..100, default 3)\n"
+    "  --model MODEL   Model file (maps, runtime, navigation, video; default: the bundled one)\n"
+    "  --style NAME    Style whose maps are trained (maps; default normal)\n"
+    "  --avatars L     Comma-separated avatar counts (runtime, navigation); one count (video)\n"
+    "  --threads T     Worker threads (runtime, navigation; default: the machine's cores)\n"
+    "  --seconds S     Seconds measured per count (runtime default 1, navigation default 2)\n"
+    "  --size WxH      Frame size (video; default 1280x720)\n"
+    "  --frames N      Frames rendered (video; default 150)\n"
+    "  --codec C       Video codec FOURCC (video; default avc1)\n"
+    "  --json          One JSON object: io {\"bench\", \"bytes\", \"seconds\", \"mb_per_s\"};\n"
+    "                  learn {\"bench\", \"load_seconds\", \"learn_seconds\", \"vaf\", \"scaling\": [...]};\n"
+    "                  the others {\"bench\", ...} with their figures\n";
 
 namespace {
 
@@ -232,7 +240,7 @@ EvaluatorTiming time_evaluators(const PhaseMaps& p, const char* who) {
 }
 
 int bench_maps(const Args& args) {
-  const std::string path = args.value("--model", SYNERGY_DEFAULT_MODEL);
+  const std::string path = args.value("--model", default_model_path());
   const Model m = load_model(path);
   const std::string style = args.value("--style", "normal");
   const int s = m.find_style(style);
@@ -265,7 +273,7 @@ int bench_maps(const Args& args) {
 }
 
 int bench_runtime(const Args& args) {
-  const Model m = load_model(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const Model m = load_model(args.value("--model", default_model_path()));
   std::vector<int> counts;
   {
     const std::string list = args.value("--avatars", "1,100,1000,10000");
@@ -325,7 +333,7 @@ int bench_runtime(const Args& args) {
 }
 
 int bench_navigation(const Args& args) {
-  const Model m = load_model(args.value("--model", SYNERGY_DEFAULT_MODEL));
+  const Model m = load_model(args.value("--model", default_model_path()));
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = args.integer("--threads", hw, 1, 256);
   const double seconds = args.number("--seconds", 2.0, 0.05, 600);

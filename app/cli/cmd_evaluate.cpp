@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "resources.h"
 #include "learn_args.h"
 #include "synthesis/evaluate.h"
 
@@ -22,14 +23,15 @@ const char* const kEvaluateHelp =
     "Options:\n"
     "  --model MODEL       Model file (default: the bundled default model)\n"
     "  --json              {\"styles\": [{\"name\", \"model_vaf\", \"synthesis_vaf\", ...}]}\n"
-    "  --label, --left-foot, --right-foot, --amc-fps, --samples: as for synergy learn\n";
+    "  --label, --left-foot, --right-foot, --amc-fps: as for synergy learn (the cycles are\n"
+    "                      resampled to the model's samples per cycle)\n";
 
 int run_evaluate(const std::vector<std::string>& argv) {
   std::vector<std::string> options = kLearnOptionNames;
   options.push_back("--model");
   Args a(argv, {"--json", "--per-cycle"}, options);
   if (a.positional().empty()) throw UsageError("no input file");
-  const Model model = load_model(a.value("--model", SYNERGY_DEFAULT_MODEL));
+  const Model model = load_model(a.value("--model", default_model_path()));
   LearnOptions o = learn_options(a, a.positional());
   o.parameters.samples = model.sample_count();
   const std::vector<LabelledClip> clips = load_clips(a.positional(), o);
