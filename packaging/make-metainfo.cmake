@@ -17,7 +17,7 @@ if(URL)
     "  <url type=\"bugtracker\">${URL}/issues</url>\n"
     "  <screenshots>\n"
     "    <screenshot type=\"default\">\n"
-    "      <caption>Four avatars meeting and changing emotion, with the learned sources, the oscillators and the live controls</caption>\n"
+    "      <caption>Four avatars meeting and changing emotion</caption>\n"
     "      <image>${img}/studio.png</image>\n"
     "    </screenshot>\n"
     "    <screenshot>\n"
