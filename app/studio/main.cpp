@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName(QStringLiteral("synergy-studio"));
   QApplication::setApplicationName(QStringLiteral("Synergy Studio"));
   QApplication::setApplicationVersion(QStringLiteral(SYNERGY_VERSION));
+  // The desktop entry's id, so shells match the window to the menu entry and its icon.
+  QGuiApplication::setDesktopFileName(QStringLiteral("io.github.synergy_studio.SynergyStudio"));
   QCommandLineParser cli;
   cli.setApplicationDescription(QStringLiteral(
       "Synergy Studio: self-organised character animation from synergies learned from motion capture.\n"
