@@ -40,6 +40,7 @@ add_library(synergy_core STATIC
   crowd/scenario.cpp
   crowd/simulation.cpp
   util/file_io.cpp
+  util/worker_pool.cpp
   util/sha256.cpp
   util/resources.cpp
 )

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-#include <thread>
 
 namespace synergy {
 
@@ -68,17 +67,13 @@ void Crowd::step(int threads) {
     step_range(0, n, x, scratch);
     return;
   }
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
+  pool_->run(threads, [this, n, threads](int t) {
     const int b = static_cast<int>(static_cast<long long>(n) * t / threads);
     const int e = static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
-    pool.emplace_back([this, b, e] {
-      Eigen::VectorXd x(model_.signal_count());
-      Eigen::MatrixXd scratch(model_.signal_count(), 3);
-      step_range(b, e, x, scratch);
-    });
-  }
-  for (auto& th : pool) th.join();
+    Eigen::VectorXd x(model_.signal_count());
+    Eigen::MatrixXd scratch(model_.signal_count(), 3);
+    step_range(b, e, x, scratch);
+  });
 }
 
 std::size_t Crowd::bytes_per_avatar() const {

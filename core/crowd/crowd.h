@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "drive/oscillator.h"
@@ -17,6 +18,7 @@
 #include "model/model.h"
 #include "synthesis/propagation.h"
 #include "synthesis/synthesis.h"
+#include "util/worker_pool.h"
 
 namespace synergy {
 
@@ -56,6 +58,7 @@ class Crowd {
   std::vector<PropagationState> props_;
   Clip frames_;  // one "frame" per avatar: its local joint transforms (the skeleton is shared)
   std::vector<Pose> poses_;
+  std::unique_ptr<WorkerPool> pool_ = std::make_unique<WorkerPool>();  // persistent workers
 };
 
 }  // namespace synergy

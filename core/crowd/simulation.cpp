@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <thread>
 
 #include "util/file_io.h"
 
@@ -210,14 +209,12 @@ void Simulation::run_blocks(int threads, void (Simulation::*part)(int, int, Scra
     (this->*part)(0, n_, scratch_[0]);
     return;
   }
-  std::vector<std::thread> pool;
-  pool.reserve(idx(threads));
-  for (int t = 0; t < threads; ++t) {
+  if (!pool_) pool_ = std::make_unique<WorkerPool>();
+  pool_->run(threads, [this, part, threads](int t) {
     const int b = static_cast<int>(static_cast<long long>(n_) * t / threads);
     const int e = static_cast<int>(static_cast<long long>(n_) * (t + 1) / threads);
-    pool.emplace_back([this, part, b, e, t] { (this->*part)(b, e, scratch_[idx(t)]); });
-  }
-  for (auto& th : pool) th.join();
+    (this->*part)(b, e, scratch_[idx(t)]);
+  });
 }
 
 void Simulation::update_coupling_targets() {

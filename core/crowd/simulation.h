@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@
 #include "model/model.h"
 #include "synthesis/propagation.h"
 #include "synthesis/synthesis.h"
+#include "util/worker_pool.h"
 
 namespace synergy {
 
@@ -192,6 +194,7 @@ class Simulation {
 
   UniformGrid grid_;
   std::vector<Scratch> scratch_;
+  std::unique_ptr<WorkerPool> pool_;  // persistent workers for the steps
   SimulationTiming timing_;
   // Running metrics.
   long long collisions_ = 0;
