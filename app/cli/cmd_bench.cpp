@@ -205,8 +205,9 @@ int bench_learn(const Args& args) {
 // Time of evaluating all maps of one oscillator at states around its cycle: the shared-kernel
 // evaluator against libsvm's svm_predict once per map (both give the same values).
 struct EvaluatorTiming {
-  double fast_us = 0, libsvm_us = 0;
+  double fast_us = 0, libsvm_us = 0, table_us = 0;
   double speedup() const { return libsvm_us / fast_us; }
+  double table_speedup() const { return libsvm_us / table_us; }
 };
 
 EvaluatorTiming time_evaluators(const PhaseMaps& p, const char* who) {
@@ -221,6 +222,19 @@ EvaluatorTiming time_evaluators(const PhaseMaps& p, const char* who) {
   }
   EvaluatorTiming t;
   t.fast_us = 1e6 * seconds_since(t0) / states;
+  // The tabulated evaluator, 50x more states (it is fast; the timer needs more work).
+  t0 = std::chrono::steady_clock::now();
+  for (int n = 0; n < 50 * states; ++n) {
+    const double a = 2 * std::numbers::pi * n / (50 * states);
+    p.predict_table(Eigen::Vector2d(std::cos(a), std::sin(a)), out);
+    sink += out.sum() / 50;
+  }
+  t.table_us = 1e6 * seconds_since(t0) / (50 * states);
+  for (int n = 0; n < states; ++n) {  // balance the sink: minus the kernel evaluator's sum
+    const double a = 2 * std::numbers::pi * n / states;
+    p.predict(Eigen::Vector2d(std::cos(a), std::sin(a)), out);
+    sink -= out.sum();
+  }
   t0 = std::chrono::steady_clock::now();
   for (int n = 0; n < states; ++n) {
     const double a = 2 * std::numbers::pi * n / states;
@@ -244,6 +258,16 @@ int bench_maps(const Args& args) {
   for (int j = 0; j < m.source_count(); ++j) maps.emplace_back(m.sources.col(j), m.delays.col(j), osc);
   const double train_s = seconds_since(t0);
   for (const auto& p : maps) worst = std::max(worst, p.residual_rms().maxCoeff());
+  // The tabulated evaluator against the kernel one, every source, in and beyond the annulus.
+  TableError table;
+  std::size_t table_bytes = 0;
+  for (const auto& p : maps) {
+    const TableError e = p.table_error();
+    table.annulus = std::max(table.annulus, e.annulus);
+    table.beyond = std::max(table.beyond, e.beyond);
+    table.inputs += e.inputs;
+    table_bytes += p.table_bytes();
+  }
   const EvaluatorTiming timing = time_evaluators(maps.front(), "bench maps");
   const PhaseMaps& p = maps.front();
   const double speedup = timing.speedup();
@@ -252,7 +276,13 @@ int bench_maps(const Args& args) {
                                 {"train_seconds", train_s}, {"worst_residual", worst},
                                 {"fast_us_per_oscillator", timing.fast_us},
                                 {"libsvm_us_per_oscillator", timing.libsvm_us},
-                                {"fast_vs_libsvm_speedup", speedup}}
+                                {"fast_vs_libsvm_speedup", speedup},
+                                {"table_us_per_oscillator", timing.table_us},
+                                {"table_vs_libsvm_speedup", timing.table_speedup()},
+                                {"table_error_annulus", table.annulus},
+                                {"table_error_beyond", table.beyond},
+                                {"table_error_inputs", table.inputs},
+                                {"table_bytes", table_bytes}}
                      .dump(2)
               << "\n";
     return 0;
@@ -261,6 +291,11 @@ int bench_maps(const Args& args) {
               m.source_count() * m.signal_count(), m.source_count(), m.signal_count(), train_s, worst);
   std::printf("evaluate: all %d maps of one oscillator: shared kernels %.1f us, svm_predict per map %.1f us: %.1fx\n",
               p.signal_count(), timing.fast_us, timing.libsvm_us, speedup);
+  std::printf("table:    %.3f us (%.0fx svm_predict, %.1fx shared kernels), %zu bytes for %d sources;\n"
+              "          max error vs shared kernels %.2e of the source SD in the annulus, %.2e beyond it"
+              " (%d inputs each)\n",
+              timing.table_us, timing.table_speedup(), timing.fast_us / timing.table_us, table_bytes,
+              m.source_count(), table.annulus, table.beyond, table.inputs);
   return 0;
 }
 
@@ -311,15 +346,18 @@ int bench_runtime(const Args& args) {
         std::printf("%6d avatars, %d thread(s): %10.0f avatar-steps/s (%.1f steps/s of the crowd)\n", n, t,
                     rate, rate / n);
     }
-  const double speedup = time_evaluators(maps.front(), "bench runtime").speedup();
+  const EvaluatorTiming timing = time_evaluators(maps.front(), "bench runtime");
+  const double speedup = timing.speedup();
   if (args.flag("--json")) {
     std::cout << nlohmann::json{{"results", results}, {"bytes_per_avatar", bytes},
-                                {"fast_vs_libsvm_speedup", speedup}, {"dt_s", CrowdOptions{}.dt}}
+                                {"fast_vs_libsvm_speedup", speedup},
+                                {"table_vs_libsvm_speedup", timing.table_speedup()}, {"dt_s", CrowdOptions{}.dt}}
                      .dump(2)
               << "\n";
   } else {
-    std::printf("state: %zu bytes per avatar; maps: shared kernels %.1fx faster than svm_predict per map\n", bytes,
-                speedup);
+    std::printf("state: %zu bytes per avatar; maps: shared kernels %.1fx faster than svm_predict per map, the"
+                " crowd's table %.0fx\n",
+                bytes, speedup, timing.table_speedup());
   }
   return 0;
 }

@@ -36,7 +36,7 @@ int run_evaluate(const std::vector<std::string>& argv) {
   const TrialSet set = build_trials(clips, &model.reference_rotations);
   nlohmann::json styles = nlohmann::json::array();
   if (!a.flag("--json"))
-    std::printf("%-16s %9s %9s %7s %7s %8s %8s %8s %8s\n", "style", "model", "synth", "svr", "speed",
+    std::printf("%-16s %9s %9s %9s %7s %7s %8s %8s %8s %8s\n", "style", "model", "synth", "synth-tab", "svr", "speed",
                 "turn", "captured", "skate", "captured");
   int skipped = 0;
   for (size_t t = 0; t < set.trials.size(); ++t) {
@@ -47,14 +47,15 @@ int run_evaluate(const std::vector<std::string>& argv) {
     }
     const StyleEvaluation e = evaluate_style(model, set, static_cast<int>(t), clips);
     styles.push_back({{"name", e.name}, {"model_vaf", e.model_vaf}, {"synthesis_vaf", e.synthesis_vaf},
+                      {"synthesis_vaf_table", e.synthesis_vaf_table},
                       {"svr_rms_max", e.svr_rms_max}, {"speed_ratio", e.speed_ratio},
                       {"turn_deg_per_cycle", e.turn_deg_per_cycle},
                       {"reference_turn_deg_per_cycle", e.reference_turn_deg_per_cycle},
                       {"foot_skate_cm_s", e.foot_skate_cm_s},
                       {"reference_foot_skate_cm_s", e.reference_foot_skate_cm_s}});
     if (!a.flag("--json"))
-      std::printf("%-16s %9.4f %9.4f %7.4f %7.3f %7.1f° %7.1f° %8.2f %8.2f\n", e.name.c_str(), e.model_vaf,
-                  e.synthesis_vaf, e.svr_rms_max, e.speed_ratio, e.turn_deg_per_cycle,
+      std::printf("%-16s %9.4f %9.4f %9.4f %7.4f %7.3f %7.1f° %7.1f° %8.2f %8.2f\n", e.name.c_str(), e.model_vaf,
+                  e.synthesis_vaf, e.synthesis_vaf_table, e.svr_rms_max, e.speed_ratio, e.turn_deg_per_cycle,
                   e.reference_turn_deg_per_cycle, e.foot_skate_cm_s, e.reference_foot_skate_cm_s);
   }
   if (a.flag("--json")) std::cout << nlohmann::json{{"styles", styles}}.dump(2) << "\n";

@@ -51,7 +51,7 @@ void Crowd::step_range(int begin, int end, Eigen::VectorXd& x, Eigen::MatrixXd& 
   for (int a = begin; a < end; ++a) {
     const StyleMix& mix = mixes_[mix_[a]];
     for (int j = 0; j < 3; ++j) st[j] = oscillators_[a][j];
-    joint_signals(maps_, mix, st, x, scratch);
+    joint_signals_table(maps_, mix, st, x, scratch);
     propagate_frame(model_, x, props_[a], frames_, a, poses_[a]);
     const VdpParams p{options_.drive.lambda, options_.drive.k, mix.omega0};
     oscillators_[a] = step_triple(oscillators_[a], {p, p, p}, options_.alpha, options_.dt);

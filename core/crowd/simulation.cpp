@@ -346,7 +346,7 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
     omega_[i] = omega;
     cycle_[i] = period_mix * omega_mix / omega;
     for (int j = 0; j < 3; ++j) s.states[idx(j)] = osc_[i][idx(j)];
-    joint_signals(maps_, s.mix, s.states, s.signals, s.maps);
+    joint_signals_table(maps_, s.mix, s.states, s.signals, s.maps);
     propagate_frame(model_, s.signals, props_[i], frames_, a, poses_[i]);
     const double k = scale_[i];
     if (k != 1)

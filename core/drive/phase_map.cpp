@@ -13,6 +13,7 @@ namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
 constexpr int kRadiusTable = 256;
+using TableValue = float;  // storage of the tabulated evaluator (float: half the memory traffic)
 
 void quiet(const char*) {}
 
@@ -66,6 +67,27 @@ struct PhaseMaps::Impl {
   Eigen::MatrixXd coef;                 // inputs x I: dual coefficients of every map
   Eigen::MatrixXd coef_rows;            // I x inputs: the same, one contiguous column per input
   Eigen::VectorXd rho;                  // I
+  // Tabulated evaluator: for direction node k (of tp) and radius node l (of tr), the I values
+  // and then the I derivatives along the direction (times the node spacing) at
+  // table[(k * tr + l) * 2 I].
+  int tp = 0, tr = 0;
+  std::vector<TableValue> table;
+
+  // Direction of x as a fraction of the turn from -pi, and the cycle's radius there.
+  double turn_fraction(const Eigen::Vector2d& x) const {
+    return (std::atan2(x.y(), x.x()) + std::numbers::pi) / kTwoPi;
+  }
+  double cycle_radius(double fraction) const {
+    const double a = (fraction - std::floor(fraction)) * kRadiusTable;  // any fraction, wrapped
+    const int k = static_cast<int>(a) % kRadiusTable;
+    const double u = a - std::floor(a);
+    return (1 - u) * radius_table[static_cast<size_t>(k)] + u * radius_table[static_cast<size_t>((k + 1) % kRadiusTable)];
+  }
+  // The input at direction `fraction` and relative radius c.
+  Eigen::Vector2d at(double fraction, double c) const {
+    const double a = -std::numbers::pi + kTwoPi * fraction;
+    return c * cycle_radius(fraction) * Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
 
   ~Impl() {
     for (svm_model* m : models) svm_free_and_destroy_model(&m);
@@ -184,6 +206,31 @@ PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delay
     d.rho(i) = model->rho[0];
   }
   d.coef_rows = d.coef.transpose();
+
+  // The table: predict at the nodes, and its derivative along the direction by a central
+  // difference (step 1e-7 turns: truncation ~1e-14, rounding ~1e-9 of a unit source).
+  if (o.table_phases < kRadiusTable || o.table_phases % kRadiusTable != 0 || o.table_radii < 2 || o.table_radii > 16)
+    throw std::invalid_argument("PhaseMaps: table_phases must be a multiple of 256, table_radii 2..16");
+  d.tp = o.table_phases;
+  d.tr = o.table_radii;
+  const size_t I = static_cast<size_t>(d.signals);
+  d.table.assign(static_cast<size_t>(d.tp) * static_cast<size_t>(d.tr) * 2 * I, 0.0);
+  Eigen::VectorXd v(d.signals), lo(d.signals), hi(d.signals);
+  const double delta = 1e-7;
+  for (int k = 0; k < d.tp; ++k)
+    for (int l = 0; l < d.tr; ++l) {
+      const double f = static_cast<double>(k) / d.tp;
+      const double c = d.r_min + (d.r_max - d.r_min) * l / (d.tr - 1);
+      predict(d.at(f, c), v);
+      predict(d.at(f - delta, c), lo);
+      predict(d.at(f + delta, c), hi);
+      TableValue* row = &d.table[(static_cast<size_t>(k) * static_cast<size_t>(d.tr) + static_cast<size_t>(l)) * 2 * I];
+      const double scale = 1.0 / d.tp / (2 * delta);  // d/d(node index)
+      for (size_t i = 0; i < I; ++i) {
+        row[i] = static_cast<TableValue>(v(static_cast<Eigen::Index>(i)));
+        row[I + i] = static_cast<TableValue>((hi(static_cast<Eigen::Index>(i)) - lo(static_cast<Eigen::Index>(i))) * scale);
+      }
+    }
 }
 
 PhaseMaps::~PhaseMaps() = default;
@@ -229,6 +276,82 @@ void PhaseMaps::predict(const Eigen::Vector2d& input, Eigen::Ref<Eigen::VectorXd
     out.noalias() += std::exp(-q) * d.coef_rows.col(static_cast<Eigen::Index>(k));
   }
 }
+
+void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
+  const Impl& d = *impl_;
+  const int I = d.signals;
+  Eigen::Vector2d x = input;
+  double r = x.norm();
+  if (!(r > 1e-12)) {  // as clamp: the origin goes to the first cycle sample's direction
+    x = d.cycle[0] * d.r_min;
+    r = x.norm();
+  }
+  const double f = d.turn_fraction(x);
+  const double c = std::clamp(r / d.cycle_radius(f), d.r_min, d.r_max);
+  // Direction: interval k .. k+1 of the table, at t in [0, 1).
+  const double u = f * d.tp;
+  const double fl = std::floor(u);
+  const double t = u - fl;
+  const int k0 = static_cast<int>(fl) % d.tp, k1 = (k0 + 1) % d.tp;
+  // Radius: cubic Lagrange through the 4 nodes around it (2 when the table has fewer than 4).
+  const int np = std::min(d.tr, 4);
+  const double sr = (c - d.r_min) / (d.r_max - d.r_min) * (d.tr - 1);  // in node units
+  const int l0 = std::clamp(static_cast<int>(std::floor(sr)) - (np - 2) / 2, 0, d.tr - np);
+  double lag[4];
+  for (int l = 0; l < np; ++l) {
+    double v = 1;
+    for (int q = 0; q < np; ++q)
+      if (q != l) v *= (sr - l0 - q) / (l - q);
+    lag[l] = v;
+  }
+  // Cubic Hermite basis in t.
+  const double t2 = t * t, t3 = t2 * t;
+  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = 3 * t2 - 2 * t3, h11 = t3 - t2;
+  const size_t stride = 2 * static_cast<size_t>(I);
+  const TableValue* a0 = &d.table[(static_cast<size_t>(k0) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) * stride];
+  const TableValue* b0 = &d.table[(static_cast<size_t>(k1) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) * stride];
+  for (int i = 0; i < I; ++i) out[i] = 0;
+  for (int l = 0; l < np; ++l) {
+    const TableValue* a = a0 + static_cast<size_t>(l) * stride;
+    const TableValue* b = b0 + static_cast<size_t>(l) * stride;
+    const double wa = lag[l] * h00, wb = lag[l] * h01, wda = lag[l] * h10, wdb = lag[l] * h11;
+    for (int i = 0; i < I; ++i) out[i] += wa * a[i] + wb * b[i] + (wda * a[I + i] + wdb * b[I + i]);
+  }
+}
+
+void PhaseMaps::predict_table(const Eigen::Vector2d& input, Eigen::Ref<Eigen::VectorXd> out) const {
+  if (out.size() != impl_->signals) throw std::invalid_argument("PhaseMaps::predict_table: wrong output size");
+  predict_table(input, out.data());
+}
+
+TableError PhaseMaps::table_error(int inputs) const {
+  const Impl& d = *impl_;
+  TableError e;
+  e.inputs = std::max(inputs, 1);
+  Eigen::VectorXd exact(d.signals), table(d.signals);
+  // Directions and radii from two incommensurate sequences (golden-ratio steps): every part of
+  // the annulus and of the table's intervals gets covered, the same inputs every time.
+  const double g1 = 0.6180339887498949, g2 = 0.7548776662466927;
+  for (int n = 0; n < e.inputs; ++n) {
+    const double f = std::fmod(0.5 + g1 * n, 1.0), v = std::fmod(0.5 + g2 * n, 1.0);
+    // Inside: every relative radius of the annulus. Beyond: below it (0.05 .. r_min) for half
+    // the inputs, above it (r_max .. 5) for the other half.
+    const double inside = d.r_min + (d.r_max - d.r_min) * v;
+    const double beyond = n % 2 == 0 ? 0.05 + (d.r_min - 0.05) * v : d.r_max + (5 - d.r_max) * v;
+    for (int region = 0; region < 2; ++region) {
+      const Eigen::Vector2d x = d.at(f, region == 0 ? inside : beyond);
+      predict(x, exact);
+      predict_table(x, table.data());
+      const double err = (table - exact).cwiseAbs().maxCoeff() / std::max(d.source_sd, 1e-300);
+      (region == 0 ? e.annulus : e.beyond) = std::max(region == 0 ? e.annulus : e.beyond, err);
+    }
+  }
+  return e;
+}
+
+double PhaseMaps::source_sd() const { return impl_->source_sd; }
+
+std::size_t PhaseMaps::table_bytes() const { return impl_->table.size() * sizeof(TableValue); }
 
 Eigen::MatrixXd PhaseMaps::targets() const { return impl_->targets; }
 

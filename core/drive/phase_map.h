@@ -30,6 +30,19 @@ struct PhaseMapOptions {
   double sigma_spacings = 1.0;
   double c_factor = 10;
   double epsilon_fraction = 0.002;
+  // Tabulated evaluator (predict_table): nodes in the direction of the clamped input (a
+  // multiple of 256, the radius table's resolution, so table intervals never straddle one of
+  // its kinks) and in its relative radius across the annulus (>= 2).
+  int table_phases = 512;
+  int table_radii = 9;
+};
+
+// Largest difference between the tabulated and the kernel evaluator, relative to the source's
+// standard deviation, over sampled inputs.
+struct TableError {
+  double annulus = 0;  // inputs inside the trained annulus (every radius in it)
+  double beyond = 0;   // inputs off it (radii 0.05 .. 5 of the cycle's), clamped by both
+  int inputs = 0;      // how many inputs were compared (per region)
 };
 
 // The maps of ONE oscillator: every signal's delayed copy of that oscillator's source.
@@ -59,6 +72,17 @@ class PhaseMaps {
   // All maps at once, sharing the kernel values (every map was trained on the same inputs):
   // equals predict_libsvm to rounding. `out` gets one value per signal.
   void predict(const Eigen::Vector2d& input, Eigen::Ref<Eigen::VectorXd> out) const;
+
+  // Tabulated evaluator for crowds: predict's values at a grid of directions x relative radii
+  // of the clamped input (built with the maps), cubic Hermite in the direction (values and
+  // derivatives) and linear in the radius. Differs from predict by at most table_error(); no
+  // allocation, about 20x faster than predict. `out` gets one value per signal.
+  void predict_table(const Eigen::Vector2d& input, double* out) const;
+  void predict_table(const Eigen::Vector2d& input, Eigen::Ref<Eigen::VectorXd> out) const;
+  // Measures predict_table against predict on `inputs` directions x radii (deterministic).
+  TableError table_error(int inputs = 20000) const;
+  double source_sd() const;  // of the source the maps were trained on
+  std::size_t table_bytes() const;
 
   // Fit on the cycle: residual RMS of every map, on the states halfway between the training
   // samples, relative to the source's standard deviation; the training targets and the

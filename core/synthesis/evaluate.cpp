@@ -67,7 +67,8 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   const double dt = period / (N * sub);
   const VdpParams osc{drive.lambda, drive.k, mix.omega0};
   Eigen::VectorXd x(I);
-  Eigen::MatrixXd scratch, synth(N, I);
+  Eigen::VectorXd xt(I);
+  Eigen::MatrixXd scratch, scratch_t, synth(N, I), synth_t(N, I);
   Clip clip;
   clip.skeleton = m.skeleton;
   clip.up_axis = m.up_axis;
@@ -82,7 +83,11 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   for (int c = 0; c < cycles; ++c)
     for (int k = 0; k < N; ++k) {
       joint_signals(maps, mix, st, x, scratch);
-      if (c == settle) synth.row(k) = x.transpose();
+      if (c == settle) {
+        synth.row(k) = x.transpose();
+        joint_signals_table(maps, mix, st, xt, scratch_t);
+        synth_t.row(k) = xt.transpose();
+      }
       propagate_frame(m, x, ps, clip, 0, pose);
       if (c == settle && k == 0) start_heading = ps.heading_rad;
       // Walked distance: the sum of whole-cycle displacements (a curved path's arc, without
@@ -102,6 +107,7 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
         for (auto& o : st) o = step_vdp(o, osc, dt);
     }
   e.synthesis_vaf = vaf({trial.cycle}, {synth});
+  e.synthesis_vaf_table = vaf({trial.cycle}, {synth_t});
   path += (ps.ground - cycle_start).norm();  // the last cycle (one frame short)
   const double secs = (cycles - settle) * period;
   const double speed = path / secs;

@@ -14,6 +14,7 @@ struct StyleEvaluation {
   std::string name;
   double model_vaf = 0;        // eq. 1 model (the model's weights and means) vs the averaged cycle
   double synthesis_vaf = 0;    // one cycle from oscillators + SVR maps vs the same
+  double synthesis_vaf_table = 0;  // the same with the tabulated maps (the crowd runtime's)
   double svr_rms_max = 0;      // worst map residual, relative to the source SD
   double speed_ratio = 0;      // synthesized / captured walking speed, both per hip height
   double turn_deg_per_cycle = 0;           // of the synthesized walk (positive: left)

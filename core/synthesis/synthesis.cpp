@@ -51,6 +51,17 @@ void joint_signals(const std::vector<PhaseMaps>& maps, const StyleMix& mix,
   out = mix.means + (mix.weights.cwiseProduct(scratch)).rowwise().sum();
 }
 
+void joint_signals_table(const std::vector<PhaseMaps>& maps, const StyleMix& mix,
+                         const std::vector<OscState>& states, Eigen::Ref<Eigen::VectorXd> out,
+                         Eigen::MatrixXd& scratch) {
+  const int J = static_cast<int>(maps.size());
+  const int I = maps.empty() ? 0 : maps[0].signal_count();
+  if (scratch.rows() != I || scratch.cols() != J) scratch.resize(I, J);
+  for (int j = 0; j < J; ++j)
+    maps[j].predict_table(maps[j].normalise(states[static_cast<size_t>(j)], mix.omega0), scratch.col(j).data());
+  out = mix.means + (mix.weights.cwiseProduct(scratch)).rowwise().sum();
+}
+
 void pose_frame(const Model& model, const Eigen::VectorXd& x, const Eigen::Vector2d& ground,
                 double heading, Clip& clip, int frame) {
   const int up = model.up_axis;

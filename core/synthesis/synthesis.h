@@ -56,6 +56,12 @@ void joint_signals(const std::vector<PhaseMaps>& maps, const StyleMix& mix,
                    const std::vector<OscState>& states, Eigen::Ref<Eigen::VectorXd> out,
                    Eigen::MatrixXd& scratch);
 
+// The same with the tabulated maps (PhaseMaps::predict_table, within its measured table_error of
+// joint_signals' maps): what the crowd runtimes use. No allocation once `scratch` has its size.
+void joint_signals_table(const std::vector<PhaseMaps>& maps, const StyleMix& mix,
+                         const std::vector<OscState>& states, Eigen::Ref<Eigen::VectorXd> out,
+                         Eigen::MatrixXd& scratch);
+
 // Writes one frame of `clip` (whose skeleton is the model's) from joint signals, with the pelvis
 // at floor position `ground` (the two non-up axes) and heading `heading_rad`.
 void pose_frame(const Model& model, const Eigen::VectorXd& signals, const Eigen::Vector2d& ground,

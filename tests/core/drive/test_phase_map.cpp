@@ -67,6 +67,32 @@ class TestPhaseMap : public QObject {
       }
     QVERIFY2(worst < 0.05, qPrintable(QString::number(worst)));  // sources have unit RMS
   }
+
+  void tableStaysWithinItsBound() {
+    // The crowd's tabulated evaluator against the kernel evaluator, every source, inside the
+    // annulus and beyond it (clamped): below 1e-3 of the source SD (docs/drive.md).
+    const Model& m = bundled();
+    for (int j = 0; j < m.source_count(); ++j) {
+      const PhaseMaps maps(m.sources.col(j), m.delays.col(j), normal_oscillator());
+      const TableError e = maps.table_error(20000);
+      QVERIFY2(e.annulus < 1e-3 && e.beyond < 1e-3,
+               qPrintable(QString("source %1: %2 / %3").arg(j).arg(e.annulus).arg(e.beyond)));
+      // And the check can fail: a coarse table (256 directions, 2 radii) is measurably worse.
+      PhaseMapOptions coarse;
+      coarse.table_phases = 256;
+      coarse.table_radii = 2;
+      const PhaseMaps rough(m.sources.col(j), m.delays.col(j), normal_oscillator(), coarse);
+      const TableError r = rough.table_error(20000);
+      QVERIFY2(r.annulus > e.annulus, qPrintable(QString("%1 vs %2").arg(r.annulus).arg(e.annulus)));
+      // Spot check at the origin and far out (the clamp's cases), and the Ref overload.
+      Eigen::VectorXd a(maps.signal_count()), b(maps.signal_count());
+      for (const Eigen::Vector2d& x : {Eigen::Vector2d(0, 0), Eigen::Vector2d(40, -3), Eigen::Vector2d(-0.01, 0.02)}) {
+        maps.predict(x, a);
+        maps.predict_table(x, b);
+        QVERIFY2((a - b).cwiseAbs().maxCoeff() < 1e-3 * maps.source_sd(), qPrintable(QString::number((a - b).cwiseAbs().maxCoeff())));
+      }
+    }
+  }
 };
 
 QTEST_GUILESS_MAIN(TestPhaseMap)
