@@ -38,8 +38,18 @@ double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const N
   return repulsion({std::cos(phi), std::sin(phi)}, direction, d_m, n);
 }
 
+double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n) {
+  if (d_m > n.avoid_range_m) return 0;
+  return repulsion(heading, direction, d_m, n);
+}
+
 double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
                const Eigen::Vector2d& vj, const NavigationParams& n) {
+  return h_pcoll(Eigen::Vector2d(std::cos(phi), std::sin(phi)), pi, vi, pj, vj, n);
+}
+
+double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
+               const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n) {
   const Eigen::Vector2d vij = vj - vi, dij = pj - pi;
   const double approach = vij.dot(dij);
   const double vv = vij.squaredNorm();
@@ -48,7 +58,7 @@ double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
   const Eigen::Vector2d u = pj + tau * vj - pi;
   const double d = u.norm();
   if (d > n.pcoll_range_m) return 0;
-  return repulsion({std::cos(phi), std::sin(phi)}, u, d, n);
+  return repulsion(heading, u, d, n);
 }
 
 HeadingStep heading_control(const HeadingState& s, double rate, double actual, double cycle_s, double dt,

@@ -52,6 +52,12 @@ double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const N
 double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
                const Eigen::Vector2d& vj, const NavigationParams& n);
 
+// The same two terms with the heading given as its unit vector (cos phi, sin phi), computed once
+// per avatar instead of once per neighbour; identical results.
+double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n);
+double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
+               const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n);
+
 // The heading controller's state (all angles unwrapped, radians).
 struct HeadingState {
   double desired_rad = 0;   // phi_i of the navigation dynamics (eq. 11 integrated)

@@ -250,6 +250,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     const size_t i = idx(a);
     const Eigen::Vector2d p = pos_[i];
     const double phi = heading_[i].desired_rad;
+    const Eigen::Vector2d hv(std::cos(phi), std::sin(phi));  // once, not per neighbour
     // Goal (a follower's goal is its leader), then neighbours and obstacles.
     double rate = 0;
     const int leader = follow_[i];
@@ -274,8 +275,8 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
       const double dist = d.norm();
       nearest = std::min(nearest, dist);
       if (!other_groups || group_[idx(j)] != group_[i]) nearest_for_emotion = std::min(nearest_for_emotion, dist);
-      rate += nav.avoid_gain * h_avoid(phi, d, dist, nav);
-      rate += nav.pcoll_gain * h_pcoll(phi, p, vel_[i], pos_[idx(j)], vel_[idx(j)], nav);
+      rate += nav.avoid_gain * h_avoid(hv, d, dist, nav);
+      rate += nav.pcoll_gain * h_pcoll(hv, p, vel_[i], pos_[idx(j)], vel_[idx(j)], nav);
       if (j > a && dist < options_.collision_m) {
         const auto& old = contacts_[i];
         if (std::find(old.begin(), old.end(), j) == old.end()) ++new_hits;
@@ -285,7 +286,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     for (const Obstacle& o : scenario_.obstacles) {
       const Eigen::Vector2d d = o.center_m - p;
       const double surface = std::max(0.0, d.norm() - o.radius_m);
-      rate += nav.avoid_gain * h_avoid(phi, d, surface, nav);
+      rate += nav.avoid_gain * h_avoid(hv, d, surface, nav);
     }
     nearest_m_[i] = nearest;
     new_collisions_[i] = new_hits;
