@@ -277,6 +277,10 @@ void PhaseMaps::predict(const Eigen::Vector2d& input, Eigen::Ref<Eigen::VectorXd
   }
 }
 
+// Compiled twice: for x86-64-v3 (AVX2) where the processor has it, and the baseline.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
 void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
   const Impl& d = *impl_;
   const int I = d.signals;
@@ -310,12 +314,34 @@ void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
   const size_t stride = 2 * static_cast<size_t>(I);
   const TableValue* a0 = &d.table[(static_cast<size_t>(k0) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) * stride];
   const TableValue* b0 = &d.table[(static_cast<size_t>(k1) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) * stride];
-  for (int i = 0; i < I; ++i) out[i] = 0;
+  // Single precision like the table (its rounding, ~1e-7 of a unit source, is far below the
+  // interpolation error); blocks of 8 signals with all terms in one pass so the compiler
+  // vectorises them.
+  float wa[4], wb[4], wda[4], wdb[4];
   for (int l = 0; l < np; ++l) {
-    const TableValue* a = a0 + static_cast<size_t>(l) * stride;
-    const TableValue* b = b0 + static_cast<size_t>(l) * stride;
-    const double wa = lag[l] * h00, wb = lag[l] * h01, wda = lag[l] * h10, wdb = lag[l] * h11;
-    for (int i = 0; i < I; ++i) out[i] += wa * a[i] + wb * b[i] + (wda * a[I + i] + wdb * b[I + i]);
+    wa[l] = static_cast<float>(lag[l] * h00);
+    wb[l] = static_cast<float>(lag[l] * h01);
+    wda[l] = static_cast<float>(lag[l] * h10);
+    wdb[l] = static_cast<float>(lag[l] * h11);
+  }
+  int i0 = 0;
+  for (; i0 + 8 <= I; i0 += 8) {
+    float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (int l = 0; l < np; ++l) {
+      const TableValue* a = a0 + static_cast<size_t>(l) * stride + i0;
+      const TableValue* b = b0 + static_cast<size_t>(l) * stride + i0;
+      for (int v = 0; v < 8; ++v) acc[v] += wa[l] * a[v] + wb[l] * b[v] + wda[l] * a[I + v] + wdb[l] * b[I + v];
+    }
+    for (int v = 0; v < 8; ++v) out[i0 + v] = acc[v];
+  }
+  for (; i0 < I; ++i0) {
+    float acc = 0;
+    for (int l = 0; l < np; ++l) {
+      const TableValue* a = a0 + static_cast<size_t>(l) * stride + i0;
+      const TableValue* b = b0 + static_cast<size_t>(l) * stride + i0;
+      acc += wa[l] * a[0] + wb[l] * b[0] + wda[l] * a[I] + wdb[l] * b[I];
+    }
+    out[i0] = acc;
   }
 }
 
