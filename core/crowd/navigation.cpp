@@ -21,10 +21,12 @@ namespace {
 // sin(Delta phi) exp(-Delta phi^2 / 2 sigma_phi^2) exp(-d^2 / 2 sigma_d^2) for a unit heading h
 // and a direction u toward the other, zero for |Delta phi| >= pi/2 (u behind the heading).
 double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double d, const NavigationParams& n) {
+  const double hu = h.dot(u);
+  if (!(hu > 0)) return 0;  // |Delta phi| >= pi/2 (tested before the square root: same result)
   const double norm = u.norm();
   if (norm < 1e-12) return 0;
-  const double c = h.dot(u) / norm;                     // cos(Delta phi)
-  if (c <= 0) return 0;                                 // |Delta phi| >= pi/2
+  const double c = hu / norm;                           // cos(Delta phi)
+  if (c <= 0) return 0;
   const double s = (h.y() * u.x() - h.x() * u.y()) / norm;  // sin(phi_i - phi_ij)
   const double dphi = std::atan2(s, c);
   const double sp = n.sigma_phi_rad, sd = n.sigma_d_m;
@@ -56,6 +58,7 @@ double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const 
   if (approach >= 0 || vv < 1e-12) return 0;  // not approaching each other
   const double tau = -approach / vv;
   const Eigen::Vector2d u = pj + tau * vj - pi;
+  if (!(heading.dot(u) > 0)) return 0;  // behind: repulsion would give 0 (skip the square root)
   const double d = u.norm();
   if (d > n.pcoll_range_m) return 0;
   return repulsion(heading, u, d, n);
