@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "mocap/rotation.h"
 #include "mocap/signals.h"
@@ -30,11 +31,12 @@ double foot_yaw(const Model& m, const Pose& pose, int foot) {
 
 double wrap(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
-// Whether joint j is the pelvis or below it (parents precede children).
-bool below(const Skeleton& s, int j, int pelvis) {
-  for (; j >= 0; j = s.joints[static_cast<size_t>(j)].parent)
-    if (j == pelvis) return true;
-  return false;
+// Marks the pelvis and the joints below it (parents precede children: one pass).
+void mark_below(const Skeleton& s, int pelvis, char* below) {
+  for (size_t j = 0; j < s.joints.size(); ++j) {
+    const int p = s.joints[j].parent;
+    below[j] = static_cast<int>(j) == pelvis || (p >= 0 && below[static_cast<size_t>(p)]);
+  }
 }
 
 }  // namespace
@@ -53,6 +55,15 @@ void propagate_frame(const Model& m, const Eigen::VectorXd& x, PropagationState&
   const int stance = pose.positions[m.feet.left](up) <= pose.positions[m.feet.right](up) ? m.feet.left
                                                                                       : m.feet.right;
   const Skeleton& sk = m.skeleton;
+  constexpr int kStack = 256;
+  char stack_mask[kStack];
+  std::vector<char> heap_mask;
+  char* below = stack_mask;
+  if (n > kStack) {
+    heap_mask.resize(static_cast<size_t>(n));
+    below = heap_mask.data();
+  }
+  mark_below(sk, m.pelvis, below);
   if (stance == s.stance) {
     // Undo the stance foot's slide and turn: rotate about the vertical through the foot's
     // anchor and translate, applied to the pelvis's floor position and heading.
@@ -78,7 +89,7 @@ void propagate_frame(const Model& m, const Eigen::VectorXd& x, PropagationState&
     // ...and the same motion of the world pose: about the vertical through the pelvis, then
     // to its new floor position.
     for (int j = 0; j < n; ++j) {
-      if (!below(sk, j, m.pelvis)) continue;
+      if (!below[j]) continue;
       Eigen::Vector3d& p = pose.positions[j];
       const double d0 = p(a0) - pelvis_world(a0), d1 = p(a1) - pelvis_world(a1);
       p(a0) = moved(a0) + c * d0 - sn * d1;
@@ -99,7 +110,7 @@ void propagate_frame(const Model& m, const Eigen::VectorXd& x, PropagationState&
   }
   clip.translation(frame, m.pelvis)(up) -= low;
   for (int j = 0; j < n; ++j)
-    if (below(sk, j, m.pelvis)) pose.positions[j](up) -= low;
+    if (below[j]) pose.positions[j](up) -= low;
 }
 
 }  // namespace synergy

@@ -59,7 +59,9 @@ void joint_signals_table(const std::vector<PhaseMaps>& maps, const StyleMix& mix
   if (scratch.rows() != I || scratch.cols() != J) scratch.resize(I, J);
   for (int j = 0; j < J; ++j)
     maps[j].predict_table(maps[j].normalise(states[static_cast<size_t>(j)], mix.omega0), scratch.col(j).data());
-  out = mix.means + (mix.weights.cwiseProduct(scratch)).rowwise().sum();
+  // Eq. 7 column by column (both matrices are column-major I x J).
+  out = mix.means;
+  for (int j = 0; j < J; ++j) out.array() += mix.weights.col(j).array() * scratch.col(j).array();
 }
 
 void pose_frame(const Model& model, const Eigen::VectorXd& x, const Eigen::Vector2d& ground,
