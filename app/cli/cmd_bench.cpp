@@ -24,7 +24,7 @@ namespace synergy::cli {
 const char* const kBenchHelp =
     "Usage: synergy bench io [--mb SIZE] [--repeat N] [--json] [FILE.bvh...]\n"
     "       synergy bench learn [--json] FILE...\n"
-    "       synergy bench maps [--model MODEL] [--style NAME] [--json]\n"
+    "       synergy bench maps [--model MODEL] [--style NAME] [--table-phases P] [--table-radii R] [--json]\n"
     "       synergy bench runtime [--avatars 1,100,1000,10000] [--threads T] [--seconds S] [--json]\n"
     "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S] [--json]\n"
     "       synergy bench video [--avatars 50] [--size 1280x720] [--frames 150] [--codec avc1] [--json]\n"
@@ -39,7 +39,10 @@ const char* const kBenchHelp =
     "\n"
     "maps   Time of training the SVR phase-space maps of all sources of a model (default: the\n"
     "     bundled one, style normal), their worst residual, and the speed of the shared-kernel\n"
-    "     evaluator against calling libsvm's svm_predict once per map.\n"
+    "     evaluator against calling libsvm's svm_predict once per map; the tabulated evaluator\n"
+    "     the crowds use (P directions, a multiple of 256, default 512; R relative radii across\n"
+    "     the annulus, 2..16, default 9): its speed and its largest error against the kernel\n"
+    "     evaluator, relative to the source SD, inside the annulus and beyond it.\n"
     "\n"
     "runtime  Full crowd steps per second (oscillators + maps + synthesis + kinematics +\n"
     "     propagation) of the bundled model for each avatar count, with 1 and T threads\n"
@@ -255,7 +258,11 @@ int bench_maps(const Args& args) {
   auto t0 = std::chrono::steady_clock::now();
   std::vector<PhaseMaps> maps;
   double worst = 0;
-  for (int j = 0; j < m.source_count(); ++j) maps.emplace_back(m.sources.col(j), m.delays.col(j), osc);
+  PhaseMapOptions options;
+  options.table_phases = args.integer("--table-phases", options.table_phases, 256, 8192);
+  options.table_radii = args.integer("--table-radii", options.table_radii, 2, 16);
+  if (options.table_phases % 256 != 0) throw UsageError("--table-phases: expected a multiple of 256");
+  for (int j = 0; j < m.source_count(); ++j) maps.emplace_back(m.sources.col(j), m.delays.col(j), osc, options);
   const double train_s = seconds_since(t0);
   for (const auto& p : maps) worst = std::max(worst, p.residual_rms().maxCoeff());
   // The tabulated evaluator against the kernel one, every source, in and beyond the annulus.
@@ -422,7 +429,8 @@ int bench_navigation(const Args& args) {
 
 int run_bench(const std::vector<std::string>& argv) {
   if (!argv.empty() && argv[0] == "video") return run_bench_video({argv.begin() + 1, argv.end()});
-  Args args(argv, {"--json"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds"});
+  Args args(argv, {"--json"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds",
+                                      "--table-phases", "--table-radii"});
   if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, maps, runtime, navigation, video)");
   if (args.positional()[0] == "io") return bench_io(args);
   if (args.positional()[0] == "learn") return bench_learn(args);
