@@ -41,6 +41,8 @@ void UniformGrid::build(const std::vector<Eigen::Vector2d>& positions, double ra
   for (int i = 0; i < n; ++i) order_[static_cast<size_t>(start_[static_cast<size_t>(cell_of_[i])]++)] = i;
   for (size_t c = cells; c > 0; --c) start_[c] = start_[c - 1];
   start_[0] = 0;
+  sorted_.resize(static_cast<size_t>(n));
+  for (size_t k = 0; k < static_cast<size_t>(n); ++k) sorted_[k] = positions[static_cast<size_t>(order_[k])];
 }
 
 std::vector<int> brute_force_neighbours(const std::vector<Eigen::Vector2d>& positions, int i, double radius_m) {

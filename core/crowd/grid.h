@@ -29,7 +29,7 @@ class UniformGrid {
         const int c = y * nx_ + x;
         for (int k = start_[static_cast<size_t>(c)]; k < start_[static_cast<size_t>(c) + 1]; ++k) {
           const int j = order_[static_cast<size_t>(k)];
-          if (j != i && ((*positions_)[static_cast<size_t>(j)] - p).squaredNorm() <= r2) f(j);
+          if (j != i && (sorted_[static_cast<size_t>(k)] - p).squaredNorm() <= r2) f(j);
         }
       }
   }
@@ -46,6 +46,7 @@ class UniformGrid {
   int nx_ = 1, ny_ = 1;
   std::vector<int> start_;  // cells + 1 offsets into order_
   std::vector<int> order_;  // point indices sorted by cell
+  std::vector<Eigen::Vector2d> sorted_;  // their positions in that order (a sequential scan)
   std::vector<int> cell_of_;
 };
 
