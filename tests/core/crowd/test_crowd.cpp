@@ -1,13 +1,45 @@
 // The crowd runtime: avatars walk, and results are bit-identical for any thread count.
 #include <QtTest>
 
+#include <atomic>
+#include <stdexcept>
+
 #include "crowd/crowd.h"
+#include "util/worker_pool.h"
 
 using namespace synergy;
 
 class TestCrowd : public QObject {
   Q_OBJECT
  private Q_SLOTS:
+  void workerPoolRunsEveryBlockOnceAndRethrows() {
+    WorkerPool pool;
+    for (int round = 0; round < 200; ++round) {
+      const int blocks = 1 + round % 5;  // the pool keeps its workers when fewer are needed
+      std::atomic<int> runs[5] = {0, 0, 0, 0, 0};
+      pool.run(blocks, [&](int b) { runs[b].fetch_add(1); });
+      for (int b = 0; b < 5; ++b) QCOMPARE(runs[b].load(), b < blocks ? 1 : 0);
+    }
+    QCOMPARE(pool.workers(), 4);
+    // An exception in a worker's block reaches the caller after every block has finished; the
+    // pool still works afterwards.
+    std::atomic<int> done{0};
+    bool thrown = false;
+    try {
+      pool.run(3, [&](int b) {
+        if (b == 2) throw std::runtime_error("block 2");
+        done.fetch_add(1);
+      });
+    } catch (const std::runtime_error& e) {
+      thrown = std::string(e.what()) == "block 2";
+    }
+    QVERIFY(thrown);
+    QCOMPARE(done.load(), 2);
+    std::atomic<int> again{0};
+    pool.run(3, [&](int) { again.fetch_add(1); });
+    QCOMPARE(again.load(), 3);
+  }
+
   void bitIdenticalForAnyThreadCount() {
     const Model m = load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json");
     const std::vector<StyleMix> mixes = {style_mix(m, m.find_style("normal")), style_mix(m, m.find_style("sad"))};
