@@ -3,7 +3,6 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-#include <thread>
 
 namespace synergy {
 
@@ -52,7 +51,7 @@ void Crowd::step_range(int begin, int end, Eigen::VectorXd& x, Eigen::MatrixXd& 
   for (int a = begin; a < end; ++a) {
     const StyleMix& mix = mixes_[mix_[a]];
     for (int j = 0; j < 3; ++j) st[j] = oscillators_[a][j];
-    joint_signals(maps_, mix, st, x, scratch);
+    joint_signals_table(maps_, mix, st, x, scratch);
     propagate_frame(model_, x, props_[a], frames_, a, poses_[a]);
     const VdpParams p{options_.drive.lambda, options_.drive.k, mix.omega0};
     oscillators_[a] = step_triple(oscillators_[a], {p, p, p}, options_.alpha, options_.dt);
@@ -68,17 +67,13 @@ void Crowd::step(int threads) {
     step_range(0, n, x, scratch);
     return;
   }
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
+  pool_->run(threads, [this, n, threads](int t) {
     const int b = static_cast<int>(static_cast<long long>(n) * t / threads);
     const int e = static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
-    pool.emplace_back([this, b, e] {
-      Eigen::VectorXd x(model_.signal_count());
-      Eigen::MatrixXd scratch(model_.signal_count(), 3);
-      step_range(b, e, x, scratch);
-    });
-  }
-  for (auto& th : pool) th.join();
+    Eigen::VectorXd x(model_.signal_count());
+    Eigen::MatrixXd scratch(model_.signal_count(), 3);
+    step_range(b, e, x, scratch);
+  });
 }
 
 std::size_t Crowd::bytes_per_avatar() const {

@@ -21,10 +21,12 @@ namespace {
 // sin(Delta phi) exp(-Delta phi^2 / 2 sigma_phi^2) exp(-d^2 / 2 sigma_d^2) for a unit heading h
 // and a direction u toward the other, zero for |Delta phi| >= pi/2 (u behind the heading).
 double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double d, const NavigationParams& n) {
+  const double hu = h.dot(u);
+  if (!(hu > 0)) return 0;  // |Delta phi| >= pi/2 (tested before the square root: same result)
   const double norm = u.norm();
   if (norm < 1e-12) return 0;
-  const double c = h.dot(u) / norm;                     // cos(Delta phi)
-  if (c <= 0) return 0;                                 // |Delta phi| >= pi/2
+  const double c = hu / norm;                           // cos(Delta phi)
+  if (c <= 0) return 0;
   const double s = (h.y() * u.x() - h.x() * u.y()) / norm;  // sin(phi_i - phi_ij)
   const double dphi = std::atan2(s, c);
   const double sp = n.sigma_phi_rad, sd = n.sigma_d_m;
@@ -38,17 +40,28 @@ double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const N
   return repulsion({std::cos(phi), std::sin(phi)}, direction, d_m, n);
 }
 
+double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n) {
+  if (d_m > n.avoid_range_m) return 0;
+  return repulsion(heading, direction, d_m, n);
+}
+
 double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
                const Eigen::Vector2d& vj, const NavigationParams& n) {
+  return h_pcoll(Eigen::Vector2d(std::cos(phi), std::sin(phi)), pi, vi, pj, vj, n);
+}
+
+double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
+               const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n) {
   const Eigen::Vector2d vij = vj - vi, dij = pj - pi;
   const double approach = vij.dot(dij);
   const double vv = vij.squaredNorm();
   if (approach >= 0 || vv < 1e-12) return 0;  // not approaching each other
   const double tau = -approach / vv;
   const Eigen::Vector2d u = pj + tau * vj - pi;
+  if (!(heading.dot(u) > 0)) return 0;  // behind: repulsion would give 0 (skip the square root)
   const double d = u.norm();
   if (d > n.pcoll_range_m) return 0;
-  return repulsion({std::cos(phi), std::sin(phi)}, u, d, n);
+  return repulsion(heading, u, d, n);
 }
 
 HeadingStep heading_control(const HeadingState& s, double rate, double actual, double cycle_s, double dt,

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <thread>
 
 #include "util/file_io.h"
 
@@ -210,14 +209,12 @@ void Simulation::run_blocks(int threads, void (Simulation::*part)(int, int, Scra
     (this->*part)(0, n_, scratch_[0]);
     return;
   }
-  std::vector<std::thread> pool;
-  pool.reserve(idx(threads));
-  for (int t = 0; t < threads; ++t) {
+  if (!pool_) pool_ = std::make_unique<WorkerPool>();
+  pool_->run(threads, [this, part, threads](int t) {
     const int b = static_cast<int>(static_cast<long long>(n_) * t / threads);
     const int e = static_cast<int>(static_cast<long long>(n_) * (t + 1) / threads);
-    pool.emplace_back([this, part, b, e, t] { (this->*part)(b, e, scratch_[idx(t)]); });
-  }
-  for (auto& th : pool) th.join();
+    (this->*part)(b, e, scratch_[idx(t)]);
+  });
 }
 
 void Simulation::update_coupling_targets() {
@@ -253,6 +250,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     const size_t i = idx(a);
     const Eigen::Vector2d p = pos_[i];
     const double phi = heading_[i].desired_rad;
+    const Eigen::Vector2d hv(std::cos(phi), std::sin(phi));  // once, not per neighbour
     // Goal (a follower's goal is its leader), then neighbours and obstacles.
     double rate = 0;
     const int leader = follow_[i];
@@ -277,8 +275,8 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
       const double dist = d.norm();
       nearest = std::min(nearest, dist);
       if (!other_groups || group_[idx(j)] != group_[i]) nearest_for_emotion = std::min(nearest_for_emotion, dist);
-      rate += nav.avoid_gain * h_avoid(phi, d, dist, nav);
-      rate += nav.pcoll_gain * h_pcoll(phi, p, vel_[i], pos_[idx(j)], vel_[idx(j)], nav);
+      rate += nav.avoid_gain * h_avoid(hv, d, dist, nav);
+      rate += nav.pcoll_gain * h_pcoll(hv, p, vel_[i], pos_[idx(j)], vel_[idx(j)], nav);
       if (j > a && dist < options_.collision_m) {
         const auto& old = contacts_[i];
         if (std::find(old.begin(), old.end(), j) == old.end()) ++new_hits;
@@ -288,7 +286,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     for (const Obstacle& o : scenario_.obstacles) {
       const Eigen::Vector2d d = o.center_m - p;
       const double surface = std::max(0.0, d.norm() - o.radius_m);
-      rate += nav.avoid_gain * h_avoid(phi, d, surface, nav);
+      rate += nav.avoid_gain * h_avoid(hv, d, surface, nav);
     }
     nearest_m_[i] = nearest;
     new_collisions_[i] = new_hits;
@@ -349,7 +347,7 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
     omega_[i] = omega;
     cycle_[i] = period_mix * omega_mix / omega;
     for (int j = 0; j < 3; ++j) s.states[idx(j)] = osc_[i][idx(j)];
-    joint_signals(maps_, s.mix, s.states, s.signals, s.maps);
+    joint_signals_table(maps_, s.mix, s.states, s.signals, s.maps);
     propagate_frame(model_, s.signals, props_[i], frames_, a, poses_[i]);
     const double k = scale_[i];
     if (k != 1)
