@@ -53,8 +53,8 @@ void ClipPreview::show(std::shared_ptr<const Model> model, const CycleComparison
   frames_.up_axis = model_->up_axis;
   frames_.frame_time_s = 1.0 / 30;
   frames_.resize(2);
-  const DisplaySkeleton skeleton = display_skeleton(*model_);
-  scene_->setSkeleton(skeleton.parents, 2);
+  skeleton_ = display_skeleton(*model_);
+  scene_->setSkeleton(skeleton_.parents, 2);
   caption_->setText(tr("<b>%1</b>: captured average cycle (left) and the model's reconstruction "
                        "(right), VAF %2, period %3 s")
                         .arg(QString::fromStdString(comparison_.style).toHtmlEscaped())
@@ -75,7 +75,6 @@ void ClipPreview::tick() {
   const int k0 = static_cast<int>(at) % n, k1 = (k0 + 1) % n;
   const double f = at - std::floor(at);
   const double units_per_m = 1.0 / guess_metres_per_unit(m.hip_height);
-  const DisplaySkeleton skeleton = display_skeleton(m);
   std::vector<Eigen::Vector3f> positions;
   Pose pose;
   for (int which = 0; which < 2; ++which) {
@@ -89,12 +88,12 @@ void ClipPreview::tick() {
     const Eigen::Vector2d ground = ground_of(model_side, m.up_axis);
     pose_frame(m, x, ground, kHeading, frames_, which);
     forward_kinematics(frames_, which, pose);
-    for (int j : skeleton.joints) {
+    for (int j : skeleton_.joints) {
       positions.push_back((to_display(pose.positions[static_cast<size_t>(j)], m.up_axis) / units_per_m).cast<float>());
     }
   }
   // The feet may float: put the lowest joint of each figure on the floor.
-  const size_t per = skeleton.joints.size();
+  const size_t per = skeleton_.joints.size();
   for (size_t a = 0; a < 2; ++a) {
     float low = 1e9f;
     for (size_t j = 0; j < per; ++j) low = std::min(low, positions[a * per + j].y());

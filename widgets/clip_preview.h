@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "crowd_scene.h"
+#include "figures.h"
 #include "model/model.h"
 #include "synthesis/evaluate.h"
 
@@ -40,6 +41,7 @@ class ClipPreview : public QWidget {
   std::shared_ptr<const Model> model_;
   CycleComparison comparison_;
   Clip frames_;
+  DisplaySkeleton skeleton_;
   QTimer timer_;
   QElapsedTimer clock_;
 };

@@ -315,24 +315,28 @@ int bench_maps(const Args& args) {
   return 0;
 }
 
+// --avatars: a comma-separated list of avatar counts, each 1..1,000,000.
+std::vector<int> avatar_counts(const Args& args, const std::string& fallback) {
+  std::vector<int> counts;
+  const std::string list = args.value("--avatars", fallback);
+  size_t start = 0;
+  for (;;) {
+    const size_t k = list.find(',', start);
+    const std::string item = list.substr(start, k == std::string::npos ? std::string::npos : k - start);
+    int v = 0;
+    auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (ec != std::errc() || p != item.data() + item.size() || v < 1 || v > 1000000)
+      throw UsageError("--avatars: expected counts 1..1000000 separated by commas, got '" + item + "'");
+    counts.push_back(v);
+    if (k == std::string::npos) break;
+    start = k + 1;
+  }
+  return counts;
+}
+
 int bench_runtime(const Args& args) {
   const Model m = load_model(args.value("--model", default_model_path()));
-  std::vector<int> counts;
-  {
-    const std::string list = args.value("--avatars", "1,100,1000,10000");
-    size_t start = 0;
-    for (;;) {
-      const size_t k = list.find(',', start);
-      const std::string item = list.substr(start, k == std::string::npos ? std::string::npos : k - start);
-      int v = 0;
-      auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
-      if (ec != std::errc() || p != item.data() + item.size() || v < 1 || v > 1000000)
-        throw UsageError("--avatars: expected counts 1..1000000 separated by commas, got '" + item + "'");
-      counts.push_back(v);
-      if (k == std::string::npos) break;
-      start = k + 1;
-    }
-  }
+  const std::vector<int> counts = avatar_counts(args, "1,100,1000,10000");
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = args.integer("--threads", hw, 1, 256);
   const double seconds = args.number("--seconds", 1.0, 0.05, 600);
@@ -383,23 +387,8 @@ int bench_navigation(const Args& args) {
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = args.integer("--threads", hw, 1, 256);
   const double seconds = args.number("--seconds", 2.0, 0.05, 600);
-  const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style("normal") >= 0 ? m.find_style("normal") : 0));
-  std::vector<int> counts;
-  {
-    const std::string list = args.value("--avatars", "5000,10000");
-    size_t start = 0;
-    for (;;) {
-      const size_t k = list.find(',', start);
-      const std::string item = list.substr(start, k == std::string::npos ? std::string::npos : k - start);
-      int v = 0;
-      auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
-      if (ec != std::errc() || p != item.data() + item.size() || v < 1 || v > 1000000)
-        throw UsageError("--avatars: expected counts 1..1000000 separated by commas, got '" + item + "'");
-      counts.push_back(v);
-      if (k == std::string::npos) break;
-      start = k + 1;
-    }
-  }
+  const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, neutral_style(m)));
+  const std::vector<int> counts = avatar_counts(args, "5000,10000");
   nlohmann::json results = nlohmann::json::array();
   for (int n : counts) {
     Scenario s;

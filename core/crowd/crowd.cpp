@@ -4,18 +4,9 @@
 #include <numbers>
 #include <stdexcept>
 
-namespace synergy {
+#include "util/random.h"
 
-namespace {
-// SplitMix64: a per-avatar random stream from the seed and the avatar's index.
-double unit_random(std::uint64_t seed, std::uint64_t index) {
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ull * (index + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) / static_cast<double>(1ull << 53);
-}
-}  // namespace
+namespace synergy {
 
 Crowd::Crowd(const Model& model, std::vector<StyleMix> mixes, const std::vector<PhaseMaps>& maps,
              int avatars, std::uint64_t seed, double spacing, const CrowdOptions& options)

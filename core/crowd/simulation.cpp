@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "util/file_io.h"
+#include "util/random.h"
 
 namespace synergy {
 
@@ -14,15 +15,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 const double kNone = std::numeric_limits<double>::quiet_NaN();
-
-// SplitMix64: a per-avatar random number in [0, 1) from the seed and the avatar's index.
-double unit_random(std::uint64_t seed, std::uint64_t index) {
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ull * (index + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) / static_cast<double>(1ull << 53);
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -36,25 +36,35 @@ double captured_skate(const LabelledClip& c) {
   return count ? sum / count : 0;
 }
 
+// The model's style of the trial's name, checked against the trial's shape.
+int style_of_trial(const Model& m, const Trial& trial) {
+  const int s = m.find_style(trial.name);
+  if (s < 0) throw std::invalid_argument("the model has no style '" + trial.name + "'");
+  if (trial.cycle.rows() != m.sample_count() || trial.cycle.cols() != m.signal_count())
+    throw std::invalid_argument(trial.name + ": the clips' cycles do not match the model's shape");
+  return s;
+}
+
+// Eq. 1: the model's cycle of style s, m_i + sum_j w_ij s_j(t - tau_ij) (N x I).
+Eigen::MatrixXd model_cycle(const Model& m, int s) {
+  AnechoicFit fit;
+  fit.sources = m.sources;
+  fit.delays = m.delays;
+  fit.weights = {m.styles[static_cast<size_t>(s)].weights};
+  return reconstruct(fit)[0].rowwise() + m.styles[static_cast<size_t>(s)].means.transpose();
+}
+
 }  // namespace
 
 StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
                                const std::vector<LabelledClip>& clips, const DriveParameters& drive) {
   const Trial& trial = set.trials.at(static_cast<size_t>(t));
-  const int s = m.find_style(trial.name);
-  if (s < 0) throw std::invalid_argument("the model has no style '" + trial.name + "'");
-  if (trial.cycle.rows() != m.sample_count() || trial.cycle.cols() != m.signal_count())
-    throw std::invalid_argument(trial.name + ": the clips' cycles do not match the model's shape");
+  const int s = style_of_trial(m, trial);
   StyleEvaluation e;
   e.name = trial.name;
   const int N = m.sample_count(), I = m.signal_count();
 
-  AnechoicFit fit;
-  fit.sources = m.sources;
-  fit.delays = m.delays;
-  fit.weights = {m.styles[s].weights};
-  const Eigen::MatrixXd model_cycle = reconstruct(fit)[0].rowwise() + m.styles[s].means.transpose();
-  e.model_vaf = vaf({trial.cycle}, {model_cycle});
+  e.model_vaf = vaf({trial.cycle}, {model_cycle(m, s)});
 
   // Synthesis: oscillators on their cycles, 2 cycles to settle, one sampled, 4 propagated.
   const StyleMix mix = style_mix(m, s, drive);
@@ -130,18 +140,11 @@ CycleComparison compare_cycle(const Model& m, const std::vector<LabelledClip>& c
   const TrialSet set = build_trials(clips, &m.reference_rotations);
   if (set.trials.empty()) throw std::invalid_argument("no clips to compare");
   const Trial& trial = set.trials.front();
-  const int s = m.find_style(trial.name);
-  if (s < 0) throw std::invalid_argument("the model has no style '" + trial.name + "'");
-  if (trial.cycle.rows() != m.sample_count() || trial.cycle.cols() != m.signal_count())
-    throw std::invalid_argument(trial.name + ": the clips' cycles do not match the model's shape");
-  AnechoicFit fit;
-  fit.sources = m.sources;
-  fit.delays = m.delays;
-  fit.weights = {m.styles[static_cast<size_t>(s)].weights};
+  const int s = style_of_trial(m, trial);
   CycleComparison out;
   out.style = trial.name;
   out.captured = trial.cycle;
-  out.model = reconstruct(fit)[0].rowwise() + m.styles[static_cast<size_t>(s)].means.transpose();
+  out.model = model_cycle(m, s);
   out.vaf = vaf({out.captured}, {out.model});
   out.period_s = trial.frequency_hz > 0 ? 1.0 / trial.frequency_hz : 1.0;
   return out;

@@ -41,6 +41,14 @@ StudioOptions test_options(const QString& scenario = {}) {
   return o;
 }
 
+// Frames a written video holds, read back with OpenCV.
+int count_frames(cv::VideoCapture& video) {
+  int frames = 0;
+  cv::Mat frame;
+  while (video.read(frame)) ++frames;
+  return frames;
+}
+
 QString keep_image(const QImage& image, const QString& name) {
   const QString path = QDir::temp().filePath(name);
   image.save(path);
@@ -277,9 +285,7 @@ class TestStudio : public QObject {
     QVERIFY(video.isOpened());
     QCOMPARE(static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)), 320);
     QCOMPARE(static_cast<int>(video.get(cv::CAP_PROP_FRAME_HEIGHT)), 240);
-    int frames = 0;
-    cv::Mat frame;
-    while (video.read(frame)) ++frames;
+    const int frames = count_frames(video);
     QCOMPARE(frames, 20);
     QVERIFY(!QFile::exists(dir.filePath(".scene.partial.mp4")));
 
@@ -314,9 +320,7 @@ class TestStudio : public QObject {
     QVERIFY(video.isOpened());
     QCOMPARE(static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)) % 2, 0);
     QCOMPARE(static_cast<int>(video.get(cv::CAP_PROP_FRAME_WIDTH)), w.view()->width() & ~1);
-    int read = 0;
-    cv::Mat frame;
-    while (video.read(frame)) ++read;
+    const int read = count_frames(video);
     QCOMPARE(read, frames);
     QVERIFY(!QFile::exists(dir.filePath(".live.partial.mp4")));
     // Stopping before any frame leaves no file.
@@ -341,9 +345,7 @@ class TestStudio : public QObject {
     QCOMPARE(r.frames, 7);
     cv::VideoCapture video(s.path);
     QVERIFY(video.isOpened());
-    int frames = 0;
-    cv::Mat frame;
-    while (video.read(frame)) ++frames;
+    const int frames = count_frames(video);
     QCOMPARE(frames, 7);
   }
 
