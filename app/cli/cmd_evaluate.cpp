@@ -17,8 +17,11 @@ const char* const kEvaluateHelp =
     "the oscillators, the SVR phase maps, synthesis and stance-foot propagation to steady state\n"
     "and prints: model_vaf (the model's eq. 1 reconstruction vs the clips' averaged cycle),\n"
     "synthesis_vaf (one synthesized cycle vs the same), svr_rms_max, speed_ratio (synthesized /\n"
-    "captured speed, each per hip height), the turn per cycle of both, and foot_skate_cm_s (mean\n"
-    "horizontal speed of the stance foot) with reference_foot_skate_cm_s (the same on the clips).\n"
+    "captured speed, each per hip height and measured over whole gait cycles), the turn per cycle\n"
+    "of both, and foot_skate_cm_s (mean horizontal speed of a foot's lowest point while the foot is\n"
+    "in contact) with reference_foot_skate_cm_s (the same on the clips). captured_cycle_speed_ratio\n"
+    "and captured_cycle_turn_deg_per_cycle propagate the clips' own averaged cycle the same way:\n"
+    "what the propagation makes of the capture without the synergies.\n"
     "\n"
     "Options:\n"
     "  --model MODEL       Model file (default: the bundled default model)\n"
@@ -38,8 +41,8 @@ int run_evaluate(const std::vector<std::string>& argv) {
   const TrialSet set = build_trials(clips, &model.reference_rotations);
   nlohmann::json styles = nlohmann::json::array();
   if (!a.flag("--json"))
-    std::printf("%-16s %9s %9s %9s %7s %7s %8s %8s %8s %8s\n", "style", "model", "synth", "synth-tab", "svr", "speed",
-                "turn", "captured", "skate", "captured");
+    std::printf("%-16s %7s %7s %9s %7s %6s %7s %7s %7s %6s %6s %7s\n", "style", "model", "synth", "synth-tab",
+                "svr", "speed", "turn", "captured", "skate", "clip", "cyc-sp", "cyc-turn");
   int skipped = 0;
   for (size_t t = 0; t < set.trials.size(); ++t) {
     if (model.find_style(set.trials[t].name) < 0) {
@@ -54,11 +57,14 @@ int run_evaluate(const std::vector<std::string>& argv) {
                       {"turn_deg_per_cycle", e.turn_deg_per_cycle},
                       {"reference_turn_deg_per_cycle", e.reference_turn_deg_per_cycle},
                       {"foot_skate_cm_s", e.foot_skate_cm_s},
-                      {"reference_foot_skate_cm_s", e.reference_foot_skate_cm_s}});
+                      {"reference_foot_skate_cm_s", e.reference_foot_skate_cm_s},
+                      {"captured_cycle_speed_ratio", e.captured_cycle_speed_ratio},
+                      {"captured_cycle_turn_deg_per_cycle", e.captured_cycle_turn_deg_per_cycle}});
     if (!a.flag("--json"))
-      std::printf("%-16s %9.4f %9.4f %9.4f %7.4f %7.3f %7.1f° %7.1f° %8.2f %8.2f\n", e.name.c_str(), e.model_vaf,
-                  e.synthesis_vaf, e.synthesis_vaf_table, e.svr_rms_max, e.speed_ratio, e.turn_deg_per_cycle,
-                  e.reference_turn_deg_per_cycle, e.foot_skate_cm_s, e.reference_foot_skate_cm_s);
+      std::printf("%-16s %7.4f %7.4f %9.4f %7.4f %6.3f %6.1f° %7.1f° %7.2f %6.2f %6.3f %6.1f°\n", e.name.c_str(),
+                  e.model_vaf, e.synthesis_vaf, e.synthesis_vaf_table, e.svr_rms_max, e.speed_ratio,
+                  e.turn_deg_per_cycle, e.reference_turn_deg_per_cycle, e.foot_skate_cm_s,
+                  e.reference_foot_skate_cm_s, e.captured_cycle_speed_ratio, e.captured_cycle_turn_deg_per_cycle);
   }
   if (a.flag("--json")) std::cout << nlohmann::json{{"styles", styles}}.dump(2) << "\n";
   return styles.empty() && skipped > 0 ? 1 : 0;

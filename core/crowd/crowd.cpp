@@ -10,7 +10,7 @@ namespace synergy {
 
 Crowd::Crowd(const Model& model, std::vector<StyleMix> mixes, const std::vector<PhaseMaps>& maps,
              int avatars, std::uint64_t seed, double spacing, const CrowdOptions& options)
-    : model_(model), mixes_(std::move(mixes)), maps_(maps), options_(options) {
+    : model_(model), feet_(foot_contacts(model)), mixes_(std::move(mixes)), maps_(maps), options_(options) {
   if (mixes_.empty() || maps_.size() != 3 || avatars < 0)
     throw std::invalid_argument("Crowd: needs at least one style mix and the 3 sources' maps");
   const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(avatars)))));
@@ -43,7 +43,7 @@ void Crowd::step_range(int begin, int end, Eigen::VectorXd& x, Eigen::MatrixXd& 
     const StyleMix& mix = mixes_[mix_[a]];
     for (int j = 0; j < 3; ++j) st[j] = oscillators_[a][j];
     joint_signals_table(maps_, mix, st, x, scratch);
-    propagate_frame(model_, x, props_[a], frames_, a, poses_[a]);
+    propagate_frame(model_, feet_, x, props_[a], frames_, a, poses_[a]);
     const VdpParams p{options_.drive.lambda, options_.drive.k, mix.omega0};
     oscillators_[a] = step_triple(oscillators_[a], {p, p, p}, options_.alpha, options_.dt);
   }

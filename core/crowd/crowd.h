@@ -50,6 +50,7 @@ class Crowd {
   void step_range(int begin, int end, Eigen::VectorXd& signals, Eigen::MatrixXd& scratch);
 
   const Model& model_;
+  FootContacts feet_;  // the feet of model_ (propagation)
   std::vector<StyleMix> mixes_;
   const std::vector<PhaseMaps>& maps_;
   CrowdOptions options_;

@@ -47,7 +47,7 @@ struct Simulation::Scratch {
 
 Simulation::Simulation(const Model& model, const Scenario& scenario, const std::vector<PhaseMaps>& maps,
                        const SimulationOptions& options)
-    : model_(model), scenario_(scenario), maps_(maps), options_(options) {
+    : model_(model), feet_(foot_contacts(model)), scenario_(scenario), maps_(maps), options_(options) {
   if (maps_.size() != 3 || model.source_count() != 3)
     throw std::invalid_argument("Simulation: needs a 3-source model and its 3 oscillators' maps");
   n_ = static_cast<int>(scenario_.avatars.size());
@@ -340,7 +340,7 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
     cycle_[i] = period_mix * omega_mix / omega;
     for (int j = 0; j < 3; ++j) s.states[idx(j)] = osc_[i][idx(j)];
     joint_signals_table(maps_, s.mix, s.states, s.signals, s.maps);
-    propagate_frame(model_, s.signals, props_[i], frames_, a, poses_[i]);
+    propagate_frame(model_, feet_, s.signals, props_[i], frames_, a, poses_[i]);
     const double k = scale_[i];
     if (k != 1)
       for (auto& q : poses_[i].positions) q *= k;

@@ -154,6 +154,7 @@ class Simulation {
   double coupled_spread() const;
 
   const Model& model_;
+  FootContacts feet_;  // the feet of model_ (propagation)
   Scenario scenario_;
   const std::vector<PhaseMaps>& maps_;
   SimulationOptions options_;

@@ -1,12 +1,14 @@
 #include "synthesis/evaluate.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
+#include "mocap/gait.h"
 #include "mocap/kinematics.h"
 #include "mocap/signals.h"
-#include "synergy/anechoic.h"
 #include "synergy/vaf.h"
 #include "synthesis/propagation.h"
 
@@ -17,23 +19,114 @@ namespace {
 // Centimetres per unit, from the hip height (0 when no common unit fits).
 double cm_per_unit(double hip_height) { return 100 * guess_metres_per_unit(hip_height); }
 
-// Mean horizontal speed of each foot over the frames it is in contact, in units/s.
-double captured_skate(const LabelledClip& c) {
-  const auto pos = joint_positions(c.clip);
-  const int n = c.clip.joint_count(), up = c.clip.up_axis;
+// Foot skate: the mean horizontal speed of a foot's lowest contact point while the foot is in
+// contact, that point followed from one frame to the next (so a foot rolling from heel to toe
+// does not count as sliding, as it would for the ankle). `contact[side][f]` flags the frames;
+// units/s.
+double contact_skate(const FootContacts& fc, const std::vector<Pose>& poses,
+                     const std::array<std::vector<char>, 2>& contact, int up, double dt) {
   double sum = 0;
   int count = 0;
-  for (auto [foot, contact] : {std::pair{c.analysis.feet.left, &c.analysis.contact_left},
-                               std::pair{c.analysis.feet.right, &c.analysis.contact_right}}) {
-    for (int f = 1; f < c.clip.frame_count(); ++f) {
-      if (!(*contact)[f] || !(*contact)[f - 1]) continue;
-      const Eigen::Vector2d a = ground_of(pos[static_cast<size_t>(f - 1) * n + foot], up);
-      const Eigen::Vector2d b = ground_of(pos[static_cast<size_t>(f) * n + foot], up);
-      sum += (b - a).norm() / c.clip.frame_time_s;
+  for (int side = 0; side < 2; ++side)
+    for (size_t f = 1; f < poses.size(); ++f) {
+      if (!contact[side][f] || !contact[side][f - 1]) continue;
+      int low = 0;
+      for (size_t k = 1; k < fc.points[side].size(); ++k)
+        if (contact_position(fc, poses[f - 1], side, static_cast<int>(k))(up) <
+            contact_position(fc, poses[f - 1], side, low)(up))
+          low = static_cast<int>(k);
+      const Eigen::Vector2d a = ground_of(contact_position(fc, poses[f - 1], side, low), up);
+      const Eigen::Vector2d b = ground_of(contact_position(fc, poses[f], side, low), up);
+      sum += (b - a).norm() / dt;
       ++count;
     }
+  return count ? sum / count : 0;
+}
+
+// Contacts of both feet from their tracks, as the clip analysis finds them.
+std::array<std::vector<char>, 2> contacts_of(const FootContacts& fc, const std::vector<Pose>& poses, int up,
+                                             double dt, double speed) {
+  std::array<std::vector<char>, 2> out;
+  for (int side = 0; side < 2; ++side) {
+    std::vector<Eigen::Vector3d> track;
+    for (const Pose& p : poses) track.push_back(p.positions[static_cast<size_t>(fc.foot[side])]);
+    out[side] = detect_contacts(track, up, dt, speed);
+  }
+  return out;
+}
+
+// The captured clip's skate, measured as contact_skate measures the synthesis.
+double captured_skate(const FootContacts& fc, const LabelledClip& c) {
+  std::vector<Pose> poses(static_cast<size_t>(c.clip.frame_count()));
+  for (int f = 0; f < c.clip.frame_count(); ++f) forward_kinematics(c.clip, f, poses[static_cast<size_t>(f)]);
+  return contact_skate(fc, poses, {c.analysis.contact_left, c.analysis.contact_right}, c.clip.up_axis,
+                       c.clip.frame_time_s);
+}
+
+// Walking speed of a clip as the synthesis's is measured: the pelvis's floor displacement over
+// each accepted gait cycle divided by its period, averaged (units/s).
+double captured_cycle_speed(const LabelledClip& c) {
+  const auto& a = c.analysis;
+  const int last = c.clip.frame_count() - 1;
+  const int pelvis = find_pelvis(c.clip);
+  Pose p;
+  auto ground_at = [&](double frame) {
+    const int f0 = std::clamp(static_cast<int>(std::floor(frame)), 0, last), f1 = std::min(f0 + 1, last);
+    const double u = std::clamp(frame - f0, 0.0, 1.0);
+    forward_kinematics(c.clip, f0, p);
+    const Eigen::Vector2d g0 = ground_of(p.positions[static_cast<size_t>(pelvis)], c.clip.up_axis);
+    forward_kinematics(c.clip, f1, p);
+    return Eigen::Vector2d((1 - u) * g0 + u * ground_of(p.positions[static_cast<size_t>(pelvis)], c.clip.up_axis));
+  };
+  double sum = 0;
+  int count = 0;
+  for (const auto& cyc : a.cycles) {
+    if (!cyc.accepted) continue;
+    sum += (ground_at(cyc.end) - ground_at(cyc.start)).norm() / cyc.period_s(c.clip.frame_time_s);
+    ++count;
   }
   return count ? sum / count : 0;
+}
+
+// A walk propagated from joint signals, `cycles` cycles of N frames each (`signals(c, k)` gives
+// frame k of cycle c); the first `settle` cycles are not measured.
+struct PropagatedWalk {
+  double speed = 0;            // units/s: whole-cycle displacements (a curved path's arc)
+  double turn_deg_per_cycle = 0;
+  double skate = 0;            // contact_skate, units/s
+};
+
+template <class Signals>
+PropagatedWalk propagate_walk(const Model& m, const FootContacts& fc, double period, int cycles, int settle,
+                              Signals&& signals) {
+  const int N = m.sample_count();
+  const double dt = period / N;
+  Clip clip;
+  clip.skeleton = m.skeleton;
+  clip.up_axis = m.up_axis;
+  clip.frame_time_s = dt;
+  clip.resize(1);
+  PropagationState ps;
+  std::vector<Pose> poses;
+  Pose pose;
+  Eigen::Vector2d cycle_start(0, 0);
+  double start_heading = 0, path = 0;
+  for (int c = 0; c < cycles; ++c)
+    for (int k = 0; k < N; ++k) {
+      propagate_frame(m, fc, signals(c, k), ps, clip, 0, pose);
+      if (c == settle && k == 0) start_heading = ps.heading_rad;
+      if (k == 0) {
+        if (c > settle) path += (ps.ground - cycle_start).norm();
+        cycle_start = ps.ground;
+      }
+      if (c >= settle) poses.push_back(pose);
+    }
+  path += (ps.ground - cycle_start).norm();  // the last cycle (one frame short)
+  PropagatedWalk w;
+  w.speed = path / ((cycles - settle) * period);
+  w.turn_deg_per_cycle = (ps.heading_rad - start_heading) * 180 / std::numbers::pi / (cycles - settle);
+  w.skate = contact_skate(fc, poses, contacts_of(fc, poses, m.up_axis, dt, w.speed), m.up_axis, dt);
+  return w;
 }
 
 // The model's style of the trial's name, checked against the trial's shape.
@@ -45,15 +138,6 @@ int style_of_trial(const Model& m, const Trial& trial) {
   return s;
 }
 
-// Eq. 1: the model's cycle of style s, m_i + sum_j w_ij s_j(t - tau_ij) (N x I).
-Eigen::MatrixXd model_cycle(const Model& m, int s) {
-  AnechoicFit fit;
-  fit.sources = m.sources;
-  fit.delays = m.delays;
-  fit.weights = {m.styles[static_cast<size_t>(s)].weights};
-  return reconstruct(fit)[0].rowwise() + m.styles[static_cast<size_t>(s)].means.transpose();
-}
-
 }  // namespace
 
 StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
@@ -63,6 +147,7 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   StyleEvaluation e;
   e.name = trial.name;
   const int N = m.sample_count(), I = m.signal_count();
+  const FootContacts fc = foot_contacts(m);
 
   e.model_vaf = vaf({trial.cycle}, {model_cycle(m, s)});
 
@@ -76,63 +161,50 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   const int sub = 12;
   const double dt = period / (N * sub);
   const VdpParams osc{drive.lambda, drive.k, mix.omega0};
-  Eigen::VectorXd x(I);
-  Eigen::VectorXd xt(I);
+  Eigen::VectorXd x(I), xt(I);
   Eigen::MatrixXd scratch, scratch_t, synth(N, I), synth_t(N, I);
-  Clip clip;
-  clip.skeleton = m.skeleton;
-  clip.up_axis = m.up_axis;
-  clip.frame_time_s = dt * sub;
-  clip.resize(1);
-  PropagationState ps;
-  Pose pose;
   const int cycles = 6, settle = 2;
-  Eigen::Vector2d last_foot(0, 0), cycle_start(0, 0);
-  double start_heading = 0, skate = 0, path = 0;
-  int skate_n = 0, last_stance = -1;
-  for (int c = 0; c < cycles; ++c)
-    for (int k = 0; k < N; ++k) {
-      joint_signals(maps, mix, st, x, scratch);
-      if (c == settle) {
-        synth.row(k) = x.transpose();
-        joint_signals_table(maps, mix, st, xt, scratch_t);
-        synth_t.row(k) = xt.transpose();
-      }
-      propagate_frame(m, x, ps, clip, 0, pose);
-      if (c == settle && k == 0) start_heading = ps.heading_rad;
-      // Walked distance: the sum of whole-cycle displacements (a curved path's arc, without
-      // the sway within a cycle).
-      if (k == 0) {
-        if (c > settle) path += (ps.ground - cycle_start).norm();
-        cycle_start = ps.ground;
-      }
-      const Eigen::Vector2d foot = ground_of(pose.positions[ps.stance], m.up_axis);
-      if (c >= settle && ps.stance == last_stance) {
-        skate += (foot - last_foot).norm() / (dt * sub);
-        ++skate_n;
-      }
-      last_foot = foot;
-      last_stance = ps.stance;
+  const PropagatedWalk walk = propagate_walk(m, fc, period, cycles, settle, [&](int c, int k) -> const Eigen::VectorXd& {
+    if (c > 0 || k > 0)
       for (int n = 0; n < sub; ++n)
         for (auto& o : st) o = step_vdp(o, osc, dt);
+    joint_signals(maps, mix, st, x, scratch);
+    if (c == settle) {
+      synth.row(k) = x.transpose();
+      joint_signals_table(maps, mix, st, xt, scratch_t);
+      synth_t.row(k) = xt.transpose();
     }
+    return x;
+  });
   e.synthesis_vaf = vaf({trial.cycle}, {synth});
   e.synthesis_vaf_table = vaf({trial.cycle}, {synth_t});
-  path += (ps.ground - cycle_start).norm();  // the last cycle (one frame short)
-  const double secs = (cycles - settle) * period;
-  const double speed = path / secs;
-  e.speed_ratio = trial.speed > 0 ? (speed / m.hip_height) / (trial.speed / trial.hip_height) : 0;
-  e.turn_deg_per_cycle = (ps.heading_rad - start_heading) * 180 / std::numbers::pi / (cycles - settle);
-  e.reference_turn_deg_per_cycle = trial.turn_deg_per_cycle;
-  e.foot_skate_cm_s = (skate_n ? skate / skate_n : 0) * cm_per_unit(m.hip_height);
-  double ref = 0;
+  // The captured averaged cycle, propagated the same way: what the propagation makes of the
+  // capture itself, without the synergies.
+  Eigen::VectorXd xc(I);
+  const PropagatedWalk captured = propagate_walk(m, fc, period, cycles, settle, [&](int, int k) -> const Eigen::VectorXd& {
+    xc = trial.cycle.row(k).transpose();
+    return xc;
+  });
+
+  double ref_speed = 0, ref_hip = 0, ref_skate = 0;
   int ref_n = 0;
   for (const auto& c : clips)
     if (c.label == trial.name) {
-      ref += captured_skate(c) * cm_per_unit(c.analysis.hip_height);
+      ref_speed += captured_cycle_speed(c);
+      ref_hip += c.analysis.hip_height;
+      if (c.clip.joint_count() == static_cast<int>(m.skeleton.joints.size()))
+        ref_skate += captured_skate(fc, c) * cm_per_unit(c.analysis.hip_height);
       ++ref_n;
     }
-  e.reference_foot_skate_cm_s = ref_n ? ref / ref_n : 0;
+  const double captured_speed = ref_n ? ref_speed / ref_hip : 0;  // hip heights per second
+  auto ratio = [&](double speed) { return captured_speed > 0 ? (speed / m.hip_height) / captured_speed : 0; };
+  e.speed_ratio = ratio(walk.speed);
+  e.turn_deg_per_cycle = walk.turn_deg_per_cycle;
+  e.reference_turn_deg_per_cycle = trial.turn_deg_per_cycle;
+  e.foot_skate_cm_s = walk.skate * cm_per_unit(m.hip_height);
+  e.reference_foot_skate_cm_s = ref_n ? ref_skate / ref_n : 0;
+  e.captured_cycle_speed_ratio = ratio(captured.speed);
+  e.captured_cycle_turn_deg_per_cycle = captured.turn_deg_per_cycle;
   return e;
 }
 

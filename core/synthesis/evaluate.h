@@ -19,8 +19,14 @@ struct StyleEvaluation {
   double speed_ratio = 0;      // synthesized / captured walking speed, both per hip height
   double turn_deg_per_cycle = 0;           // of the synthesized walk (positive: left)
   double reference_turn_deg_per_cycle = 0; // of the capture
-  double foot_skate_cm_s = 0;              // mean horizontal speed of the stance foot (synthesis)
-  double reference_foot_skate_cm_s = 0;    // the same measure on the clips
+  // Mean horizontal speed of a foot's lowest point while the foot is in contact (synthesis),
+  // and the same measure on the clips.
+  double foot_skate_cm_s = 0;
+  double reference_foot_skate_cm_s = 0;
+  // The captured averaged cycle propagated as the synthesis is: what the propagation rule makes
+  // of the capture itself (speed per captured speed, and turn).
+  double captured_cycle_speed_ratio = 0;
+  double captured_cycle_turn_deg_per_cycle = 0;
 };
 
 // Evaluates the trial `trial` of `set` (built against the model's reference rotations) with the

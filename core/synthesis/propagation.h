@@ -1,14 +1,24 @@
 // Moving a synthesized figure over the floor by keeping its stance foot fixed (paper 4.1).
 //
-// Every frame the figure is posed at the current floor position and heading. The stance foot is
-// the lower foot (foot joints' heights). While the same foot stays the stance foot, the pelvis
-// gets the horizontal translation and the rotation about the vertical axis that put that foot
-// back where, and as it was turned, when it became the stance foot; so the legs, not a painted
-// rotation, move and turn the figure. The height is set so the lowest point of the figure
-// (joints and End Sites) touches the floor.
+// Every frame the figure is posed at the current floor position and heading. The contact is
+// the lowest of the feet's contact points (a heel point below the ankle, the ankle, the toes
+// and their End Sites: FootContacts) among the feet that are not swinging, i.e. whose centre
+// does not move forward relative to the pelvis (a planted foot moves backward relative to it
+// at the walking speed); when both swing, among both. Height alone is not enough: in a
+// shuffling gait the swinging foot passes lower than the planted one's heel or toe.
+// Each frame first holds the contact of the frame before:
+// the pelvis gets the horizontal translation that puts that point back where it touched the
+// floor and, while the same foot stays the stance foot, the rotation about the vertical axis
+// that keeps the foot (heel to toe) turned as it was when it touched down. Then the lowest
+// point becomes the contact (anchored where it is); a switch from heel to toe, or from one foot
+// to the other, therefore loses no motion. So the legs, not a painted rotation, move and turn
+// the figure. The height is set so the lowest point of the figure touches the floor.
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <limits>
+#include <vector>
 
 #include "mocap/clip.h"
 #include "mocap/kinematics.h"
@@ -16,17 +26,47 @@
 
 namespace synergy {
 
+// A point of a foot that can touch the floor, fixed in the frame of `joint`.
+struct ContactPoint {
+  int joint = -1;
+  Eigen::Vector3d local{0, 0, 0};  // in the joint's frame (units)
+};
+
+// The contact points of both feet (index 0 left, 1 right), in skeleton order with the heel
+// first. `toe[side]` is the point furthest in front of the heel on a flat foot: heel to toe
+// gives the foot's heading.
+struct FootContacts {
+  std::array<int, 2> foot{-1, -1};  // the model's foot joints
+  std::array<std::vector<ContactPoint>, 2> points;
+  std::array<int, 2> toe{0, 0};
+};
+
+// The feet of `model` as contact points. Capture skeletons put the ankle well above the floor
+// and have no heel joint, so a heel is added: the ankle dropped vertically to the height of the
+// foot's lowest other point, in the pose of the neutral style's cycle where the ankle is lowest
+// (the flat foot of mid-stance). Without styles, or when no point lies below the ankle, the
+// ankle is the heel.
+FootContacts foot_contacts(const Model& model);
+
+// World position of contact point `k` of foot `side` in `pose`.
+Eigen::Vector3d contact_position(const FootContacts& contacts, const Pose& pose, int side, int k);
+
 struct PropagationState {
   Eigen::Vector2d ground{0, 0};  // pelvis position on the floor (the two non-up axes)
   double heading_rad = 0;
   int stance = -1;               // joint index of the stance foot; -1 before the first frame
-  Eigen::Vector2d anchor{0, 0};  // where the stance foot is held
-  double anchor_yaw = 0;         // how it is turned
+  int side = -1;                 // 0 left, 1 right foot (FootContacts index)
+  int point = -1;                // the contact point of that foot being held
+  Eigen::Vector2d anchor{0, 0};  // where that point is held
+  double anchor_yaw = 0;         // how the stance foot is turned (heel to toe heading)
+  // Each foot's centre relative to the pelvis, along the heading, in the frame before (units);
+  // NaN before the first frame.
+  std::array<double, 2> forward{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
 };
 
 // Poses frame `frame` of `clip` from `signals` and advances the state. `pose` receives the
-// final world pose. The clip's skeleton is the model's.
-void propagate_frame(const Model& model, const Eigen::VectorXd& signals, PropagationState& state,
-                     Clip& clip, int frame, Pose& pose);
+// final world pose. The clip's skeleton is the model's; `contacts` are foot_contacts(model).
+void propagate_frame(const Model& model, const FootContacts& contacts, const Eigen::VectorXd& signals,
+                     PropagationState& state, Clip& clip, int frame, Pose& pose);
 
 }  // namespace synergy

@@ -4,8 +4,17 @@
 #include <stdexcept>
 
 #include "mocap/rotation.h"
+#include "synergy/anechoic.h"
 
 namespace synergy {
+
+Eigen::MatrixXd model_cycle(const Model& m, int s) {
+  AnechoicFit fit;
+  fit.sources = m.sources;
+  fit.delays = m.delays;
+  fit.weights = {m.styles.at(static_cast<size_t>(s)).weights};
+  return reconstruct(fit)[0].rowwise() + m.styles[static_cast<size_t>(s)].means.transpose();
+}
 
 StyleMix style_mix(const Model& model, int style, const DriveParameters& drive) {
   if (style < 0 || style >= static_cast<int>(model.styles.size()))

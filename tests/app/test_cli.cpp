@@ -205,11 +205,20 @@ class TestCli : public QObject {
       // The oscillators and maps add almost nothing to the model's own error.
       QVERIFY(std::abs(s["synthesis_vaf"].toDouble() - s["model_vaf"].toDouble()) < 0.01);
       QVERIFY(s["svr_rms_max"].toDouble() < 0.02);
-      QVERIFY(s["foot_skate_cm_s"].toDouble() < 1e-3);
+      // Issue 4's fidelity targets: the captured speed within 10 %, no more foot skate than the
+      // capture's own + 1 cm/s.
+      const QString name = s["name"].toString();
+      QVERIFY2(std::abs(s["speed_ratio"].toDouble() - 1) <= 0.1, qPrintable(name + " speed_ratio"));
+      QVERIFY2(s["foot_skate_cm_s"].toDouble() <= s["reference_foot_skate_cm_s"].toDouble() + 1,
+               qPrintable(name + " foot_skate_cm_s"));
       QVERIFY(s["reference_foot_skate_cm_s"].toDouble() > 0);
+      QVERIFY(s.contains("captured_cycle_speed_ratio") && s.contains("captured_cycle_turn_deg_per_cycle"));
     }
     QCOMPARE(styles[0].toObject()["name"].toString(), QString("sad"));
-    QVERIFY(styles[1].toObject()["turn_deg_per_cycle"].toDouble() > 15);  // turn-left curves left
+    QVERIFY(std::abs(styles[0].toObject()["turn_deg_per_cycle"].toDouble()) < 5);  // sad walks straight
+    // turn-left curves left, within 20 % of the captured curvature.
+    const QJsonObject left = styles[1].toObject();
+    QVERIFY(std::abs(left["turn_deg_per_cycle"].toDouble() / left["reference_turn_deg_per_cycle"].toDouble() - 1) <= 0.2);
     // A style the model does not know is skipped with a message.
     Run u = run_synergy({"evaluate", "--label", "moonwalk", dir + "/dataset-1_walk_sad_001.bvh"});
     QCOMPARE(u.code, 1);

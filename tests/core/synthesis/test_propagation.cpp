@@ -19,7 +19,7 @@ const Model& bundled() {
 struct Walk {
   double speed = 0;              // units/s after the first cycle
   double turn_deg_per_cycle = 0;
-  double worst_slide = 0;        // largest step of the stance foot while it stays the stance foot
+  double worst_slide = 0;        // largest step of the held contact point while it is held
   double worst_floor = 0;        // largest |lowest point height|
 };
 
@@ -36,6 +36,7 @@ Walk walk_mix(const StyleMix& mix, double cycles) {
   clip.up_axis = m.up_axis;
   clip.frame_time_s = dt;
   clip.resize(frames);
+  const FootContacts fc = foot_contacts(m);
   PropagationState ps;
   Pose pose;
   Eigen::VectorXd x(m.signal_count());
@@ -43,20 +44,27 @@ Walk walk_mix(const StyleMix& mix, double cycles) {
   Walk w;
   Eigen::Vector2d start(0, 0), last_foot(0, 0);
   double start_heading = 0;
-  int last_stance = -1;
+  int last_side = -1, last_point = -1;
   for (int f = 0; f < frames; ++f) {
     joint_signals(maps, mix, st, x, scratch);
-    propagate_frame(m, x, ps, clip, f, pose);
+    propagate_frame(m, fc, x, ps, clip, f, pose);
     if (f == settle) {
       start = ps.ground;
       start_heading = ps.heading_rad;
     }
-    const Eigen::Vector2d foot = ground_of(pose.positions[ps.stance], m.up_axis);
-    if (ps.stance == last_stance) w.worst_slide = std::max(w.worst_slide, (foot - last_foot).norm());
+    // The held contact point does not move while it stays the contact.
+    const Eigen::Vector2d foot = ground_of(contact_position(fc, pose, ps.side, ps.point), m.up_axis);
+    if (ps.side == last_side && ps.point == last_point)
+      w.worst_slide = std::max(w.worst_slide, (foot - last_foot).norm());
     last_foot = foot;
-    last_stance = ps.stance;
+    last_side = ps.side;
+    last_point = ps.point;
     double low = 1e300;
-    for (int j = 0; j < clip.joint_count(); ++j) low = std::min(low, end_site_position(clip, pose, j)(m.up_axis));
+    for (int j = 0; j < clip.joint_count(); ++j)
+      low = std::min({low, pose.positions[static_cast<size_t>(j)](m.up_axis), end_site_position(clip, pose, j)(m.up_axis)});
+    for (int side = 0; side < 2; ++side)
+      for (size_t k = 0; k < fc.points[static_cast<size_t>(side)].size(); ++k)
+        low = std::min(low, contact_position(fc, pose, side, static_cast<int>(k))(m.up_axis));
     w.worst_floor = std::max(w.worst_floor, std::abs(low));
     for (auto& o : st) o = step_vdp(o, osc, dt);
   }

@@ -15,15 +15,6 @@ const Model& bundled() {
   return m;
 }
 
-// The model's own reconstruction of a style's cycle (N x I), means included.
-Eigen::MatrixXd model_cycle(const Model& m, int style) {
-  AnechoicFit fit;
-  fit.sources = m.sources;
-  fit.delays = m.delays;
-  fit.weights = {m.styles[style].weights};
-  Eigen::MatrixXd x = reconstruct(fit)[0];
-  return x.rowwise() + m.styles[style].means.transpose();
-}
 }  // namespace
 
 class TestSynthesis : public QObject {
