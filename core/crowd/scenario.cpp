@@ -63,6 +63,7 @@ class Field {
     return j_->get<std::string>();
   }
   std::string string(const std::string& fallback) const { return present() ? string() : fallback; }
+  bool is_string() const { return present() && j_->is_string(); }
   bool boolean(bool fallback) const {
     if (!present()) return fallback;
     if (!j_->is_boolean()) fail("expected true or false");
@@ -192,7 +193,13 @@ Scenario scenario_from_json(const std::string& text, const std::string& file) {
   s.dt_s = root["dt_s"].number(1.0 / 120, 1e-4, 0.1);
   s.left_style = root["turn_left_style"].string("turn-left");
   s.right_style = root["turn_right_style"].string("turn-right");
-  s.beta = root["beta"].number(0, -1, 1);
+  // "auto" (the default): each style's own straight_beta.
+  if (root["beta"].is_string()) {
+    if (root["beta"].string() != "auto") root["beta"].fail("expected a number in -1 .. 1 or \"auto\"");
+  } else if (root["beta"].present()) {
+    s.beta = root["beta"].number(-1, 1);
+    s.beta_auto = false;
+  }
   if (root["alpha"].present()) s.alpha = root["alpha"].number(0, 100);
   if (root["generator"].present()) {
     if (root["avatars"].present()) root["avatars"].fail("give either avatars or a generator, not both");

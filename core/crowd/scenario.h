@@ -79,7 +79,10 @@ struct Scenario {
   std::uint64_t seed = 1;
   double dt_s = 1.0 / 120;
   std::string left_style = "turn-left", right_style = "turn-right";
-  double beta = 0;  // eq. 14's balance of the left and right curved walks
+  // Eq. 14's balance of the left and right curved walks: with beta_auto (the default, "beta":
+  // "auto"), each style's straight_beta, interpolated by the emotion; else `beta` for all.
+  double beta = 0;
+  bool beta_auto = true;
   std::optional<double> alpha;  // intra-avatar coupling of eq. 8 (default: SimulationOptions)
   std::vector<ScenarioAvatar> avatars;
   std::vector<Obstacle> obstacles;

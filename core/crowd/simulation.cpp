@@ -73,6 +73,7 @@ void Simulation::build_styles() {
   };
   left_ = add(scenario_.left_style, "turn_left_style");
   right_ = add(scenario_.right_style, "turn_right_style");
+  for (size_t s = 0; s < styles_.size(); ++s) style_beta_[s] = straight_beta_of(static_cast<int>(s));
   style_a_.resize(idx(n_));
   style_b_.resize(idx(n_));
   rule_.assign(idx(n_), -1);
@@ -96,7 +97,16 @@ int Simulation::style_index(const std::string& name) {
   styles_.push_back(style_mix(model_, s, options_.drive));
   style_names_.push_back(name);
   style_period_s_.push_back(1.0 / model_.styles[static_cast<size_t>(s)].frequency_hz);
-  return static_cast<int>(styles_.size()) - 1;
+  const int added = static_cast<int>(styles_.size()) - 1;
+  style_beta_.push_back(left_ >= 0 && right_ >= 0 ? straight_beta_of(added) : 0.0);
+  return added;
+}
+
+double Simulation::straight_beta_of(int style) const {
+  if (!scenario_.beta_auto) return scenario_.beta;
+  const int n = model_.sample_count();
+  return straight_beta(model_, feet_, maps_cycle(maps_, styles_[idx(style)], n), maps_cycle(maps_, styles_[idx(left_)], n),
+                       maps_cycle(maps_, styles_[idx(right_)], n));
 }
 
 void Simulation::set_styles(const std::string& from, const std::string& to) {
@@ -328,7 +338,8 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
     const size_t i = idx(a);
     const StyleMix& A = styles_[idx(style_a_[i])];
     const StyleMix& B = styles_[idx(style_b_[i])];
-    const std::array<double, 4> c = mix_coefficients(mu_[i], scenario_.beta, turn_[i]);
+    const double beta = (1 - mu_[i]) * style_beta_[idx(style_a_[i])] + mu_[i] * style_beta_[idx(style_b_[i])];
+    const std::array<double, 4> c = mix_coefficients(mu_[i], beta, turn_[i]);
     s.mix.weights = c[0] * A.weights + c[1] * B.weights + c[2] * L.weights + c[3] * R.weights;
     s.mix.means = c[0] * A.means + c[1] * B.means + c[2] * L.means + c[3] * R.means;
     const double omega_mix = c[0] * A.omega0 + c[1] * B.omega0 + c[2] * L.omega0 + c[3] * R.omega0;

@@ -145,6 +145,7 @@ class Simulation {
   struct Scratch;
   void build_styles();
   int style_index(const std::string& name);  // adds the style's mix on first use; -1 if absent
+  double straight_beta_of(int style) const;
   void build_avatars();
   void run_blocks(int threads, void (Simulation::*part)(int, int, Scratch&));
   void navigate_range(int begin, int end, Scratch& s);
@@ -167,6 +168,7 @@ class Simulation {
   std::vector<StyleMix> styles_;
   std::vector<std::string> style_names_;
   std::vector<double> style_period_s_;
+  std::vector<double> style_beta_;  // eq. 14's beta per style (straight_beta, or the scenario's)
   int left_ = -1, right_ = -1;
 
   // Per avatar (structure of arrays).

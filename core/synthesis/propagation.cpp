@@ -218,4 +218,62 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
     if (below[j]) pose.positions[static_cast<size_t>(j)](up) -= low;
 }
 
+namespace {
+
+// Heading change per cycle of a cycle of joint signals walked for `cycles` after one to settle.
+double walk_turn_rad(const Model& m, const FootContacts& fc, const Eigen::MatrixXd& cycle, int cycles) {
+  Clip clip;
+  clip.skeleton = m.skeleton;
+  clip.up_axis = m.up_axis;
+  clip.resize(1);
+  PropagationState ps;
+  Pose pose;
+  Eigen::VectorXd x(cycle.cols());
+  double start = 0;
+  for (int c = 0; c <= cycles; ++c)
+    for (Eigen::Index k = 0; k < cycle.rows(); ++k) {
+      if (c == 1 && k == 0) start = ps.heading_rad;
+      x = cycle.row(k).transpose();
+      propagate_frame(m, fc, x, ps, clip, 0, pose);
+    }
+  return (ps.heading_rad - start) / cycles;
+}
+
+}  // namespace
+
+double cycle_turn_rad(const Model& m, const FootContacts& fc, const Eigen::MatrixXd& cycle, int cycles) {
+  return walk_turn_rad(m, fc, cycle, cycles);
+}
+
+double straight_beta(const Model& m, const FootContacts& fc, const Eigen::MatrixXd& e, const Eigen::MatrixXd& l,
+                     const Eigen::MatrixXd& r) {
+  // The balanced mix's cycle is linear in beta: C(beta) = C0 + beta C1 (eq. 14).
+  const Eigen::MatrixXd c0 = 0.75 * e + 0.125 * (l + r), c1 = 0.125 * (l - r);
+  auto turn = [&](double beta) { return walk_turn_rad(m, fc, c0 + beta * c1, 2); };
+  double lo = -1, hi = 1, t_lo = turn(lo), t_hi = turn(hi);
+  if (t_lo >= 0) return -1;
+  if (t_hi <= 0) return 1;
+  // Regula falsi (Illinois): the turn is nearly linear in beta, so a few steps suffice.
+  double beta = 0;
+  int side = 0;
+  constexpr double kTolerance = 0.05 * std::numbers::pi / 180;  // 0.05 deg per cycle
+  for (int it = 0; it < 8; ++it) {
+    beta = (lo * t_hi - hi * t_lo) / (t_hi - t_lo);
+    const double t = turn(beta);
+    if (std::abs(t) < kTolerance) break;
+    if (t < 0) {
+      lo = beta;
+      t_lo = t;
+      if (side == -1) t_hi /= 2;
+      side = -1;
+    } else {
+      hi = beta;
+      t_hi = t;
+      if (side == 1) t_lo /= 2;
+      side = 1;
+    }
+  }
+  return beta;
+}
+
 }  // namespace synergy

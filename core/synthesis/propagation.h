@@ -69,4 +69,16 @@ struct PropagationState {
 void propagate_frame(const Model& model, const FootContacts& contacts, const Eigen::VectorXd& signals,
                      PropagationState& state, Clip& clip, int frame, Pose& pose);
 
+// Heading change per cycle (radians, positive = left) of a cycle of joint signals (samples x
+// signals, e.g. model_cycle or maps_cycle) walked for `cycles` cycles after one to settle.
+double cycle_turn_rad(const Model& model, const FootContacts& contacts, const Eigen::MatrixXd& cycle, int cycles = 3);
+
+// Eq. 14's beta for a straight style: the beta in [-1, 1] for which the balanced mix of the
+// cycles `straight`, `left` and `right` (3/4 straight + (1 + beta)/8 left + (1 - beta)/8
+// right, the cycles of balanced_mix) walks straight (cycle_turn_rad zero). The turn grows
+// with beta (more of the left walk); -1 or 1 when the mix turns the same way at both ends.
+// Each style's own drift is so cancelled where the paper set beta by hand.
+double straight_beta(const Model& model, const FootContacts& contacts, const Eigen::MatrixXd& straight,
+                     const Eigen::MatrixXd& left, const Eigen::MatrixXd& right);
+
 }  // namespace synergy

@@ -16,6 +16,22 @@ Eigen::MatrixXd model_cycle(const Model& m, int s) {
   return reconstruct(fit)[0].rowwise() + m.styles[static_cast<size_t>(s)].means.transpose();
 }
 
+Eigen::MatrixXd maps_cycle(const std::vector<PhaseMaps>& maps, const StyleMix& mix, int samples) {
+  Eigen::MatrixXd cycle(samples, mix.means.size());
+  std::vector<OscState> st(maps.size());
+  Eigen::VectorXd x(mix.means.size());
+  Eigen::MatrixXd scratch;
+  for (int k = 0; k < samples; ++k) {
+    for (size_t j = 0; j < maps.size(); ++j) {
+      const int m = maps[j].cycle_samples();
+      st[j] = maps[j].cycle_state(static_cast<int>(static_cast<long long>(k) * m / samples) % m, mix.omega0);
+    }
+    joint_signals_table(maps, mix, st, x, scratch);
+    cycle.row(k) = x.transpose();
+  }
+  return cycle;
+}
+
 StyleMix style_mix(const Model& model, int style, const DriveParameters& drive) {
   if (style < 0 || style >= static_cast<int>(model.styles.size()))
     throw std::out_of_range("style_mix: no style " + std::to_string(style));

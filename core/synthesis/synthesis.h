@@ -65,6 +65,10 @@ void joint_signals_table(const std::vector<PhaseMaps>& maps, const StyleMix& mix
 // Eq. 1: the model's cycle of style `style`, m_i + sum_j w_ij s_j(t - tau_ij) (N x I).
 Eigen::MatrixXd model_cycle(const Model& model, int style);
 
+// One cycle of joint signals (samples x I) from the tabulated maps along their oscillators'
+// limit cycles (joint_signals_table at `samples` equidistant phases): what a runtime plays.
+Eigen::MatrixXd maps_cycle(const std::vector<PhaseMaps>& maps, const StyleMix& mix, int samples);
+
 // Writes one frame of `clip` (whose skeleton is the model's) from joint signals, with the pelvis
 // at floor position `ground` (the two non-up axes) and heading `heading_rad`.
 void pose_frame(const Model& model, const Eigen::VectorXd& signals, const Eigen::Vector2d& ground,

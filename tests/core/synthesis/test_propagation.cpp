@@ -95,6 +95,38 @@ class TestPropagation : public QObject {
     QVERIFY(std::abs(w.speed / captured - 1) < 0.15);
   }
 
+  void shufflingGaitWalksForward() {
+    // Not-confident walking barely lifts the swinging foot, which then passes lower than the
+    // planted foot's toe; a foot moving forward relative to the pelvis is not held, so the figure
+    // walks forward at about the captured speed (holding the lowest point alone gave 18 %).
+    const Model& m = bundled();
+    const Walk w = walk("not-confident", 4);
+    const double captured = m.styles[m.find_style("not-confident")].speed;
+    qInfo("not-confident: %.1f units/s (captured %.1f)", w.speed, captured);
+    QVERIFY(std::abs(w.speed / captured - 1) < 0.15);
+  }
+
+  void straightBetaCancelsTheDrift() {
+    // Eq. 14's beta found per style makes the balanced mix walk straight; without it the
+    // balanced mix of a drifting style keeps its drift.
+    const Model& m = bundled();
+    const FootContacts fc = foot_contacts(m);
+    const int n = m.sample_count();
+    for (const char* style : {"feminine", "masculinity"}) {
+      const Eigen::MatrixXd e = model_cycle(m, m.find_style(style)), l = model_cycle(m, m.find_style("turn-left")),
+                            r = model_cycle(m, m.find_style("turn-right"));
+      const double beta = straight_beta(m, fc, e, l, r);
+      auto balanced = [&](double b) { return Eigen::MatrixXd(0.75 * e + (1 + b) / 8 * l + (1 - b) / 8 * r); };
+      const double deg = 180 / std::numbers::pi;
+      const double before = cycle_turn_rad(m, fc, balanced(0)) * deg, after = cycle_turn_rad(m, fc, balanced(beta)) * deg;
+      qInfo("%s: beta %.3f, balanced mix %.2f -> %.2f deg/cycle", style, beta, before, after);
+      QVERIFY(std::abs(before) > 1.5);
+      QVERIFY(std::abs(after) < 0.1);
+      QVERIFY(beta > -1 && beta < 1);
+      QCOMPARE(static_cast<int>(e.rows()), n);
+    }
+  }
+
   void curvedStylesCurve() {
     // The legs turn the figure: curved styles turn to their side (a positive heading change is
     // a left turn, Y up).
