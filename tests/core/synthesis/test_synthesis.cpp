@@ -2,7 +2,10 @@
 #include <QtTest>
 #include <numbers>
 
+#include "mocap/analysis.h"
 #include "mocap/kinematics.h"
+#include "mocap/load.h"
+#include "test_support.h"
 #include "synergy/anechoic.h"
 #include "synergy/vaf.h"
 #include "synthesis/synthesis.h"
@@ -20,6 +23,52 @@ const Model& bundled() {
 class TestSynthesis : public QObject {
   Q_OBJECT
  private Q_SLOTS:
+  void perturbedOscillatorsReturnSmoothly() {
+    // Issue 4: oscillators pushed 30 % off their cycle return to it, and the joint angles stay
+    // smooth on the way: no frame-to-frame change larger than the capture's largest, per signal,
+    // at the capture's frame rate.
+    SYNERGY_REQUIRE_SHARED_DATA();
+    const Model& m = bundled();
+    const int s = m.find_style("sad");
+    const StyleMix mix = style_mix(m, s);
+    const std::vector<PhaseMaps> maps = train_maps(m, mix);
+    const Clip clip = load_clip(synergy::test::bandai_dir() + "/dataset-1_walk_sad_001.bvh");
+    const Eigen::MatrixXd captured = analyse_clip(clip).signals.values;
+    const Eigen::ArrayXd captured_step =
+        (captured.bottomRows(captured.rows() - 1) - captured.topRows(captured.rows() - 1)).cwiseAbs().colwise().maxCoeff();
+    const int sub = static_cast<int>(std::lround(clip.frame_time_s * 120));  // 120 Hz steps per frame
+    const double dt = clip.frame_time_s / sub, period = 1 / m.styles[s].frequency_hz;
+    const VdpParams p{2.0, 1.0, mix.omega0};
+    Triple st;
+    for (int j = 0; j < 3; ++j) st[j] = maps[j].cycle_state(0, mix.omega0);
+    const int frames = static_cast<int>(6 * period / clip.frame_time_s), kick = frames / 3;
+    Eigen::VectorXd x(m.signal_count()), last(m.signal_count());
+    Eigen::MatrixXd scratch;
+    Eigen::ArrayXd worst = Eigen::ArrayXd::Zero(m.signal_count());
+    const double amplitude = limit_cycle(p).amplitude;
+    for (int f = 0; f < frames; ++f) {
+      if (f == kick)
+        for (auto& o : st) o = {1.3 * o.y, 1.3 * o.v};  // 30 % off the cycle, radially
+      joint_signals(maps, mix, {st.begin(), st.end()}, x, scratch);
+      if (f > 0) worst = worst.max((x - last).cwiseAbs().array());
+      last = x;
+      for (int k = 0; k < sub; ++k) st = step_triple(st, {p, p, p}, 0.5, dt);
+    }
+    // Back on the cycle: the amplitude after four cycles within 2 % of the limit cycle's.
+    double peak = 0;
+    for (int k = 0; k < static_cast<int>(period / dt); ++k) {
+      st = step_triple(st, {p, p, p}, 0.5, dt);
+      peak = std::max(peak, std::abs(st[0].y));
+    }
+    qInfo("amplitude %.4f after the kick (limit cycle %.4f); largest jump %.4f rad against the capture's %.4f",
+          peak, amplitude, worst.maxCoeff(), captured_step.maxCoeff());
+    QVERIFY(std::abs(peak / amplitude - 1) < 0.02);
+    for (int i = 0; i < m.signal_count(); ++i)
+      QVERIFY2(worst(i) <= captured_step(i),
+               qPrintable(QString::fromStdString(m.signal_names[i]) + ": " + QString::number(worst(i)) + " > " +
+                          QString::number(captured_step(i))));
+  }
+
   void oscillatorsReproduceTheModelsCycle() {
     const Model& m = bundled();
     for (const char* name : {"normal", "sad", "turn-left"}) {
