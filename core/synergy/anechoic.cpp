@@ -20,6 +20,7 @@ namespace {
 using cd = std::complex<double>;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 constexpr int kScreenIterations = 30;
+constexpr int kDefaultRefineSteps = 0;
 
 // Real periodic signals of N samples through their harmonics 1..K (K = (N-1)/2; the mean is
 // removed beforehand and the Nyquist term, if any, is left out).
@@ -89,10 +90,43 @@ class Solver {
     const Eigen::BDCSVD<Eigen::MatrixXd> svd(rows, Eigen::ComputeThinV);
     State st;
     Eigen::MatrixXd src(n_, j_);
-    for (int j = 0; j < j_; ++j)
+    for (int j = 0; j < j_; ++j) {
       src.col(j) = j < svd.matrixV().cols() ? Eigen::VectorXd(svd.matrixV().col(j)) : Eigen::VectorXd::Zero(n_);
+      // The decomposition's sign is arbitrary (it differs between SVD implementations): fix it,
+      // largest-magnitude sample positive, so that the start does not depend on it.
+      Eigen::Index t = 0;
+      src.col(j).cwiseAbs().maxCoeff(&t);
+      if (src(t, j) < 0) src.col(j) = -src.col(j);
+    }
     st.S = spec_.transform(src);
     st.tau = Eigen::MatrixXd::Zero(i_, j_);
+    st.W.assign(static_cast<size_t>(s_), Eigen::MatrixXd::Zero(i_, j_));
+    return st;
+  }
+
+  // Pure harmonics as sources (source j: harmonic j + 1) and, for every signal, the delay that
+  // best aligns that harmonic over all trials (the principal axis of the trials' coefficients
+  // X_s(h, i) in the complex plane): needs no SVD, so it does not depend on the signs a
+  // decomposition picks.
+  State harmonic_start() const {
+    State st;
+    st.S = Eigen::MatrixXcd::Zero(spec_.k, j_);
+    st.tau = Eigen::MatrixXd::Zero(i_, j_);
+    for (int j = 0; j < j_; ++j) {
+      const int h = j % std::max(1, spec_.k);
+      if (spec_.k == 0) break;
+      st.S(h, j) = cd(n_ / std::sqrt(2.0), 0);  // unit RMS
+      for (int i = 0; i < i_; ++i) {
+        cd sq = 0;
+        for (int s = 0; s < s_; ++s) sq += X_[s](h, i) * X_[s](h, i);
+        // X e^{+i w tau} real along the principal axis: w tau = -arg(sum X^2) / 2 (mod pi).
+        double t = -0.5 * std::arg(sq) / spec_.omega(h);
+        const double half = std::numbers::pi / spec_.omega(h);  // a sign flip away
+        while (t > window_ && t - half >= -window_) t -= half;
+        while (t < -window_ && t + half <= window_) t += half;
+        st.tau(i, j) = std::clamp(t, -window_, window_);
+      }
+    }
     st.W.assign(static_cast<size_t>(s_), Eigen::MatrixXd::Zero(i_, j_));
     return st;
   }
@@ -239,6 +273,121 @@ class Solver {
     for (int i = 0; i < i_; ++i) {
       const Eigen::MatrixXcd B = basis(st, i);
       for (int s = 0; s < s_; ++s) e += (X_[s].col(i) - B * st.W[s].row(i).transpose()).squaredNorm();
+    }
+    return e;
+  }
+
+  // Joint Levenberg-Marquardt (Gauss-Newton with damping) on all sources and delays at once,
+  // the weights eliminated: the normal equations of (sources, delays, weights) are reduced to
+  // sources and delays by the Schur complement of the weight blocks (one J x J block per signal,
+  // shared by all trials), and after every step the weights are re-solved by least squares
+  // (variable projection). Stops when a step lowers the residual by less than `tolerance` of the
+  // data's energy, or after `steps` steps. Returns the residual energy.
+  double refine(State& st, int steps, double tolerance) const {
+    const int K = spec_.k, J = j_;
+    const int nS = 2 * K * J;   // Re, Im of S(h, j) at 2 (h J + j) + {0, 1}
+    const int nG = nS + i_ * J;  // then tau(i, j) at nS + i J + j
+    const int nR = nS + J;       // the parameters one signal's residual depends on
+    const bool periodic = window_ >= 0.5 * n_ - 1e-9;
+    update_weights(st);
+    double e = residual(st);
+    double lambda = 1e-4;
+    int small = 0;
+    Eigen::MatrixXd A(nG, nG), Arel(nR, nR), M(nR, static_cast<Eigen::Index>(s_) * J);
+    Eigen::VectorXd b(nG), brel(nR);
+    Eigen::MatrixXcd phi(K, J), B(K, J);
+    Eigen::VectorXcd dg(3 * J);  // model derivatives at one harmonic: S_h (Re, Im), tau_i
+    for (int step = 0; step < steps; ++step) {
+      A.setZero();
+      b.setZero();
+      for (int i = 0; i < i_; ++i) {
+        for (int j = 0; j < J; ++j) {
+          phi.col(j) = spec_.phase(st.tau(i, j));
+          B.col(j) = st.S.col(j).cwiseProduct(phi.col(j));
+        }
+        // The weight block, shared by all trials: V = Re(B^H B) = L L^T.
+        Eigen::MatrixXd V = (B.adjoint() * B).real();
+        V.diagonal().array() += 1e-12 * (V.trace() + 1e-30);
+        const Eigen::LLT<Eigen::MatrixXd> llt(V);
+        Arel.setZero();
+        brel.setZero();
+        for (int s = 0; s < s_; ++s) {
+          const Eigen::VectorXd w = st.W[s].row(i).transpose();
+          const Eigen::VectorXcd r = X_[s].col(i) - B * w;
+          Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(nR, J);  // relevant parameters x weights
+          Eigen::VectorXd bl = (B.adjoint() * r).real();
+          for (int h = 0; h < K; ++h) {
+            const double om = spec_.omega(h);
+            for (int j = 0; j < J; ++j) {
+              dg(2 * j) = w(j) * phi(h, j);
+              dg(2 * j + 1) = cd(0, 1) * w(j) * phi(h, j);
+              dg(2 * J + j) = cd(0, -om) * w(j) * B(h, j);
+            }
+            // Blocks of this harmonic's S parameters and of the delays in Arel's layout.
+            const int hs = 2 * h * J;
+            for (int p = 0; p < 3 * J; ++p) {
+              const int gp = p < 2 * J ? hs + p : nS + (p - 2 * J);
+              const cd dp = std::conj(dg(p));
+              brel(gp) += (dp * r(h)).real();
+              for (int q = 0; q <= p; ++q) {
+                const int gq = q < 2 * J ? hs + q : nS + (q - 2 * J);
+                Arel(gp, gq) += (dp * dg(q)).real();
+              }
+              for (int l = 0; l < J; ++l) Y(gp, l) += (dp * B(h, l)).real();
+            }
+          }
+          // Schur complement of the weights: subtract Y V^-1 Y^T, via M = Y L^-T.
+          M.middleCols(static_cast<Eigen::Index>(s) * J, J) =
+              llt.matrixL().solve(Y.transpose()).transpose();
+          brel -= Y * llt.solve(bl);
+        }
+        // Arel holds the lower triangle (with gp >= gq when p >= q, by layout).
+        Arel.triangularView<Eigen::StrictlyUpper>() = Arel.transpose().triangularView<Eigen::StrictlyUpper>();
+        Arel.noalias() -= M * M.transpose();
+        // Scatter: S block, S-tau_i, tau_i block.
+        const int ti = nS + i * J;
+        A.topLeftCorner(nS, nS) += Arel.topLeftCorner(nS, nS);
+        A.block(0, ti, nS, J) += Arel.block(0, nS, nS, J);
+        A.block(ti, 0, J, nS) += Arel.block(nS, 0, J, nS);
+        A.block(ti, ti, J, J) += Arel.block(nS, nS, J, J);
+        b.head(nS) += brel.head(nS);
+        b.segment(ti, J) += brel.tail(J);
+      }
+      const Eigen::VectorXd diag = A.diagonal().cwiseMax(1e-12 * A.diagonal().maxCoeff());
+      bool accepted = false;
+      for (int tries = 0; tries < 12 && !accepted; ++tries) {
+        Eigen::MatrixXd D = A;
+        D.diagonal() += lambda * diag;
+        const Eigen::VectorXd delta = D.ldlt().solve(b);
+        State trial = st;
+        for (int h = 0; h < K; ++h)
+          for (int j = 0; j < J; ++j)
+            trial.S(h, j) += cd(delta(2 * (h * J + j)), delta(2 * (h * J + j) + 1));
+        for (int i = 0; i < i_; ++i)
+          for (int j = 0; j < J; ++j) {
+            double t = st.tau(i, j) + delta(nS + i * J + j);
+            if (periodic) t -= n_ * std::round(t / n_);
+            trial.tau(i, j) = std::clamp(t, -window_, window_);
+          }
+        update_weights(trial);
+        const double et = residual(trial);
+        if (et < e) {
+          const double gain = (e - et) / std::max(data_energy_, 1e-300);
+          st = std::move(trial);
+          e = et;
+          lambda = std::max(lambda / 3, 1e-9);
+          accepted = true;
+          // Converged when several steps in a row gain less than the tolerance (a single
+          // small gain may be a strongly damped step).
+          small = gain < tolerance ? small + 1 : 0;
+          if (small >= 5) return e;
+        } else {
+          lambda *= 4;
+        }
+      }
+      if (!accepted) break;
+      center(st);
+      scale(st);
     }
     return e;
   }
@@ -413,11 +562,13 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
   }
   const std::vector<Eigen::MatrixXd> trials = remove_means(trials_in);
   Solver solver(trials, o);
-  const int restarts = std::max(1, o.restarts);
+  const int restarts = o.only_start >= 0 ? 1 : std::max(1, o.restarts);
 
   // Every restart is run for a few iterations; the best one is then run to convergence.
   const int screen = restarts > 1 ? std::min(o.max_iterations, kScreenIterations) : o.max_iterations;
-  const double total_passes = restarts * screen + std::min(restarts, 2) * (o.max_iterations - screen);
+  // The best screened restarts (a quarter of them, at least two) are run to convergence.
+  const int finalists = std::min(restarts, std::max(2, restarts / 4));
+  const double total_passes = restarts * screen + finalists * (o.max_iterations - screen);
   auto run = [&](State& st, int first, int last, double base, double& previous) {
     int it = first;
     bool force_scan = false;
@@ -459,9 +610,10 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
   std::vector<State> states;
   std::vector<double> residuals, restart_vaf;
   std::vector<int> done;
-  for (int r = 0; r < restarts; ++r) {
-    State st = solver.pca_start();
-    if (r > 0) {
+  for (int slot = 0; slot < restarts; ++slot) {
+    const int r = o.only_start >= 0 ? o.only_start : slot;
+    State st = r == 1 ? solver.harmonic_start() : solver.pca_start();
+    if (r > 1) {
       std::mt19937 rng(o.seed * 7919u + static_cast<unsigned>(r));
       std::uniform_real_distribution<double> u(-0.5 * solver.window(), 0.5 * solver.window());
       for (Eigen::Index i = 0; i < st.tau.rows(); ++i)
@@ -469,7 +621,7 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
     }
     solver.update_weights(st);
     double e = solver.residual(st);
-    done.push_back(run(st, 0, screen, static_cast<double>(r) * screen, e));
+    done.push_back(run(st, 0, screen, static_cast<double>(slot) * screen, e));
     residuals.push_back(e);
     states.push_back(std::move(st));
   }
@@ -478,11 +630,13 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
   for (int r = 0; r < restarts; ++r) rank[r] = r;
   std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return residuals[a] < residuals[b]; });
   int r_best = rank[0];
-  for (int c = 0; c < std::min(restarts, 2); ++c) {
+  for (int c = 0; c < finalists; ++c) {
     const int r = rank[c];
     if (done[r] >= screen)
       done[r] = run(states[r], screen, o.max_iterations,
                     restarts * screen + c * (o.max_iterations - screen), residuals[r]);
+    const int refine_steps = o.refine_steps < 0 ? kDefaultRefineSteps : o.refine_steps;
+    if (refine_steps > 0) residuals[r] = solver.refine(states[r], refine_steps, 1e-10);
     if (residuals[r] < residuals[r_best]) r_best = r;
   }
   State st = std::move(states[r_best]);

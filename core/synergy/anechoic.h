@@ -7,10 +7,11 @@
 // samples and treated as periodic, so the model is fitted in the Fourier domain, where a delay is
 // a phase factor: delays are continuous (fractional samples) and exact.
 //
-// Algorithm (alternating least squares with restarts):
-//   1. start from PCA (the first J temporal components, delays 0); further restarts start from
-//      PCA with random delays. Every restart runs 30 passes; the two best are then run to
-//      convergence and the better kept.
+// Algorithm (alternating least squares with restarts, then a joint refinement):
+//   1. starts: 0 from PCA (the first J temporal components, their signs fixed, delays 0); 1 from
+//      pure harmonics 1..J with each signal's best-aligned delay; further ones from PCA with
+//      random delays. Every restart runs 30 passes; the best quarter (at least two) are then run
+//      to convergence and refined, and the best kept.
 //   2. each pass: for every signal and source, the delay that best fits the data — in the
 //      first passes, every 10th and before convergence is declared, by a scan over the whole
 //      window with all of that signal's weights re-optimised (which frees the other sources from
@@ -19,6 +20,9 @@
 //      an extrapolated step (factor pass^(1/3)) when it lowers the residual.
 //   3. converged when a pass with a scan changes the residual by less than `tolerance`
 //      (relative to the data's energy), or after `max_iterations` passes.
+//   4. refinement: Levenberg-Marquardt on all sources and delays at once with the weights
+//      eliminated (Schur complement; weights re-solved after every step, i.e. variable
+//      projection), which converges where the alternation crawls along a valley.
 // The default delay window is the whole period (+-0.5 cycle): left and right limbs move half a
 // cycle apart, and a narrower window makes the fit stand in a sign flip for that shift, which
 // fails for joints that are not sinusoidal (3 sources on the 15 Bandai styles: VAF 0.955 with
@@ -46,6 +50,9 @@ struct AnechoicOptions {
   int max_iterations = 150;
   double tolerance = 1e-7;  // relative change of the residual between iterations
   unsigned seed = 1;
+  int refine_steps = -1;    // joint Levenberg-Marquardt steps after the alternation (0: none,
+                            // -1: the default, kDefaultRefineSteps in anechoic.cpp)
+  int only_start = -1;      // >= 0: run only this start (0: PCA, r > 0: the r-th random one)
 };
 
 struct AnechoicFit {

@@ -117,6 +117,38 @@ class TestAnechoic : public QObject {
     QVERIFY(checked > 70);  // of 90
   }
 
+  void refinementClimbsAndKeepsAnOptimum() {
+    // Four alternating passes leave the fit short of an optimum (VAF 0.961); the joint
+    // Levenberg-Marquardt steps on all sources and delays (weights eliminated) climb from there
+    // (to 0.966: not to the truth, whose delays are in another basin, which only the scans of
+    // the alternation reach); from a converged fit they do not lose anything.
+    const Synthetic truth = make_synthetic();
+    AnechoicOptions o;
+    o.restarts = 1;
+    o.max_iterations = 4;
+    o.refine_steps = 0;
+    const AnechoicFit coarse = fit_anechoic(truth.data, o);
+    o.refine_steps = 60;
+    const AnechoicFit refined = fit_anechoic(truth.data, o);
+    QVERIFY2(refined.vaf > coarse.vaf + 0.002, qPrintable(QString("%1 -> %2").arg(coarse.vaf).arg(refined.vaf)));
+    o = AnechoicOptions{};  // all restarts, to convergence
+    o.refine_steps = 0;
+    const AnechoicFit converged = fit_anechoic(truth.data, o);
+    o.refine_steps = 20;
+    const AnechoicFit polished = fit_anechoic(truth.data, o);
+    QVERIFY2(polished.vaf >= converged.vaf - 1e-9 && polished.vaf > 0.9998,
+             qPrintable(QString("%1 -> %2").arg(converged.vaf).arg(polished.vaf)));
+  }
+
+  void harmonicStartRecoversTheSources() {
+    // Start 1: pure harmonics with each signal's best-aligned delay (no SVD involved).
+    const Synthetic truth = make_synthetic();
+    AnechoicOptions o;
+    o.only_start = 1;
+    const AnechoicFit fit = fit_anechoic(truth.data, o);
+    QVERIFY2(fit.vaf >= 0.999, qPrintable(QString::number(fit.vaf)));
+  }
+
   void conventionsHold() {
     const Synthetic truth = make_synthetic(80, 20, 4, 11);
     const AnechoicFit fit = fit_anechoic(truth.data);
