@@ -1,8 +1,10 @@
 // synergy bench: speed measurements that print their figures.
 //   synergy bench io [--mb SIZE] [--repeat N] [--json] [FILE.bvh...]
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <numbers>
+#include <random>
 #include <thread>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +27,9 @@ namespace synergy::cli {
 const char* const kBenchHelp =
     "Usage: synergy bench io [--mb SIZE] [--repeat N] [--json] [FILE.bvh...]\n"
     "       synergy bench learn [--json] FILE...\n"
+    "       synergy bench starts [--sources J] [--starts R] [--iterations M] [--refine STEPS] [--seed S] [--json] FILE...\n"
+    "       synergy bench stability [--sources J] [--restarts R] [--iterations M] [--refine STEPS] [--seeds K]\n"
+    "                               [--perturb EPS] [--json] FILE...\n"
     "       synergy bench maps [--model MODEL] [--style NAME] [--table-phases P] [--table-radii R] [--json]\n"
     "       synergy bench runtime [--avatars 1,100,1000,10000] [--threads T] [--seconds S] [--json]\n"
     "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S] [--json]\n"
@@ -38,6 +43,15 @@ const char* const kBenchHelp =
     "              default options of synergy learn), and how it grows with the number of\n"
     "              styles, of signals and of samples per cycle (N). Loading and cycle cutting\n"
     "              are timed separately.\n"
+    "  starts      The demixing's optima: each of the starts 0..R-1 (0 PCA, 1 harmonics, then\n"
+    "              random delays; default 20) run on its own for up to M passes (default 1000)\n"
+    "              and refined (default: the learner's steps); the VAF of each, and the\n"
+    "              correlation of its sources with the best run's (plain, and the largest\n"
+    "              |correlation| over circular shifts).\n"
+    "  stability   The learner as synergy learn runs it (R restarts, default 6) for seeds 1..K\n"
+    "              (default 4) and for seed 1 on the data with relative noise EPS (default 1e-9,\n"
+    "              what another build's rounding does): VAF and the correlation of the sources\n"
+    "              with seed 1's.\n"
     "  maps        Time of training the SVR phase-space maps of all sources of a model (default:\n"
     "              the bundled one, style normal), their worst residual, and the speed of the\n"
     "              shared-kernel evaluator against calling libsvm's svm_predict once per map;\n"
@@ -69,6 +83,13 @@ const char* const kBenchHelp =
     "  --size WxH      Frame size (video; default 1280x720)\n"
     "  --frames N      Frames rendered (video; default 150)\n"
     "  --codec C       Video codec FOURCC (video; default avc1)\n"
+    "  --sources J     Sources (starts, stability; default 3)\n"
+    "  --starts R      Starts run one by one (starts; default 20)\n"
+    "  --restarts R    Restarts of each learn (stability; default 6)\n"
+    "  --iterations M  Pass cap (starts default 1000; stability default 150)\n"
+    "  --refine STEPS  Levenberg-Marquardt steps after the passes (default: the learner's)\n"
+    "  --seeds K       Seeds 1..K (stability; default 4)\n"
+    "  --perturb EPS   Relative noise added to the data (stability; default 1e-9)\n"
     "  --json          One JSON object: io {\"bench\", \"bytes\", \"seconds\", \"mb_per_s\"};\n"
     "                  learn {\"bench\", \"load_seconds\", \"learn_seconds\", \"vaf\", \"scaling\": [...]};\n"
     "                  the others {\"bench\", ...} with their figures\n";
@@ -422,16 +443,198 @@ int bench_navigation(const Args& args) {
   if (args.flag("--json")) std::cout << nlohmann::json{{"bench", "navigation"}, {"results", results}}.dump(2) << "\n";
   return 0;
 }
+// Correlation of two sources (mean-free; the model's conventions fix their shift, sign and order).
+double source_correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::VectorXd x = a.array() - a.mean(), y = b.array() - b.mean();
+  const double d = x.norm() * y.norm();
+  return d > 0 ? x.dot(y) / d : 0.0;
+}
+
+// The largest |correlation| over circular shifts of b (quarter-sample steps): the same source up
+// to the shift and sign that the delays can absorb (for odd harmonics, half a cycle is a sign).
+double matched_correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  double best = 0;
+  const int steps = 4 * static_cast<int>(b.size());
+  for (int k = 0; k < steps; ++k)
+    best = std::max(best, std::abs(source_correlation(a, delayed(b, static_cast<double>(k) / steps))));
+  return best;
+}
+
+// Every start of the demixing run on its own to convergence: the spread of the optima (VAF) and
+// how well the sources agree with the best one's.
+int bench_starts(const Args& args) {
+  std::vector<std::string> files(args.positional().begin() + 1, args.positional().end());
+  if (files.empty()) throw UsageError("bench starts needs capture files");
+  LearnOptions o;
+  const TrialSet set = build_trials(load_clips(files, o));
+  const std::vector<Eigen::MatrixXd> data = trial_cycles(set);
+  AnechoicOptions a;
+  a.sources = args.integer("--sources", 3, 1, 16);
+  a.max_iterations = args.integer("--iterations", 1000, 1, 100000);
+  a.refine_steps = args.integer("--refine", -1, -1, 100000);
+  a.seed = static_cast<unsigned>(args.integer("--seed", 1, 0, 2147483647));
+  const int starts = args.integer("--starts", 20, 1, 10000);
+  struct Run {
+    int start;
+    double vaf, seconds;
+    int iterations;
+    Eigen::MatrixXd sources;
+  };
+  std::vector<Run> runs;
+  for (int r = 0; r < starts; ++r) {
+    a.only_start = r;
+    const auto t0 = std::chrono::steady_clock::now();
+    const AnechoicFit f = fit_anechoic(data, a);
+    runs.push_back({r, f.vaf, seconds_since(t0), f.iterations, f.sources});
+    if (!args.flag("--json")) {
+      std::fprintf(stderr, "start %3d: VAF %.5f  %4d iterations  %.2f s\n", r, f.vaf, f.iterations, runs.back().seconds);
+    }
+  }
+  size_t best = 0;
+  for (size_t k = 1; k < runs.size(); ++k)
+    if (runs[k].vaf > runs[best].vaf) best = k;
+  std::vector<double> vafs;
+  for (const auto& r : runs) vafs.push_back(r.vaf);
+  std::sort(vafs.begin(), vafs.end());
+  nlohmann::json out_runs = nlohmann::json::array();
+  // Per source: the smallest |correlation| with the best run's source among runs within 0.001
+  // VAF of the best (the near-optimal ones).
+  std::vector<double> worst(static_cast<size_t>(a.sources), 1.0);
+  int near = 0;
+  for (const auto& r : runs) {
+    std::vector<double> c, m;
+    for (int j = 0; j < a.sources; ++j) {
+      c.push_back(source_correlation(r.sources.col(j), runs[best].sources.col(j)));
+      m.push_back(matched_correlation(runs[best].sources.col(j), r.sources.col(j)));
+    }
+    if (runs[best].vaf - r.vaf <= 1e-3) {
+      ++near;
+      for (int j = 0; j < a.sources; ++j) worst[j] = std::min(worst[j], m[j]);
+    }
+    out_runs.push_back({{"start", r.start}, {"vaf", r.vaf}, {"iterations", r.iterations}, {"seconds", r.seconds},
+                        {"correlation_with_best", c}, {"matched_correlation_with_best", m}});
+  }
+  if (args.flag("--json")) {
+    std::cout << nlohmann::json{{"bench", "starts"}, {"styles", data.size()}, {"sources", a.sources},
+                                {"refine_steps", a.refine_steps}, {"best_vaf", vafs.back()},
+                                {"median_vaf", vafs[vafs.size() / 2]}, {"worst_vaf", vafs.front()},
+                                {"near_best", near}, {"near_best_min_correlation", worst}, {"runs", out_runs}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  std::printf("%zu styles, %d sources, %d starts (refine %d steps)\n", data.size(), a.sources, starts, a.refine_steps);
+  std::printf("%6s %9s %6s %7s  correlation with the best run's sources; | over shifts |\n", "start", "VAF", "iter",
+              "s");
+  for (const auto& r : out_runs) {
+    std::printf("%6d %9.5f %6d %7.2f ", r["start"].get<int>(), r["vaf"].get<double>(), r["iterations"].get<int>(),
+                r["seconds"].get<double>());
+    for (double c : r["correlation_with_best"]) std::printf(" %6.3f", c);
+    std::printf("  |");
+    for (double c : r["matched_correlation_with_best"]) std::printf(" %5.3f", c);
+    std::printf("\n");
+  }
+  std::printf("VAF: best %.5f (start %d), median %.5f, worst %.5f\n", vafs.back(), runs[best].start,
+              vafs[vafs.size() / 2], vafs.front());
+  std::printf("%d runs within 0.001 of the best; their smallest |correlation| over shifts per source:", near);
+  for (double c : worst) std::printf(" %.3f", c);
+  std::printf("\n");
+  return 0;
+}
+
+
+// The learner as synergy learn runs it (all restarts, keep the best), for several seeds and on
+// slightly perturbed data: how far its sources move (correlation with the first seed's).
+int bench_stability(const Args& args) {
+  std::vector<std::string> files(args.positional().begin() + 1, args.positional().end());
+  if (files.empty()) throw UsageError("bench stability needs capture files");
+  LearnOptions o;
+  const TrialSet set = build_trials(load_clips(files, o));
+  const std::vector<Eigen::MatrixXd> data = trial_cycles(set);
+  AnechoicOptions a;
+  a.sources = args.integer("--sources", a.sources, 1, 16);
+  a.restarts = args.integer("--restarts", a.restarts, 1, 1000);
+  a.max_iterations = args.integer("--iterations", a.max_iterations, 1, 100000);
+  a.refine_steps = args.integer("--refine", a.refine_steps, -1, 100000);
+  const int seeds = args.integer("--seeds", 4, 1, 1000);
+  const double eps = args.number("--perturb", 1e-9, 0, 1);
+  struct Run {
+    std::string what;
+    double vaf, seconds;
+    Eigen::MatrixXd sources;
+  };
+  std::vector<Run> runs;
+  auto run = [&](const std::vector<Eigen::MatrixXd>& d, unsigned seed, const std::string& what) {
+    a.seed = seed;
+    const auto t0 = std::chrono::steady_clock::now();
+    const AnechoicFit f = fit_anechoic(d, a);
+    runs.push_back({what, f.vaf, seconds_since(t0), f.sources});
+    std::fprintf(stderr, "%s: VAF %.5f, %.2f s\n", what.c_str(), f.vaf, runs.back().seconds);
+  };
+  for (int s = 1; s <= seeds; ++s) run(data, static_cast<unsigned>(s), "seed " + std::to_string(s));
+  // The same seed on data changed by a relative `eps` (noise of a fixed generator): what a
+  // different build's rounding would do.
+  std::vector<Eigen::MatrixXd> noisy = data;
+  std::mt19937 rng(12345);
+  std::normal_distribution<double> g(0, 1);
+  for (auto& x : noisy) {
+    const double rms = std::sqrt(x.squaredNorm() / static_cast<double>(x.size()));
+    for (Eigen::Index k = 0; k < x.size(); ++k) x(k) += eps * rms * g(rng);
+  }
+  run(noisy, 1, "seed 1, perturbed");
+  nlohmann::json out = nlohmann::json::array();
+  std::vector<double> worst(static_cast<size_t>(a.sources), 1.0), worst_matched = worst;
+  for (const auto& r : runs) {
+    std::vector<double> c, m;
+    for (int j = 0; j < a.sources; ++j) {
+      c.push_back(source_correlation(r.sources.col(j), runs[0].sources.col(j)));
+      m.push_back(matched_correlation(runs[0].sources.col(j), r.sources.col(j)));
+      worst[j] = std::min(worst[j], c.back());
+      worst_matched[j] = std::min(worst_matched[j], m.back());
+    }
+    out.push_back({{"run", r.what}, {"vaf", r.vaf}, {"seconds", r.seconds}, {"correlation_with_seed_1", c},
+                   {"matched_correlation_with_seed_1", m}});
+  }
+  if (args.flag("--json")) {
+    std::cout << nlohmann::json{{"bench", "stability"}, {"sources", a.sources}, {"restarts", a.restarts},
+                                {"refine_steps", a.refine_steps}, {"perturbation", eps}, {"runs", out},
+                                {"min_correlation", worst}, {"min_matched_correlation", worst_matched}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  std::printf("%zu styles, %d sources, %d restarts, refine %d steps; perturbation %.1e\n", data.size(), a.sources,
+              a.restarts, a.refine_steps, eps);
+  for (const auto& r : out) {
+    std::printf("%-20s VAF %.5f %6.2f s  correlation with seed 1:", r["run"].get<std::string>().c_str(),
+                r["vaf"].get<double>(), r["seconds"].get<double>());
+    for (double c : r["correlation_with_seed_1"]) std::printf(" %6.3f", c);
+    std::printf("  | over shifts:");
+    for (double c : r["matched_correlation_with_seed_1"]) std::printf(" %5.3f", c);
+    std::printf("\n");
+  }
+  std::printf("smallest correlation per source:");
+  for (double c : worst) std::printf(" %.3f", c);
+  std::printf("; smallest |correlation| over shifts:");
+  for (double c : worst_matched) std::printf(" %.3f", c);
+  std::printf("\n");
+  return 0;
+}
+
 
 }  // namespace
 
 int run_bench(const std::vector<std::string>& argv) {
   if (!argv.empty() && argv[0] == "video") return run_bench_video({argv.begin() + 1, argv.end()});
   Args args(argv, {"--json"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds",
-                                      "--table-phases", "--table-radii"});
+                                      "--table-phases", "--table-radii", "--sources", "--iterations",
+                                      "--refine", "--seed", "--starts", "--restarts", "--seeds",
+                                      "--perturb"});
   if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, maps, runtime, navigation, video)");
   if (args.positional()[0] == "io") return bench_io(args);
   if (args.positional()[0] == "learn") return bench_learn(args);
+  if (args.positional()[0] == "starts") return bench_starts(args);
+  if (args.positional()[0] == "stability") return bench_stability(args);
   if (args.positional()[0] == "maps") return bench_maps(args);
   if (args.positional()[0] == "runtime") return bench_runtime(args);
   if (args.positional()[0] == "navigation") return bench_navigation(args);
