@@ -630,7 +630,7 @@ int run_bench(const std::vector<std::string>& argv) {
                                       "--table-phases", "--table-radii", "--sources", "--iterations",
                                       "--refine", "--seed", "--starts", "--restarts", "--seeds",
                                       "--perturb"});
-  if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, maps, runtime, navigation, video)");
+  if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, starts, stability, maps, runtime, navigation, video)");
   if (args.positional()[0] == "io") return bench_io(args);
   if (args.positional()[0] == "learn") return bench_learn(args);
   if (args.positional()[0] == "starts") return bench_starts(args);
@@ -638,7 +638,7 @@ int run_bench(const std::vector<std::string>& argv) {
   if (args.positional()[0] == "maps") return bench_maps(args);
   if (args.positional()[0] == "runtime") return bench_runtime(args);
   if (args.positional()[0] == "navigation") return bench_navigation(args);
-  throw UsageError("unknown benchmark '" + args.positional()[0] + "' (io, learn, maps, runtime, navigation, video)");
+  throw UsageError("unknown benchmark '" + args.positional()[0] + "' (io, learn, starts, stability, maps, runtime, navigation, video)");
 }
 
 }  // namespace synergy::cli
