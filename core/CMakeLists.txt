@@ -28,6 +28,7 @@ add_library(synergy_core STATIC
   synergy/trials.cpp
   synergy/learn.cpp
   drive/oscillator.cpp
+  drive/guard.cpp
   drive/phase_map.cpp
   model/model.cpp
   synthesis/synthesis.cpp

@@ -25,7 +25,10 @@ const char* const kSimulateHelp =
     "(of goals_total avatars with goals), sync_cycles (gait cycles from the coupling's switch-on\n"
     "until the Oc1 phase spread stays below 0.1 rad; null without coupling or if never\n"
     "synchronised), follow_distance_error (largest |d - d_set| / d_set of a follower after first\n"
-    "coming within 10 % of d_set; null without followers), seconds (simulated) and wall_seconds.\n"
+    "coming within 10 % of d_set; null without followers), oscillator_resets (oscillators the\n"
+    "numerical guard put back on their limit cycle after a non-finite or runaway value) and\n"
+    "substepped_steps (oscillator steps split for stiff settings), seconds (simulated) and\n"
+    "wall_seconds.\n"
     "\n"
     "Options:\n"
     "  --model MODEL   Synergy model (default: the bundled one)\n"
@@ -36,7 +39,8 @@ const char* const kSimulateHelp =
     "  --threads T     Worker threads (default: the machine's cores)\n"
     "  --json          One JSON object: {\"scenario\", \"model\", \"avatars\", \"steps\", \"collisions\",\n"
     "                  \"min_distance_m\", \"goals_reached\", \"goals_total\", \"sync_cycles\",\n"
-    "                  \"follow_distance_error\", \"seconds\", \"wall_seconds\"}\n";
+    "                  \"follow_distance_error\", \"oscillator_resets\",\n"
+    "                  \"substepped_steps\", \"seconds\", \"wall_seconds\"}\n";
 
 namespace {
 
@@ -91,6 +95,8 @@ int run_simulate(const std::vector<std::string>& argv) {
                                 {"goals_total", m.goals_total},
                                 {"sync_cycles", optional_number(m.sync_cycles)},
                                 {"follow_distance_error", optional_number(m.follow_distance_error)},
+                                {"oscillator_resets", m.guard.resets()},
+                                {"substepped_steps", m.guard.substepped_steps},
                                 {"seconds", m.seconds},
                                 {"wall_seconds", wall}}
                      .dump()
@@ -106,6 +112,8 @@ int run_simulate(const std::vector<std::string>& argv) {
   std::printf("goals_reached          %d of %d\n", m.goals_reached, m.goals_total);
   std::printf("sync_cycles            %s\n", text(m.sync_cycles, "%.2f").c_str());
   std::printf("follow_distance_error  %s\n", text(m.follow_distance_error, "%.3f").c_str());
+  std::printf("oscillator_resets      %lld (%lld non-finite, %lld diverged); %lld step(s) sub-stepped\n",
+              m.guard.resets(), m.guard.non_finite_resets, m.guard.diverged_resets, m.guard.substepped_steps);
   if (recorder) std::printf("wrote                  %d BVH files and paths.csv to %s\n", m.avatars, args.value("--out").c_str());
   return 0;
 }

@@ -45,7 +45,7 @@ void Crowd::step_range(int begin, int end, Eigen::VectorXd& x, Eigen::MatrixXd& 
     joint_signals_table(maps_, mix, st, x, scratch);
     propagate_frame(model_, x, props_[a], frames_, a, poses_[a]);
     const VdpParams p{options_.drive.lambda, options_.drive.k, mix.omega0};
-    oscillators_[a] = step_triple(oscillators_[a], {p, p, p}, options_.alpha, options_.dt);
+    oscillators_[a] = guard_->step(oscillators_[a], {p, p, p}, options_.alpha, options_.dt);
   }
 }
 

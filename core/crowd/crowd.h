@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "drive/guard.h"
 #include "drive/oscillator.h"
 #include "drive/phase_map.h"
 #include "mocap/clip.h"
@@ -43,6 +44,8 @@ class Crowd {
   const Pose& pose(int avatar) const { return poses_[static_cast<size_t>(avatar)]; }
   const PropagationState& propagation(int avatar) const { return props_[static_cast<size_t>(avatar)]; }
   const Triple& oscillators(int avatar) const { return oscillators_[static_cast<size_t>(avatar)]; }
+  // What the numerical guard did so far (drive/guard.h): resets and sub-steps.
+  GuardCounts guard_counts() const { return guard_->counts(); }
   // Bytes of per-avatar state (oscillators, propagation, posed skeleton), heap included.
   std::size_t bytes_per_avatar() const;
 
@@ -59,6 +62,7 @@ class Crowd {
   Clip frames_;  // one "frame" per avatar: its local joint transforms (the skeleton is shared)
   std::vector<Pose> poses_;
   std::unique_ptr<WorkerPool> pool_ = std::make_unique<WorkerPool>();  // persistent workers
+  std::unique_ptr<OscillatorGuard> guard_ = std::make_unique<OscillatorGuard>();
 };
 
 }  // namespace synergy

@@ -345,7 +345,7 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
     if (k != 1)
       for (auto& q : poses_[i].positions) q *= k;
     const VdpParams vp{options_.drive.lambda, options_.drive.k, omega};
-    osc_[i] = step_triple(osc_[i], {vp, vp, vp}, alpha_[i], dt_, {oc1_force_[i], 0, 0});
+    osc_[i] = guard_.step(osc_[i], {vp, vp, vp}, alpha_[i], dt_, {oc1_force_[i], 0, 0});
     // Root on the floor in metres, and its velocity low-passed over half a cycle (eq. 13 uses
     // the avatars' actual motion; the low-pass removes most of the sway within a step).
     const Eigen::Vector2d next = props_[i].ground * k / upm;
@@ -426,6 +426,7 @@ SimulationMetrics Simulation::metrics() const {
     m.sync_cycles = (*last_unsynced_s_ + dt_ - *coupling_since_s_) / sync_cycle_s_;
   if (max_follow_error_ >= 0) m.follow_distance_error = max_follow_error_;
   m.phase_spread_rad = coupling_since_s_ ? coupled_spread() : 0;
+  m.guard = guard_.counts();
   return m;
 }
 

@@ -25,6 +25,7 @@
 #include "crowd/grid.h"
 #include "crowd/navigation.h"
 #include "crowd/scenario.h"
+#include "drive/guard.h"
 #include "drive/oscillator.h"
 #include "drive/phase_map.h"
 #include "mocap/clip.h"
@@ -62,6 +63,7 @@ struct SimulationMetrics {
   // Followers: the largest |d - d_set| / d_set after first coming within 10 % of d_set.
   std::optional<double> follow_distance_error;
   double phase_spread_rad = 0;  // now, over the coupled groups (0 without coupling)
+  GuardCounts guard;            // oscillator resets and sub-steps of the numerical guard
 };
 
 // Seconds spent in the parts of the steps so far (steady clock).
@@ -196,6 +198,7 @@ class Simulation {
   std::vector<Scratch> scratch_;
   std::unique_ptr<WorkerPool> pool_;  // persistent workers for the steps
   SimulationTiming timing_;
+  OscillatorGuard guard_;  // every oscillator step goes through it (drive/guard.h)
   // Running metrics.
   long long collisions_ = 0;
   double min_distance_m_ = 1e300;

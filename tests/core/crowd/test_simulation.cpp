@@ -220,6 +220,27 @@ class TestSimulation : public QObject {
     QVERIFY(f.open(QIODevice::ReadOnly));
     QCOMPARE(f.readAll().count('\n'), 1 + 10 * 2);
   }
+
+  void stiffSettingsKeepTheOscillatorsFinite() {
+    // dt 0.1 s, alpha 100 and a strong Oc1 coupling are all valid scenario values; plain RK4
+    // turns every oscillator into NaN within 3 steps there. The guard sub-steps (and would
+    // reset), so the oscillators stay on their cycles and the run says what it did.
+    const Scenario s = load_scenario(SYNERGY_TEST_DATA_DIR "/bad/scenarios/stiff.json");
+    Simulation sim(*model_, s, *maps_);
+    double worst = 0;
+    run(sim, s.duration_s, [&] {
+      for (int a = 0; a < sim.size(); ++a)
+        for (const OscState& o : sim.oscillators(a)) worst = std::max({worst, std::abs(o.y), std::isfinite(o.y + o.v) ? 0.0 : 1e300});
+    });
+    QVERIFY2(worst < 3, qPrintable(QString::number(worst)));  // limit-cycle amplitude about 2
+    for (int a = 0; a < sim.size(); ++a) {
+      QVERIFY(sim.root_m(a).allFinite());
+      for (const Eigen::Vector3d& q : sim.pose(a).positions) QVERIFY(q.allFinite());
+    }
+    const GuardCounts g = sim.metrics().guard;
+    QCOMPARE(g.substepped_steps, 2LL * 60);  // every step of both avatars
+    QCOMPARE(g.resets(), 0LL);
+  }
 };
 
 QTEST_GUILESS_MAIN(TestSimulation)
