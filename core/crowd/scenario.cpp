@@ -20,6 +20,13 @@ using nlohmann::json;
 const char* kFormat = "synergy-scenario";
 constexpr int kVersion = 1;
 
+// A plaza's avatars x goals: 10 million goals are 160 MB; more would let a small file exhaust memory.
+constexpr long long kMaxPlazaGoals = 10'000'000;
+std::string plaza_goals_message(int avatars, int goals) {
+  return std::to_string(avatars) + " avatars x " + std::to_string(goals) + " goals is more than " +
+         std::to_string(kMaxPlazaGoals) + " goals in all";
+}
+
 // Walks the document with a path for messages ("avatars[3].goal").
 class Field {
  public:
@@ -145,6 +152,8 @@ void read_generator(const Field& f, ScenarioGenerator& g) {
   g.spacing_m = f["spacing_m"].number(1.5, 0.5, 100);
   g.size_m = f["size_m"].number(40, 2, 1e5);
   g.goals = static_cast<int>(f["goals"].integer(3, 1, 1000));
+  if (g.type == "plaza" && static_cast<long long>(g.avatars) * g.goals > kMaxPlazaGoals)
+    f["goals"].fail(plaza_goals_message(g.avatars, g.goals));
   if (f["styles"].present()) {
     g.styles.clear();
     for (size_t i = 0, n = f["styles"].size(); i < n; ++i) g.styles.push_back(f["styles"].at(i).string());
@@ -244,6 +253,8 @@ double uniform(std::uint64_t seed, std::uint64_t k) {
 std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::uint64_t seed) {
   if (g.avatars < 1 || g.avatars > 1000000) throw std::invalid_argument("generate_avatars: 1..1000000 avatars");
   if (g.styles.empty()) throw std::invalid_argument("generate_avatars: no styles");
+  if (g.type == "plaza" && static_cast<long long>(g.avatars) * g.goals > kMaxPlazaGoals)
+    throw std::invalid_argument("generate_avatars: " + plaza_goals_message(g.avatars, g.goals));
   std::vector<ScenarioAvatar> out(static_cast<size_t>(g.avatars));
   const double pi = std::numbers::pi;
   if (g.type == "circle-swap") {
@@ -296,6 +307,8 @@ double circle_swap_duration_s(int avatars, double spacing_m) {
 Scenario with_avatar_count(const Scenario& s, int avatars, const std::string& file) {
   if (!s.generator) throw ScenarioError(file, "generator", "this scenario lists its avatars; --avatars needs a generated scenario (circle-swap, plaza)");
   if (avatars < 1 || avatars > 1000000) throw ScenarioError(file, "generator.avatars", "expected 1 .. 1000000 avatars");
+  if (s.generator->type == "plaza" && static_cast<long long>(avatars) * s.generator->goals > kMaxPlazaGoals)
+    throw ScenarioError(file, "generator.goals", plaza_goals_message(avatars, s.generator->goals));
   Scenario out = s;
   if (out.generator->type == "circle-swap" && avatars != s.generator->avatars)
     out.duration_s = circle_swap_duration_s(avatars, out.generator->spacing_m);

@@ -96,7 +96,7 @@ Scenario load_scenario(const std::string& path);
 
 // The avatars a generator makes (deterministic in `seed`). Circle: radius spacing * N / (2 pi),
 // at least 5 m, everyone facing the centre. Throws std::invalid_argument for an unknown type or
-// a count outside 1..1,000,000.
+// a count outside 1..1,000,000, and for a plaza of more than 10,000,000 goals (avatars x goals).
 std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::uint64_t seed);
 
 // The circle-swap scenario for N avatars, with circle_swap_duration_s.

@@ -40,6 +40,9 @@ class TestScenario : public QObject {
              bad("not_scenario.json") + ": format: not a scenario (expected \"synergy-scenario\")");
     QVERIFY(message_of(bad("truncated.json")).rfind(bad("truncated.json") + ": not valid JSON", 0) == 0);
     QCOMPARE(message_of(bad("absent.json")), bad("absent.json") + ": cannot open: No such file or directory");
+    // A few bytes must not ask for 1e9 goals (16 GB): refused before anything is allocated.
+    QCOMPARE(message_of(bad("plaza_goals_absurd.json")),
+             bad("plaza_goals_absurd.json") + ": generator.goals: 1000000 avatars x 1000 goals is more than 10000000 goals in all");
   }
 
   void unknownStyleIsNamedWhenTheSimulationIsBuilt() {
@@ -63,6 +66,14 @@ class TestScenario : public QObject {
     const Scenario t = with_avatar_count(s, 1000, "x.json");
     QCOMPARE(static_cast<int>(t.avatars.size()), 1000);
     QVERIFY(t.duration_s > s.duration_s);
+    Scenario plaza;
+    plaza.generator = ScenarioGenerator{"plaza", 10, 1.5, 40, 1000, {"normal"}};
+    try {
+      with_avatar_count(plaza, 1000000, "plaza.json");
+      QFAIL("no error");
+    } catch (const ScenarioError& e) {
+      QCOMPARE(std::string(e.what()), std::string("plaza.json: generator.goals: 1000000 avatars x 1000 goals is more than 10000000 goals in all"));
+    }
     Scenario hand;
     try {
       with_avatar_count(hand, 5, "hand.json");
