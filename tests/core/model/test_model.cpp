@@ -111,6 +111,44 @@ class TestModel : public QObject {
     }
   }
 
+  // tests/data/bad/models (make_bad_models.py): each malformed file gives its exact message.
+  void badModelFilesGiveTheirMessage() {
+    const std::string dir = test::test_data_dir() + "/bad/models/";
+    const Model tiny = load_model(dir + "tiny.synergy.json");
+    QCOMPARE(tiny.signal_count(), 4);
+    QCOMPARE(tiny.source_count(), 1);
+    auto message = [&](const std::string& name) -> std::string {
+      try {
+        load_model(dir + name);
+      } catch (const std::runtime_error& e) {
+        return std::string(e.what()).substr(dir.size());
+      }
+      return "(no error)";
+    };
+    const std::pair<const char*, const char*> cases[] = {
+        {"wrong_format.json", "wrong_format.json: format: not a Synergy Studio model (expected \"synergy-model\")"},
+        {"newer_version.json",
+         "newer_version.json: version: version 2 is newer than this program reads (1); update Synergy Studio"},
+        {"samples_string.json", "samples_string.json: samples: expected an integer"},
+        {"samples_absurd.json", "samples_absurd.json: samples: value 2000000000 outside 8..100000"},
+        {"sources_mismatch.json", "sources_mismatch.json: sources[0]: expected 8 values, found 7"},
+        {"delay_out_of_range.json", "delay_out_of_range.json: delays[1][0]: value 3.500000 outside -0.500000..0.500000"},
+        {"frequency_zero.json", "frequency_zero.json: styles[0].frequency_hz: value 0.000000 outside 0.050000..20.000000"},
+        {"unknown_pelvis.json", "unknown_pelvis.json: skeleton.pelvis: no joint named 'chest' in the skeleton"},
+        {"parent_forward.json", "parent_forward.json: skeleton.joints[1].parent: value 2 outside 0..0"},
+        {"not_unit_quaternion.json", "not_unit_quaternion.json: reference_rotations[0]: not a unit quaternion"},
+        {"no_styles.json", "no_styles.json: styles: expected at least one style"},
+        {"weights_null.json", "weights_null.json: styles[0].weights[2]: expected an array"},
+        {"too_many_sources.json", "too_many_sources.json: sources: expected 1 to 64 sources"},
+        {"absent.json", "absent.json: cannot open: No such file or directory"},
+    };
+    for (const auto& [name, expected] : cases) QCOMPARE(message(name), std::string(expected));
+    for (const char* name : {"truncated_skeleton.json", "truncated_styles.json", "non_utf8_name.json"})
+      QVERIFY2(message(name).rfind(std::string(name) + ": not valid JSON (", 0) == 0, message(name).c_str());
+    // A directory where the file should be.
+    QCOMPARE(message(""), std::string(": is a directory, not a file"));
+  }
+
   void saveIsAtomic() {
     const std::string dir = QDir::tempPath().toStdString() + "/synergy_test_model_save";
     std::filesystem::remove_all(dir);
