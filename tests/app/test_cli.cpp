@@ -250,6 +250,58 @@ class TestCli : public QObject {
     QVERIFY2(count.err.contains("generator: this scenario lists its avatars"), qPrintable(count.err));
   }
 
+  // The same scenario, model and seed give bit-identical exported files (avatar BVHs and
+  // paths.csv) run after run and for any thread count. 64 avatars, so that 2 threads really split
+  // the crowd (the runtime uses one thread per 32 avatars at most).
+  void simulateExportIsDeterministic() {
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/circle-swap.json");
+    QTemporaryDir dir;
+    auto export_files = [&](const QString& name, const char* threads) {
+      const QString out = dir.path() + "/" + name;
+      Run r = run_synergy({"simulate", scenario, "--avatars", "64", "--duration", "2", "--fps", "30", "--threads",
+                           threads, "--out", out});
+      if (r.code != 0) qWarning("%s", qPrintable(r.err));
+      QMap<QString, QByteArray> files;
+      for (const QFileInfo& f : QDir(out).entryInfoList(QDir::Files)) {
+        QFile in(f.filePath());
+        if (in.open(QIODevice::ReadOnly)) files[f.fileName()] = in.readAll();
+      }
+      return files;
+    };
+    const QMap<QString, QByteArray> one = export_files("one", "1");
+    QCOMPARE(one.size(), 65);  // avatar_0..63.bvh and paths.csv
+    QVERIFY(one["paths.csv"].count('\n') > 60 * 64);
+    const QMap<QString, QByteArray> again = export_files("again", "1");
+    const QMap<QString, QByteArray> two = export_files("two", "2");
+    QCOMPARE(again.keys(), one.keys());
+    QCOMPARE(two.keys(), one.keys());
+    for (const QString& name : one.keys()) {
+      QVERIFY2(again[name] == one[name], qPrintable(name + " differs between two runs"));
+      QVERIFY2(two[name] == one[name], qPrintable(name + " differs between 1 and 2 threads"));
+    }
+  }
+
+  // The stiffest settings a scenario may ask for (dt 0.1 s, alpha 100, coupling 100/s): the
+  // oscillator guard sub-steps them and says so, and no NaN or infinity reaches the exported
+  // files. (Without the guard the oscillators are NaN after 3 steps; the phase maps happen to
+  // turn that into a frozen but finite pose, so the files alone would not show it.)
+  void simulateStiffScenarioExportsNoNaN() {
+    QTemporaryDir dir;
+    Run r = run_synergy({"simulate", bad("scenarios/stiff.json"), "--out", dir.path() + "/out", "--json"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject o = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(o["substepped_steps"].toInt(), 120);  // 60 steps of 2 avatars
+    QCOMPARE(o["oscillator_resets"].toInt(), 0);
+    const QStringList names = QDir(dir.path() + "/out").entryList(QDir::Files);
+    QCOMPARE(names.size(), 3);
+    for (const QString& name : names) {
+      QFile f(dir.path() + "/out/" + name);
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      const QByteArray text = f.readAll().toLower();
+      QVERIFY2(!text.contains("nan") && !text.contains("inf"), qPrintable(name));
+    }
+  }
+
   // An installed synergy (<prefix>/bin/synergy) takes its default model from
   // <prefix>/share/synergy-studio, whatever the prefix, and SYNERGY_RESOURCES_DIR overrides it.
   void resourcesFromInstallPrefix() {
