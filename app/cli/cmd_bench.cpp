@@ -3,6 +3,7 @@
 #include <charconv>
 #include <chrono>
 #include <numbers>
+#include <optional>
 #include <thread>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +30,7 @@ const char* const kBenchHelp =
     "       synergy bench runtime [--avatars 1,100,1000,10000] [--threads T] [--seconds S] [--json]\n"
     "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S] [--json]\n"
     "       synergy bench video [--avatars 50] [--size 1280x720] [--frames 150] [--codec avc1] [--json]\n"
+    "       synergy bench soak [--avatars 1000] [--simulated-seconds 3600] [--threads T] [--json]\n"
     "\n"
     "Benchmarks:\n"
     "  io          BVH parse throughput in MB/s (best of N runs). Without files it parses a\n"
@@ -57,6 +59,15 @@ const char* const kBenchHelp =
     "  video       Frames per second of the offline video export (simulation, VTK off-screen\n"
     "              render, read-back, encoding) for the plaza scenario with N avatars; needs an\n"
     "              X display (xvfb-run on a headless machine).\n"
+    "  soak        A long run (not part of the tests): N avatars (default 1,000) in a plaza with\n"
+    "              100 goals each, in groups of 100 whose Oc1 follow the group's first avatar\n"
+    "              (leader coupling, 6/s, alpha 2, as the lock-step scenario), for S simulated\n"
+    "              seconds (default 3,600). Checks every step that no root or oscillator is NaN\n"
+    "              or infinite and every simulated second all joints; prints, every simulated\n"
+    "              10 minutes and at the end, the coupled groups' Oc1 phase spread, the guard's\n"
+    "              resets, the resident and peak memory (RSS) and the wall time; then whether\n"
+    "              phase lock held (spread below 0.1 rad at every check after it first locked)\n"
+    "              and the peak RSS at the start (after the first simulated second) and end.\n"
     "\n"
     "Options:\n"
     "  --mb SIZE       Size of the generated BVH in MB (1..2000, default 50)\n"
@@ -66,6 +77,7 @@ const char* const kBenchHelp =
     "  --avatars L     Comma-separated avatar counts (runtime, navigation); one count (video)\n"
     "  --threads T     Worker threads (runtime, navigation; default: the machine's cores)\n"
     "  --seconds S     Seconds measured per count (runtime default 1, navigation default 2)\n"
+    "  --simulated-seconds S  Simulated time of the soak (1..1,000,000, default 3,600)\n"
     "  --size WxH      Frame size (video; default 1280x720)\n"
     "  --frames N      Frames rendered (video; default 150)\n"
     "  --codec C       Video codec FOURCC (video; default avc1)\n"
@@ -423,19 +435,152 @@ int bench_navigation(const Args& args) {
   return 0;
 }
 
+
+// Resident and peak resident memory of this process, MB (/proc/self/status VmRSS, VmHWM).
+std::pair<double, double> rss_mb() {
+  double rss = 0, peak = 0;
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return {0, 0};
+  char line[256];
+  while (std::fgets(line, sizeof line, f)) {
+    long kb = 0;
+    if (std::sscanf(line, "VmRSS: %ld kB", &kb) == 1) rss = kb / 1024.0;
+    if (std::sscanf(line, "VmHWM: %ld kB", &kb) == 1) peak = kb / 1024.0;
+  }
+  std::fclose(f);
+  return {rss, peak};
+}
+
+// The soak's crowd: a plaza of n avatars with 100 goals each, in groups of 100 led by their
+// first member (the lock-step scenario's coupling).
+Scenario soak_scenario(int n, double seconds) {
+  Scenario s;
+  s.name = "soak-plaza";
+  s.duration_s = seconds;
+  s.alpha = 2.0;
+  ScenarioGenerator g;
+  g.type = "plaza";
+  g.avatars = n;
+  g.size_m = std::sqrt(25.0 * n);
+  g.goals = 100;
+  s.avatars = generate_avatars(g, s.seed);
+  s.generator = g;
+  for (int a = 0; a < n; ++a) s.avatars[static_cast<size_t>(a)].group = a / 100;
+  for (int leader = 0; leader < n; leader += 100)
+    if (leader + 1 < n) s.couplings.push_back({leader / 100, Coupling::Mode::leader, leader, 6.0, 0.0});
+  return s;
+}
+
+bool all_finite(const Simulation& sim, bool joints) {
+  for (int a = 0; a < sim.size(); ++a) {
+    if (!sim.root_m(a).allFinite()) return false;
+    for (const OscState& o : sim.oscillators(a))
+      if (!std::isfinite(o.y) || !std::isfinite(o.v)) return false;
+    if (joints)
+      for (const Eigen::Vector3d& q : sim.pose(a).positions)
+        if (!q.allFinite()) return false;
+  }
+  return true;
+}
+
+int bench_soak(const Args& args) {
+  const Model m = load_model(args.value("--model", default_model_path()));
+  const int n = args.integer("--avatars", 1000, 1, 1000000);
+  const double seconds = args.number("--simulated-seconds", 3600, 1, 1e6);
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = args.integer("--threads", hw, 1, 256);
+  const bool json = args.flag("--json");
+  const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, neutral_style(m)));
+  const Scenario s = soak_scenario(n, seconds);
+  Simulation sim(m, s, maps);
+  const long long steps = std::llround(seconds / sim.dt_s());
+  const long long per_second = std::llround(1 / sim.dt_s());
+  const long long per_report = 600 * per_second;
+  long long bad_steps = 0;
+  double first_bad_s = -1;
+  std::optional<double> locked_since_s;  // first check with the spread below the threshold
+  double worst_spread_locked = 0;        // largest spread at the checks after that
+  const double threshold = SimulationOptions{}.sync_threshold_rad;
+  std::pair<double, double> start_rss{0, 0};
+  nlohmann::json reports = nlohmann::json::array();
+  if (!json)
+    std::printf("soak: %d avatars in %zu coupled groups, %.0f s simulated = %lld steps of %.4f s, %d thread(s)\n", n,
+                s.couplings.size(), seconds, steps, sim.dt_s(), threads);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long long k = 1; k <= steps; ++k) {
+    sim.step(threads);
+    const bool second = k % per_second == 0;
+    if (!all_finite(sim, second)) {
+      if (bad_steps++ == 0) first_bad_s = sim.time_s();
+    }
+    if (!second && k != steps) continue;
+    const double spread = sim.metrics().phase_spread_rad;
+    if (locked_since_s) worst_spread_locked = std::max(worst_spread_locked, spread);
+    else if (!s.couplings.empty() && spread < threshold) locked_since_s = sim.time_s();
+    if (k == per_second) start_rss = rss_mb();
+    if (k % per_report == 0 || k == steps) {
+      const auto [rss, peak] = rss_mb();
+      const GuardCounts g = sim.metrics().guard;
+      reports.push_back({{"simulated_s", sim.time_s()}, {"wall_s", seconds_since(t0)}, {"rss_mb", rss},
+                         {"peak_rss_mb", peak}, {"phase_spread_rad", spread}, {"non_finite_steps", bad_steps},
+                         {"oscillator_resets", g.resets()}});
+      if (!json)
+        std::printf("  t %7.0f s  wall %7.1f s  RSS %7.1f MB  peak %7.1f MB  spread %.4f rad  non-finite steps %lld"
+                    "  resets %lld\n",
+                    sim.time_s(), seconds_since(t0), rss, peak, spread, bad_steps, g.resets());
+      std::fflush(stdout);
+    }
+  }
+  const auto end_rss = rss_mb();
+  const bool lock_holds = locked_since_s && worst_spread_locked < threshold;
+  const SimulationMetrics mt = sim.metrics();
+  if (json) {
+    std::cout << nlohmann::json{{"bench", "soak"}, {"avatars", n}, {"simulated_s", sim.time_s()},
+                                {"steps", mt.steps}, {"threads", threads}, {"wall_s", seconds_since(t0)},
+                                {"non_finite_steps", bad_steps},
+                                {"first_non_finite_s", bad_steps ? nlohmann::json(first_bad_s) : nlohmann::json()},
+                                {"phase_lock_holds", lock_holds},
+                                {"locked_since_s", locked_since_s ? nlohmann::json(*locked_since_s) : nlohmann::json()},
+                                {"worst_spread_after_lock_rad", worst_spread_locked},
+                                {"oscillator_resets", mt.guard.resets()},
+                                {"substepped_steps", mt.guard.substepped_steps},
+                                {"start_peak_rss_mb", start_rss.second}, {"end_peak_rss_mb", end_rss.second},
+                                {"end_rss_mb", end_rss.first}, {"reports", reports}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::printf("NaN/inf: %s\n", bad_steps ? ("in " + std::to_string(bad_steps) + " steps, first at " +
+                                               std::to_string(first_bad_s) + " s").c_str()
+                                            : "none (roots and oscillators every step, all joints every second)");
+    if (locked_since_s)
+      std::printf("phase lock: %s (locked at %.0f s; largest spread since %.4f rad, threshold %.2f)\n",
+                  lock_holds ? "holds" : "LOST", *locked_since_s, worst_spread_locked, threshold);
+    else
+      std::printf("phase lock: never reached (spread %.4f rad at the end, threshold %.2f)\n", mt.phase_spread_rad,
+                  threshold);
+    std::printf("oscillator guard: %lld resets, %lld steps sub-stepped\n", mt.guard.resets(),
+                mt.guard.substepped_steps);
+    std::printf("peak RSS: %.1f MB at the start (after 1 simulated s), %.1f MB at the end (RSS now %.1f MB)\n",
+                start_rss.second, end_rss.second, end_rss.first);
+    std::printf("goals reached: %d of %d avatars; collisions %lld; wall %.1f s\n", mt.goals_reached, mt.goals_total,
+                mt.collisions, seconds_since(t0));
+  }
+  return bad_steps == 0 ? 0 : 1;
+}
 }  // namespace
 
 int run_bench(const std::vector<std::string>& argv) {
   if (!argv.empty() && argv[0] == "video") return run_bench_video({argv.begin() + 1, argv.end()});
   Args args(argv, {"--json"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds",
-                                      "--table-phases", "--table-radii"});
-  if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, maps, runtime, navigation, video)");
+                                      "--table-phases", "--table-radii", "--simulated-seconds"});
+  if (args.positional().empty()) throw UsageError("which benchmark? (io, learn, maps, runtime, navigation, soak, video)");
   if (args.positional()[0] == "io") return bench_io(args);
   if (args.positional()[0] == "learn") return bench_learn(args);
   if (args.positional()[0] == "maps") return bench_maps(args);
   if (args.positional()[0] == "runtime") return bench_runtime(args);
   if (args.positional()[0] == "navigation") return bench_navigation(args);
-  throw UsageError("unknown benchmark '" + args.positional()[0] + "' (io, learn, maps, runtime, navigation, video)");
+  if (args.positional()[0] == "soak") return bench_soak(args);
+  throw UsageError("unknown benchmark '" + args.positional()[0] + "' (io, learn, maps, runtime, navigation, soak, video)");
 }
 
 }  // namespace synergy::cli
