@@ -3,8 +3,18 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace synergy::cli {
+
+namespace {
+// 0.01 -> "0.01", 1e6 -> "1000000" (not std::to_string's "1000000.000000").
+std::string shortest(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+}  // namespace
 
 Args::Args(const std::vector<std::string>& argv, const std::vector<std::string>& flags,
            const std::vector<std::string>& options) {
@@ -75,9 +85,7 @@ double Args::number(const std::string& option, double fallback, double min, doub
   auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v))
     throw UsageError(option + ": expected a number, got '" + s + "'");
-  if (v < min || v > max)
-    throw UsageError(option + ": " + s + " is outside " + std::to_string(min) + ".." +
-                     std::to_string(max));
+  if (v < min || v > max) throw UsageError(option + ": " + s + " is outside " + shortest(min) + ".." + shortest(max));
   return v;
 }
 

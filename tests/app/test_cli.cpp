@@ -245,6 +245,13 @@ class TestCli : public QObject {
     Run bad = run_synergy({"simulate", QString::fromStdString(synergy::test::test_data_dir() + "/bad/scenarios/crossing.json")});
     QCOMPARE(bad.code, 1);
     QVERIFY2(bad.err.trimmed().endsWith("crossing.json: avatars[3].goal: expected [x, y]"), qPrintable(bad.err));
+    // Out-of-range settings are refused with the range.
+    Run zero = run_synergy({"simulate", QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/plaza.json"), "--avatars", "0"});
+    QCOMPARE(zero.code, 2);
+    QVERIFY2(zero.err.contains("--avatars: 0 is outside 1..1000000"), qPrintable(zero.err));
+    Run soak = run_synergy({"bench", "soak", "--simulated-seconds", "0"});
+    QCOMPARE(soak.code, 2);
+    QVERIFY2(soak.err.contains("--simulated-seconds: 0 is outside 1..1000000"), qPrintable(soak.err));
     Run count = run_synergy({"simulate", scenario, "--avatars", "10"});
     QCOMPARE(count.code, 1);
     QVERIFY2(count.err.contains("generator: this scenario lists its avatars"), qPrintable(count.err));

@@ -40,6 +40,10 @@ class TestScenario : public QObject {
              bad("not_scenario.json") + ": format: not a scenario (expected \"synergy-scenario\")");
     QVERIFY(message_of(bad("truncated.json")).rfind(bad("truncated.json") + ": not valid JSON", 0) == 0);
     QCOMPARE(message_of(bad("absent.json")), bad("absent.json") + ": cannot open: No such file or directory");
+    // The user-settable parameters outside their documented ranges (docs/robustness.md).
+    QCOMPARE(message_of(bad("bad_dt.json")), bad("bad_dt.json") + ": dt_s: expected a number in 0.0001 .. 0.1, found 0.5");
+    QCOMPARE(message_of(bad("bad_alpha.json")), bad("bad_alpha.json") + ": alpha: expected a number in 0 .. 100, found 1000");
+    QCOMPARE(message_of(bad("bad_speed.json")), bad("bad_speed.json") + ": avatars[0].speed: expected a number in 0.2 .. 5, found 0");
     // A few bytes must not ask for 1e9 goals (16 GB): refused before anything is allocated.
     QCOMPARE(message_of(bad("plaza_goals_absurd.json")),
              bad("plaza_goals_absurd.json") + ": generator.goals: 1000000 avatars x 1000 goals is more than 10000000 goals in all");
