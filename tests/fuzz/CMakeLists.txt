@@ -11,3 +11,7 @@ function(synergy_add_fuzzer name source)
 endfunction()
 
 synergy_add_fuzzer(fuzz_bvh fuzz_bvh.cpp)
+synergy_add_fuzzer(fuzz_asf_amc fuzz_asf_amc.cpp)
+synergy_add_fuzzer(fuzz_model fuzz_model.cpp)
+synergy_add_fuzzer(fuzz_scenario fuzz_scenario.cpp)
+target_compile_definitions(fuzz_scenario PRIVATE SYNERGY_RESOURCES_DIR="${CMAKE_SOURCE_DIR}/resources")
