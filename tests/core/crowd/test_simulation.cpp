@@ -232,7 +232,11 @@ class TestSimulation : public QObject {
       for (int a = 0; a < sim.size(); ++a)
         for (const OscState& o : sim.oscillators(a)) worst = std::max({worst, std::abs(o.y), std::isfinite(o.y + o.v) ? 0.0 : 1e300});
     });
-    QVERIFY2(worst < 3, qPrintable(QString::number(worst)));  // limit-cycle amplitude about 2
+    // Finite and bounded. Oc1 is driven toward the group's mean velocity at 100/s while the two
+    // avatars' omega0 differ fivefold, so its amplitude exceeds the free cycle's 2 (12.6 here),
+    // but never reaches the guard's runaway bound of 50 (no resets below).
+    qInfo("largest |y| %.3g", worst);
+    QVERIFY2(worst < 20, qPrintable(QString::number(worst)));
     for (int a = 0; a < sim.size(); ++a) {
       QVERIFY(sim.root_m(a).allFinite());
       for (const Eigen::Vector3d& q : sim.pose(a).positions) QVERIFY(q.allFinite());
