@@ -517,7 +517,11 @@ int bench_soak(const Args& args) {
     const double spread = sim.metrics().phase_spread_rad;
     if (locked_since_s) worst_spread_locked = std::max(worst_spread_locked, spread);
     else if (!s.couplings.empty() && spread < threshold) locked_since_s = sim.time_s();
-    if (k == per_second) start_rss = rss_mb();
+    if (k == per_second) {
+      start_rss = rss_mb();
+      if (!json)  // printed at once, so that a run stopped early still has it
+        std::printf("  start (after 1 simulated s): RSS %.1f MB, peak %.1f MB\n", start_rss.first, start_rss.second);
+    }
     if (k % per_report == 0 || k == steps) {
       const auto [rss, peak] = rss_mb();
       const GuardCounts g = sim.metrics().guard;
