@@ -85,12 +85,22 @@ double emotion_of_distance(double d, double threshold, double ramp) {
   return u * u * (3 - 2 * u);
 }
 
-FollowerStep follower_control(double integral, double d, double set, double dt, const FollowerParams& p) {
+FollowerStep follower_control(double integral, double d, double rate, double set, double feedforward, double dt,
+                              const FollowerParams& p) {
   const double e = (d - set) / std::max(set, 1e-9);
+  const double de = rate / std::max(set, 1e-9);
+  const double u = feedforward + p.kp * e + p.kd * de + integral;
   FollowerStep out;
-  out.integral = std::clamp(integral + p.ki * e * dt, p.lo - 1, p.hi - 1);
-  out.omega_scale = std::clamp(1 + p.kp * e + out.integral, p.lo, p.hi);
+  out.integral = integral;
+  if (u > p.lo && u < p.hi) out.integral = std::clamp(integral + p.ki * e * dt, -0.5, 0.5);
+  out.omega_scale = std::clamp(u, p.lo, p.hi);
   return out;
+}
+
+double follower_feedforward(double scale_now, double leader_speed, double follower_speed, double fallback,
+                            const FollowerParams& p) {
+  if (!(follower_speed >= 0.05)) return std::clamp(fallback, p.lo, p.hi);
+  return std::clamp(scale_now * leader_speed / follower_speed, p.lo, p.hi);
 }
 
 }  // namespace synergy

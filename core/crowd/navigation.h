@@ -86,18 +86,33 @@ HeadingStep heading_control(const HeadingState& s, double rate_rad_s, double act
 // (cubic smoothstep) in between.
 double emotion_of_distance(double d_m, double threshold_m, double ramp_m);
 
-// The follower's eigenfrequency scale (section 3.4, Figure 5): PI control on the relative
-// distance error e = (d - d_set) / d_set; scale = clamp(1 + kp e + integral, lo, hi), the
-// integral (ki e dt) clamped to the same range so it does not wind up.
+// The follower's eigenfrequency scale (section 3.4, Figure 5): a PD law on the relative distance
+// error around a feed-forward, with an integral that only runs while the output is not saturated
+// (no wind-up during the catch-up):
+//   e = (d - d_set) / d_set,  de = (dd/dt) / d_set
+//   u = feedforward + kp e + kd de + integral,  scale = clamp(u, lo, hi)
+//   integral += ki e dt  only while lo < u < hi (clamped to +-0.5)
+// `feedforward` is the scale at which the follower would walk as fast as its leader (see
+// follower_feedforward); `rate_m_s` the rate of change of the distance (positive: falling behind).
 struct FollowerParams {
-  double kp = 1.5, ki = 0.3;
-  double lo = 0.5, hi = 1.9;
+  double kp = 2.5;  // per unit of relative error
+  double kd = 3.0;  // s: per unit of relative error rate
+  double ki = 1.0;  // 1/s
+  double lo = 0.5, hi = 1.9;  // the omega0 scales the gait stays a gait in
 };
 struct FollowerStep {
   double integral = 0;
   double omega_scale = 1;
 };
-FollowerStep follower_control(double integral, double d_m, double set_m, double dt, const FollowerParams& p = {});
+FollowerStep follower_control(double integral, double d_m, double rate_m_s, double set_m, double feedforward,
+                              double dt, const FollowerParams& p = {});
+
+// Feed-forward of the follower law: the scale that matches the leader's speed, from the actual
+// speeds (a gait's speed is proportional to omega0: the cycle is the same, only faster):
+// scale_now * |v_leader| / |v_follower|, clamped to [lo, hi]; `fallback` while the follower
+// hardly moves (|v_follower| < 0.05 m/s).
+double follower_feedforward(double scale_now, double leader_speed_m_s, double follower_speed_m_s, double fallback,
+                            const FollowerParams& p = {});
 
 // Angle in (-pi, pi].
 double wrap_angle(double a);

@@ -123,6 +123,7 @@ void read_coupling(const Field& f, Coupling& c) {
     f["mode"].fail("expected \"symmetric\" or \"leader\", found \"" + mode + "\"");
   if (c.mode == Coupling::Mode::leader) c.leader = static_cast<int>(f["leader"].integer(0, 10000000));
   c.strength = f["strength"].number(2, 0, 100);
+  c.phase_gain = f["phase_gain"].number(0, 0, 0.5);
   c.start_s = f["start_s"].number(0, 0, 1e6);
 }
 

@@ -40,12 +40,18 @@ struct Obstacle {
 // Coupling of the lowest-frequency oscillators (Oc1) between the avatars of a group (section 3.3):
 // "symmetric" (every member to the group's mean Oc1 velocity, i.e. all-to-all divided by the
 // group size) or "leader" (one-way, from `leader` to every other member). Off before `start_s`.
+// `phase_gain` adds a phase term through the eigenfrequency (section 3.4: "the eigenfrequency can
+// be made dependent on ... other agents"): omega0_i is scaled by 1 + phase_gain * R sin(psi -
+// theta_i), theta_i avatar i's Oc1 phase, psi the leader's Oc1 phase (R = 1) or the group's
+// circular mean (R its length, the Kuramoto mean field normalised by the member count). It moves
+// the phase of the whole gait (all three oscillators share omega0), so the pose stays a gait.
 struct Coupling {
   enum class Mode { symmetric, leader };
   int group = 0;
   Mode mode = Mode::symmetric;
   int leader = -1;        // avatar index, for Mode::leader
-  double strength = 2.0;  // 1/s
+  double strength = 2.0;  // 1/s, eq. 8's velocity coupling on Oc1
+  double phase_gain = 0;  // dimensionless, 0 .. 0.5
   double start_s = 0;
 };
 

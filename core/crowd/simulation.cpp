@@ -136,6 +136,8 @@ void Simulation::build_avatars() {
   follow_distance_.resize(n);
   follow_integral_.assign(n, 0);
   follow_scale_.assign(n, 1);
+  follow_scale_lp_.assign(n, 1);
+  follow_ff_.assign(n, 1);
   oc1_force_.assign(n, 0);
   goals_.resize(n);
   reached_.assign(n, 0);
@@ -180,6 +182,9 @@ void Simulation::build_avatars() {
     poses_[i].orientations.resize(model_.skeleton.joints.size());
   }
   coupling_target_.assign(scenario_.couplings.size(), 0);
+  coupling_phase_.assign(scenario_.couplings.size(), 0);
+  coupling_order_.assign(scenario_.couplings.size(), 0);
+  phase_scale_.assign(n, 1);
   coupling_members_.assign(scenario_.couplings.size(), 0);
   for (size_t c = 0; c < scenario_.couplings.size(); ++c)
     for (int a = 0; a < n_; ++a) coupling_members_[c] += group_[idx(a)] == scenario_.couplings[c].group;
@@ -221,11 +226,21 @@ void Simulation::update_coupling_targets() {
     active = true;
     if (k.mode == Coupling::Mode::leader) {
       coupling_target_[c] = osc_[idx(k.leader)][0].v;
+      coupling_phase_[c] = oc1_phase_rad(k.leader);
+      coupling_order_[c] = 1;
     } else {
-      double sum = 0;  // the group's mean Oc1 velocity, in avatar order
+      // The group's mean Oc1 velocity and its Oc1 mean field R e^{i psi}, in avatar order.
+      double sum = 0, re = 0, im = 0;
       for (int a = 0; a < n_; ++a)
-        if (group_[idx(a)] == k.group) sum += osc_[idx(a)][0].v;
-      coupling_target_[c] = coupling_members_[c] > 0 ? sum / coupling_members_[c] : 0;
+        if (group_[idx(a)] == k.group) {
+          sum += osc_[idx(a)][0].v;
+          const double theta = oc1_phase_rad(a);
+          re += std::cos(theta), im += std::sin(theta);
+        }
+      const double m = std::max(coupling_members_[c], 1);
+      coupling_target_[c] = sum / m;
+      coupling_phase_[c] = std::atan2(im, re);
+      coupling_order_[c] = std::hypot(re, im) / m;
     }
   }
   if (any && active && !coupling_since_s_) {
@@ -299,8 +314,18 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
 
     // Follower: eigenfrequency from the distance to the leader.
     if (leader >= 0) {
-      const double d = (pos_[idx(leader)] - p).norm();
-      const FollowerStep f = follower_control(follow_integral_[i], d, follow_distance_[i], dt_, options_.follower);
+      const Eigen::Vector2d to_leader = pos_[idx(leader)] - p;
+      const double d = to_leader.norm();
+      // dd/dt from the actual (low-passed) velocities; the feed-forward compares the speeds with
+      // the scale low-passed like the velocities (same lag), then follows over one cycle.
+      const double rate = d > 1e-9 ? to_leader.dot(vel_[idx(leader)] - vel_[i]) / d : 0;
+      const double half = std::min(1.0, dt_ / (0.5 * cycle_[i]));
+      follow_scale_lp_[i] += (follow_scale_[i] - follow_scale_lp_[i]) * half;
+      const double ff = follower_feedforward(follow_scale_lp_[i], vel_[idx(leader)].norm(), vel_[i].norm(),
+                                             follow_ff_[i], options_.follower);
+      follow_ff_[i] += (ff - follow_ff_[i]) * std::min(1.0, dt_ / cycle_[i]);
+      const FollowerStep f =
+          follower_control(follow_integral_[i], d, rate, follow_distance_[i], follow_ff_[i], dt_, options_.follower);
       follow_integral_[i] = f.integral;
       follow_scale_[i] = f.omega_scale;
       const double err = std::abs(d - follow_distance_[i]) / follow_distance_[i];
@@ -309,14 +334,18 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     }
 
     // Oc1 coupling force (eq. 8's velocity coupling, between avatars).
-    double force = 0;
+    // Phase term: the eigenfrequency scaled by 1 + gain R sin(psi - theta_i) (section 3.4).
+    double force = 0, phase_scale = 1;
     for (size_t c = 0; c < scenario_.couplings.size(); ++c) {
       const Coupling& k = scenario_.couplings[c];
       if (std::isnan(coupling_target_[c]) || k.group != group_[i] || (k.mode == Coupling::Mode::leader && k.leader == a))
         continue;
       force += k.strength * (coupling_target_[c] - osc_[i][0].v);
+      if (k.phase_gain > 0)
+        phase_scale += k.phase_gain * coupling_order_[c] * std::sin(coupling_phase_[c] - oc1_phase_rad(a));
     }
     oc1_force_[i] = force;
+    phase_scale_[i] = std::max(phase_scale, 0.2);
   }
 }
 
@@ -334,7 +363,7 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
     const double omega_mix = c[0] * A.omega0 + c[1] * B.omega0 + c[2] * L.omega0 + c[3] * R.omega0;
     const double period_mix = c[0] * style_period_s_[idx(style_a_[i])] + c[1] * style_period_s_[idx(style_b_[i])] +
                               c[2] * style_period_s_[idx(left_)] + c[3] * style_period_s_[idx(right_)];
-    const double omega = omega_mix * speed_[i] * follow_scale_[i];
+    const double omega = omega_mix * speed_[i] * follow_scale_[i] * phase_scale_[i];
     s.mix.omega0 = omega;
     omega_[i] = omega;
     cycle_[i] = period_mix * omega_mix / omega;
@@ -439,9 +468,16 @@ void Simulation::set_coupling(bool on) {
     for (size_t i = 0; i < groups.size(); ++i) {
       const bool first = i == 0 || groups[i] != groups[i - 1];
       const bool pair = i + 1 < groups.size() && groups[i + 1] == groups[i];
-      if (first && pair) scenario_.couplings.push_back({groups[i], Coupling::Mode::symmetric, -1, 2.0, time_s_});
+      if (first && pair) {
+        Coupling k;
+        k.group = groups[i];
+        k.start_s = time_s_;
+        scenario_.couplings.push_back(k);
+      }
     }
     coupling_target_.assign(scenario_.couplings.size(), kNone);
+    coupling_phase_.assign(scenario_.couplings.size(), 0);
+    coupling_order_.assign(scenario_.couplings.size(), 0);
     coupling_members_.assign(scenario_.couplings.size(), 0);
     for (size_t c = 0; c < scenario_.couplings.size(); ++c)
       for (int a = 0; a < n_; ++a) coupling_members_[c] += group_[idx(a)] == scenario_.couplings[c].group;
@@ -451,6 +487,10 @@ void Simulation::set_coupling(bool on) {
 
 void Simulation::set_coupling_strength(double strength) {
   for (Coupling& c : scenario_.couplings) c.strength = strength;
+}
+
+void Simulation::set_coupling_phase_gain(double gain) {
+  for (Coupling& c : scenario_.couplings) c.phase_gain = std::clamp(gain, 0.0, 0.5);
 }
 
 void Simulation::set_emotion_override(std::optional<double> mu) {
@@ -463,3 +503,4 @@ void Simulation::set_speed(double s) { std::fill(speed_.begin(), speed_.end(), s
 void Simulation::set_speed(int a, double s) { speed_.at(idx(a)) = std::clamp(s, 0.2, 5.0); }
 
 }  // namespace synergy
+

@@ -122,6 +122,7 @@ class Simulation {
   // any, switching on adds a symmetric coupling for every group of two or more avatars.
   void set_coupling(bool on);
   void set_coupling_strength(double strength);
+  void set_coupling_phase_gain(double gain);  // every coupling's phase term (0 .. 0.5)
   bool coupling_on() const { return coupling_on_; }
   // Emotion morph mu forced to a value (or back to g(d) with std::nullopt).
   void set_emotion_override(std::optional<double> mu);
@@ -175,7 +176,7 @@ class Simulation {
   Clip frames_;
   std::vector<int> style_a_, style_b_, rule_, group_, follow_, goal_index_;
   std::vector<double> scale_, speed_, alpha_, mu_, mu_target_, mu_override_, turn_, omega_, cycle_;
-  std::vector<double> follow_distance_, follow_integral_, follow_scale_, oc1_force_;
+  std::vector<double> follow_distance_, follow_integral_, follow_scale_, follow_scale_lp_, follow_ff_, oc1_force_;
   std::vector<std::vector<Eigen::Vector2d>> goals_;
   std::vector<char> reached_, caught_up_;
   std::vector<HeadingState> heading_;
@@ -186,7 +187,9 @@ class Simulation {
 
   // Oc1 coupling: per coupling, its target velocity this step (group mean or leader's).
   std::vector<double> coupling_target_;
+  std::vector<double> coupling_phase_, coupling_order_;  // psi and R of the phase term
   std::vector<int> coupling_members_;
+  std::vector<double> phase_scale_;  // per avatar: omega0 scale from the phase term
   bool coupling_on_ = true;
   std::optional<double> coupling_since_s_;  // when the coupling last became active
   std::optional<double> last_unsynced_s_;

@@ -64,9 +64,20 @@ class TestNavigation : public QObject {
     QCOMPARE(emotion_of_distance(1.0, 2.0, 1.0), 1.0);
     QCOMPARE(emotion_of_distance(3.5, 2.0, 1.0), 0.0);
     QVERIFY(std::abs(emotion_of_distance(2.5, 2.0, 1.0) - 0.5) < 1e-12);
-    QVERIFY(follower_control(0, 6, 2, 0.01).omega_scale > 1.5);   // far behind: faster
-    QVERIFY(follower_control(0, 1, 2, 0.01).omega_scale < 1.0);   // too close: slower
-    QCOMPARE(follower_control(0, 2, 2, 0.01).omega_scale, 1.0);
+    // follower_control(integral, d, dd/dt, d_set, feedforward, dt)
+    QCOMPARE(follower_control(0, 6, 0, 2, 1.0, 0.01).omega_scale, FollowerParams{}.hi);  // far behind: fastest
+    QVERIFY(follower_control(0, 1, 0, 2, 1.0, 0.01).omega_scale < 1.0);                // too close: slower
+    QCOMPARE(follower_control(0, 2, 0, 2, 1.3, 0.01).omega_scale, 1.3);  // at the distance: the feed-forward
+    // The rate term brakes while closing in (PD): at the set distance but approaching at
+    // 0.3 m/s the scale is below the feed-forward by kd * 0.3 / 2.
+    const FollowerStep closing = follower_control(0, 2, -0.3, 2, 1.3, 0.01);
+    QVERIFY(std::abs(closing.omega_scale - (1.3 - FollowerParams{}.kd * 0.15)) < 1e-12);
+    // No wind-up: while saturated the integral does not grow; unsaturated it does.
+    QCOMPARE(follower_control(0.1, 8, 0, 2, 1.0, 0.5).integral, 0.1);
+    QVERIFY(follower_control(0.1, 2.1, 0, 2, 1.0, 0.5).integral > 0.1);
+    // Feed-forward: the scale at which the follower walks as fast as its leader.
+    QVERIFY(std::abs(follower_feedforward(1.2, 1.2, 0.8, 1.0) - 1.8) < 1e-12);
+    QCOMPARE(follower_feedforward(1.2, 1.2, 0.01, 1.4), 1.4);  // standing: the fallback
   }
 
   void mixCoefficientsEqualTheComposedMorphs() {

@@ -112,16 +112,52 @@ class TestSimulation : public QObject {
   }
 
   void followerCatchesUpAndKeepsItsDistance() {
+    // The bundled Figure 5 scenario, whole (40 s, the leader turns a corner at 23 s): after
+    // catching up the distance stays within +-20 % of the set 2.5 m (the target). The
+    // PI law before the PD law with feed-forward missed it (0.22-0.24: the integral wound up
+    // during the catch-up and the follower overshot).
     const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/follow-the-leader.json");
     Simulation sim(*model_, s, *maps_);
     run(sim, 4);
     QVERIFY(sim.omega0(1) > 1.3 * sim.omega0(0));  // far behind: the small one speeds up
-    run(sim, 26);
+    run(sim, 36);
     const double d = (sim.root_m(0) - sim.root_m(1)).norm();
     const SimulationMetrics m = sim.metrics();
     qInfo("distance %.2f m (set 2.5), largest error after catching up %.3f", d, m.follow_distance_error.value_or(-1));
-    QVERIFY(m.follow_distance_error && *m.follow_distance_error < 0.3);
+    QVERIFY(m.follow_distance_error && *m.follow_distance_error <= 0.2);
     QVERIFY(std::abs(d - 2.5) < 0.5);
+    QCOMPARE(m.collisions, 0LL);
+  }
+
+  void lockStepCrowdSynchronisesWithinThreeCycles() {
+    // The bundled lock-step crowd (20 avatars, coupling on at 5 s): the Oc1 phases lock within
+    // three gait cycles, no collisions, and every avatar keeps walking forward through the
+    // transition (the phase term moves the whole gait; eq. 8's velocity pull on Oc1 alone,
+    // strong enough to lock that fast, set Oc1 against Oc2/Oc3 and made avatars step back).
+    const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/lockstep-crowd.json");
+    Simulation sim(*model_, s, *maps_);
+    run(sim, 5);
+    std::vector<double> x0(static_cast<size_t>(sim.size()));
+    double slowest = 1e9;
+    for (int second = 0; second < 7; ++second) {
+      for (int a = 0; a < sim.size(); ++a) x0[static_cast<size_t>(a)] = sim.root_m(a).x();
+      run(sim, 1);
+      for (int a = 0; a < sim.size(); ++a) slowest = std::min(slowest, sim.root_m(a).x() - x0[static_cast<size_t>(a)]);
+    }
+    const SimulationMetrics m = sim.metrics();
+    qInfo("sync after %.2f cycles, spread now %.3f rad, slowest avatar %.2f m in a second, %lld collisions",
+          m.sync_cycles.value_or(-1), sim.phase_spread(0), slowest, m.collisions);
+    QVERIFY(m.sync_cycles && *m.sync_cycles <= 3);
+    QCOMPARE(m.collisions, 0LL);
+    QVERIFY(slowest > 0.3);
+    // The velocity coupling alone at the old strength (6/s, no phase term) takes longer.
+    Scenario v = s;
+    v.couplings[0].strength = 6;
+    v.couplings[0].phase_gain = 0;
+    Simulation velocity_only(*model_, v, *maps_);
+    run(velocity_only, 12);
+    qInfo("velocity coupling only: sync after %.2f cycles", velocity_only.metrics().sync_cycles.value_or(-1));
+    QVERIFY(!velocity_only.metrics().sync_cycles || *velocity_only.metrics().sync_cycles > 3);
   }
 
   void emotionSwitchesOnMeetingAndCanBeOverridden() {
