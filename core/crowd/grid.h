@@ -21,18 +21,31 @@ class UniformGrid {
   // cell order and index order within a cell.
   template <class F>
   void for_each_neighbour(int i, double radius_m, F&& f) const {
+    for_each_neighbour_sorted(i, radius_m, [&](int j, int) { f(j); });
+  }
+
+  // The same, calling f(j, k) with k the neighbour's place in cell order (order()[k] == j), so
+  // that data kept in that order (sorted_position(k), a caller's own copies) is read sequentially.
+  template <class F>
+  void for_each_neighbour_sorted(int i, double radius_m, F&& f) const {
     const Eigen::Vector2d p = (*positions_)[static_cast<size_t>(i)];
     const int cx = cell_x(p.x()), cy = cell_y(p.y());
     const double r2 = radius_m * radius_m;
-    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y)
-      for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, nx_ - 1); ++x) {
-        const int c = y * nx_ + x;
-        for (int k = start_[static_cast<size_t>(c)]; k < start_[static_cast<size_t>(c) + 1]; ++k) {
-          const int j = order_[static_cast<size_t>(k)];
-          if (j != i && (sorted_[static_cast<size_t>(k)] - p).squaredNorm() <= r2) f(j);
-        }
+    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
+      const int row = y * nx_;
+      // The up-to-three cells of a row are contiguous in cell order: one scan.
+      const int k0 = start_[static_cast<size_t>(row + std::max(cx - 1, 0))];
+      const int k1 = start_[static_cast<size_t>(row + std::min(cx + 1, nx_ - 1)) + 1];
+      for (int k = k0; k < k1; ++k) {
+        const int j = order_[static_cast<size_t>(k)];
+        if (j != i && (sorted_[static_cast<size_t>(k)] - p).squaredNorm() <= r2) f(j, k);
       }
+    }
   }
+
+  // Point indices in cell order, and their positions in that order.
+  const std::vector<int>& order() const { return order_; }
+  const Eigen::Vector2d& sorted_position(int k) const { return sorted_[static_cast<size_t>(k)]; }
 
   double cell_m() const { return cell_; }
   int cells() const { return nx_ * ny_; }

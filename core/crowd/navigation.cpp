@@ -19,11 +19,11 @@ double h_goal(double phi, const Eigen::Vector2d& p, const Eigen::Vector2d& goal)
 namespace {
 
 // sin(Delta phi) exp(-Delta phi^2 / 2 sigma_phi^2) exp(-d^2 / 2 sigma_d^2) for a unit heading h
-// and a direction u toward the other, zero for |Delta phi| >= pi/2 (u behind the heading).
-double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double d, const NavigationParams& n) {
+// and a direction u toward the other of length `norm` (passed in: the callers have it), zero for
+// |Delta phi| >= pi/2 (u behind the heading).
+double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double norm, double d, const NavigationParams& n) {
   const double hu = h.dot(u);
   if (!(hu > 0)) return 0;  // |Delta phi| >= pi/2 (tested before the square root: same result)
-  const double norm = u.norm();
   if (norm < 1e-12) return 0;
   const double c = hu / norm;                           // cos(Delta phi)
   if (c <= 0) return 0;
@@ -37,12 +37,18 @@ double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double d, c
 
 double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n) {
   if (d_m > n.avoid_range_m) return 0;
-  return repulsion({std::cos(phi), std::sin(phi)}, direction, d_m, n);
+  return repulsion({std::cos(phi), std::sin(phi)}, direction, direction.norm(), d_m, n);
 }
 
 double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n) {
   if (d_m > n.avoid_range_m) return 0;
-  return repulsion(heading, direction, d_m, n);
+  return repulsion(heading, direction, direction.norm(), d_m, n);
+}
+
+double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double direction_norm, double d_m,
+               const NavigationParams& n) {
+  if (d_m > n.avoid_range_m) return 0;
+  return repulsion(heading, direction, direction_norm, d_m, n);
 }
 
 double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
@@ -61,7 +67,26 @@ double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const 
   if (!(heading.dot(u) > 0)) return 0;  // behind: repulsion would give 0 (skip the square root)
   const double d = u.norm();
   if (d > n.pcoll_range_m) return 0;
-  return repulsion(heading, u, d, n);
+  return repulsion(heading, u, d, d, n);
+}
+
+double speed_for_obstacle_ahead(const Eigen::Vector2d& h, const Eigen::Vector2d& offset, const Eigen::Vector2d& vrel,
+                                const NavigationParams& n) {
+  const double along = h.dot(offset);
+  if (!(along > 0)) return 1;  // beside or behind: not in the way
+  auto ramp = [&](double x, double at_min, double at_one) {
+    return std::clamp(n.min_speed + (1 - n.min_speed) * (x - at_min) / (at_one - at_min), n.min_speed, 1.0);
+  };
+  double s = 1;
+  const double across = h.x() * offset.y() - h.y() * offset.x();
+  if (std::abs(across) < n.corridor_m) s = ramp(along, n.stop_gap_m, n.free_gap_m);
+  const double approach = vrel.dot(offset), vv = vrel.squaredNorm();
+  if (approach < 0 && vv > 1e-12) {
+    const double tau = -approach / vv;
+    if (tau < n.horizon_s && (offset + tau * vrel).squaredNorm() < n.clearance_m * n.clearance_m)
+      s = std::min(s, ramp(tau, n.stop_time_s, n.horizon_s));
+  }
+  return s;
 }
 
 HeadingStep heading_control(const HeadingState& s, double rate, double actual, double cycle_s, double dt,

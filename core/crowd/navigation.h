@@ -36,7 +36,30 @@ struct NavigationParams {
   double heading_gain = 1.0;         // 1/s: commanded rate per radian of heading error
   double heading_integral = 0.4;     // 1/(rad s): integral of the error, in units of turn
   double goal_radius_m = 1.0;        // a goal counts as reached within this distance
+  // Speed modulation (our addition; the paper's model steers only): an avatar slows down, via
+  // its eigenfrequency, for another one ahead in its path (see speed_for_obstacle_ahead).
+  bool speed_control = true;
+  double corridor_m = 0.8;      // half-width of the path ahead
+  double stop_gap_m = 0.6;      // gap ahead at which the slowest scale is reached
+  double free_gap_m = 1.6;      // gap ahead from which the avatar walks at full speed
+  double clearance_m = 0.8;     // a predicted closest approach below this is a predicted collision
+  double horizon_s = 2.5;       // predicted collisions later than this are ignored
+  double stop_time_s = 0.3;     // predicted collision this soon: the slowest scale
+  double min_speed = 0.3;       // slowest omega0 scale (the gait stays a walk)
+  double slow_down_cycles = 0.25, speed_up_cycles = 1.0;  // time constants of the scale
 };
+
+// Speed scale for one other avatar at `offset` (p_j - p_i) with relative velocity `vrel`
+// (v_j - v_i), for a walker heading along the unit vector `heading`. Only another AHEAD
+// (offset . heading > 0) counts: whoever has the other in front gives way, so of two side by
+// side the one slightly behind slows and the other walks on. The scale is the smaller of
+//   - the gap rule: the other within corridor_m of the walker's line, the scale falls linearly
+//     from 1 at a gap (along the heading) of free_gap_m to min_speed at stop_gap_m;
+//   - the predicted-collision rule (eq. 13's tau): approaching, closest approach
+//     |offset + tau vrel| below clearance_m within horizon_s, the scale falls linearly from 1 at
+//     tau = horizon_s to min_speed at tau = stop_time_s.
+double speed_for_obstacle_ahead(const Eigen::Vector2d& heading, const Eigen::Vector2d& offset,
+                                const Eigen::Vector2d& vrel, const NavigationParams& n);
 
 // The goal term of eq. 11: sin(phi_goal - phi).
 double h_goal(double phi, const Eigen::Vector2d& p, const Eigen::Vector2d& goal);
@@ -57,6 +80,9 @@ double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
 double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n);
 double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
                const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n);
+// h_avoid with |direction| given too (the simulation has it from the neighbour search); identical.
+double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double direction_norm, double d_m,
+               const NavigationParams& n);
 
 // The heading controller's state (all angles unwrapped, radians).
 struct HeadingState {

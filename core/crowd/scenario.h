@@ -87,6 +87,7 @@ struct Scenario {
   std::string left_style = "turn-left", right_style = "turn-right";
   double beta = 0;  // eq. 14's balance of the left and right curved walks
   std::optional<double> alpha;  // intra-avatar coupling of eq. 8 (default: SimulationOptions)
+  std::optional<bool> speed_control;  // speed modulation on/off (default: NavigationParams)
   std::vector<ScenarioAvatar> avatars;
   std::vector<Obstacle> obstacles;
   std::vector<Coupling> couplings;

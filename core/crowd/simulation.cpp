@@ -52,6 +52,7 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
     throw std::invalid_argument("Simulation: needs a 3-source model and its 3 oscillators' maps");
   n_ = static_cast<int>(scenario_.avatars.size());
   dt_ = scenario_.dt_s;
+  if (scenario_.speed_control) options_.navigation.speed_control = *scenario_.speed_control;
   build_styles();
   build_avatars();
   scratch_.resize(1);
@@ -185,6 +186,7 @@ void Simulation::build_avatars() {
   coupling_phase_.assign(scenario_.couplings.size(), 0);
   coupling_order_.assign(scenario_.couplings.size(), 0);
   phase_scale_.assign(n, 1);
+  speed_scale_.assign(n, 1);
   coupling_members_.assign(scenario_.couplings.size(), 0);
   for (size_t c = 0; c < scenario_.couplings.size(); ++c)
     for (int a = 0; a < n_; ++a) coupling_members_[c] += group_[idx(a)] == scenario_.couplings[c].group;
@@ -253,7 +255,11 @@ void Simulation::update_coupling_targets() {
 void Simulation::navigate_range(int begin, int end, Scratch&) {
   const NavigationParams& nav = options_.navigation;
   const double radius = nav.neighbour_radius_m;
-  for (int a = begin; a < end; ++a) {
+  const std::vector<int>& order = grid_.order();
+  // Avatars in cell order (neighbours of consecutive avatars share cells: cache-friendly); each
+  // avatar's results depend only on the positions and velocities of the step, not on this order.
+  for (int q = begin; q < end; ++q) {
+    const int a = order[idx(q)];
     const size_t i = idx(a);
     const Eigen::Vector2d p = pos_[i];
     const double phi = heading_[i].desired_rad;
@@ -274,16 +280,25 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     const int rule = rule_[i];
     const bool other_groups = rule >= 0 && scenario_.emotions[idx(rule)].other_groups_only;
     double nearest = 1e300, nearest_for_emotion = 1e300;
+    // Speed modulation looks along the avatar's actual motion (the desired heading while it
+    // hardly moves).
+    const Eigen::Vector2d vi = vel_[i];
+    const double vn = vi.norm();
+    const Eigen::Vector2d walk = vn > 0.05 ? Eigen::Vector2d(vi / vn) : hv;
+    double speed = 1;
     int new_hits = 0;
     std::array<int, 4> contacts = {-1, -1, -1, -1};
     int n_contacts = 0;
-    grid_.for_each_neighbour(a, radius, [&](int j) {
-      const Eigen::Vector2d d = pos_[idx(j)] - p;
+    grid_.for_each_neighbour_sorted(a, radius, [&](int j, int k) {
+      const Eigen::Vector2d& pj = grid_.sorted_position(k);
+      const Eigen::Vector2d& vj = sorted_vel_[idx(k)];
+      const Eigen::Vector2d d = pj - p;
       const double dist = d.norm();
       nearest = std::min(nearest, dist);
       if (!other_groups || group_[idx(j)] != group_[i]) nearest_for_emotion = std::min(nearest_for_emotion, dist);
-      rate += nav.avoid_gain * h_avoid(hv, d, dist, nav);
-      rate += nav.pcoll_gain * h_pcoll(hv, p, vel_[i], pos_[idx(j)], vel_[idx(j)], nav);
+      rate += nav.avoid_gain * h_avoid(hv, d, dist, dist, nav);
+      rate += nav.pcoll_gain * h_pcoll(hv, p, vi, pj, vj, nav);
+      if (nav.speed_control) speed = std::min(speed, speed_for_obstacle_ahead(walk, d, vj - vi, nav));
       if (j > a && dist < options_.collision_m) {
         const auto& old = contacts_[i];
         if (std::find(old.begin(), old.end(), j) == old.end()) ++new_hits;
@@ -294,6 +309,10 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
       const Eigen::Vector2d d = o.center_m - p;
       const double surface = std::max(0.0, d.norm() - o.radius_m);
       rate += nav.avoid_gain * h_avoid(hv, d, surface, nav);
+    }
+    {  // slow down at once, speed up over about a cycle
+      const double tau = (speed < speed_scale_[i] ? nav.slow_down_cycles : nav.speed_up_cycles) * cycle_[i];
+      speed_scale_[i] += (speed - speed_scale_[i]) * std::min(1.0, dt_ / std::max(tau, dt_));
     }
     nearest_m_[i] = nearest;
     new_collisions_[i] = new_hits;
@@ -363,7 +382,7 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
     const double omega_mix = c[0] * A.omega0 + c[1] * B.omega0 + c[2] * L.omega0 + c[3] * R.omega0;
     const double period_mix = c[0] * style_period_s_[idx(style_a_[i])] + c[1] * style_period_s_[idx(style_b_[i])] +
                               c[2] * style_period_s_[idx(left_)] + c[3] * style_period_s_[idx(right_)];
-    const double omega = omega_mix * speed_[i] * follow_scale_[i] * phase_scale_[i];
+    const double omega = omega_mix * speed_[i] * follow_scale_[i] * phase_scale_[i] * speed_scale_[i];
     s.mix.omega0 = omega;
     omega_[i] = omega;
     cycle_[i] = period_mix * omega_mix / omega;
@@ -387,6 +406,8 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
 void Simulation::step(int threads) {
   auto t0 = std::chrono::steady_clock::now();
   grid_.build(pos_, options_.navigation.neighbour_radius_m);
+  sorted_vel_.resize(idx(n_));  // the velocities in the grid's cell order (sequential reads)
+  for (size_t k = 0; k < idx(n_); ++k) sorted_vel_[k] = vel_[idx(grid_.order()[k])];
   timing_.grid_s += seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   update_coupling_targets();

@@ -103,6 +103,7 @@ class Simulation {
   const Triple& oscillators(int a) const { return osc_[idx(a)]; }
   double oc1_phase_rad(int a) const;  // phase of Oc1, atan2(-y'/omega0, y)
   double omega0(int a) const { return omega_[idx(a)]; }
+  double speed_scale(int a) const { return speed_scale_[idx(a)]; }  // speed modulation, min_speed .. 1
   double cycle_s(int a) const { return cycle_[idx(a)]; }  // current gait period
   const std::vector<Eigen::Vector2d>& goals(int a) const { return goals_[idx(a)]; }
   int current_goal(int a) const { return goal_index_[idx(a)]; }  // == goals(a).size() when done
@@ -190,12 +191,14 @@ class Simulation {
   std::vector<double> coupling_phase_, coupling_order_;  // psi and R of the phase term
   std::vector<int> coupling_members_;
   std::vector<double> phase_scale_;  // per avatar: omega0 scale from the phase term
+  std::vector<double> speed_scale_;  // per avatar: omega0 scale of the speed modulation
   bool coupling_on_ = true;
   std::optional<double> coupling_since_s_;  // when the coupling last became active
   std::optional<double> last_unsynced_s_;
   double sync_cycle_s_ = 1;
 
   UniformGrid grid_;
+  std::vector<Eigen::Vector2d> sorted_vel_;  // vel_ in the grid's cell order
   std::vector<Scratch> scratch_;
   std::unique_ptr<WorkerPool> pool_;  // persistent workers for the steps
   SimulationTiming timing_;

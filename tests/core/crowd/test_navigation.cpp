@@ -45,6 +45,27 @@ class TestNavigation : public QObject {
     QCOMPARE(h_pcoll(0, {0, 0}, {1, 0}, {40, -0.5}, {-1, 0}, n), 0.0);
   }
 
+  void speedModulationForOthersAhead() {
+    NavigationParams n;
+    const Eigen::Vector2d east(1, 0), still(0, 0);
+    QCOMPARE(speed_for_obstacle_ahead(east, {-1.0, 0}, still, n), 1.0);  // behind
+    QCOMPARE(speed_for_obstacle_ahead(east, {0.5, 1.0}, still, n), 1.0);  // beside, outside the corridor
+    QCOMPARE(speed_for_obstacle_ahead(east, {2.0, 0.2}, still, n), 1.0);  // ahead, beyond the free gap
+    QCOMPARE(speed_for_obstacle_ahead(east, {0.5, 0.2}, still, n), n.min_speed);  // right in front
+    const double mid = speed_for_obstacle_ahead(east, {0.5 * (n.stop_gap_m + n.free_gap_m), -0.3}, still, n);
+    QVERIFY(std::abs(mid - 0.5 * (1 + n.min_speed)) < 1e-12);
+    // Predicted collision: head-on 4 m ahead, closing at 2 m/s (tau 2 s) -> slower; moving away
+    // or passing wide -> nothing.
+    const double head_on = speed_for_obstacle_ahead(east, {4.0, 0.3}, {-2.0, 0}, n);
+    const double expected = n.min_speed + (1 - n.min_speed) * (2.0 - n.stop_time_s) / (n.horizon_s - n.stop_time_s);
+    QVERIFY(std::abs(head_on - expected) < 1e-12);
+    QCOMPARE(speed_for_obstacle_ahead(east, {4.0, 0.3}, {2.0, 0}, n), 1.0);
+    QCOMPARE(speed_for_obstacle_ahead(east, {4.0, 1.5}, {-2.0, 0}, n), 1.0);
+    // Only another ahead counts: side by side and converging, the one slightly behind gives way.
+    QVERIFY(speed_for_obstacle_ahead(east, {0.3, -0.9}, {0, 0.5}, n) < 1.0);
+    QCOMPARE(speed_for_obstacle_ahead(east, {-0.3, 0.9}, {0, -0.5}, n), 1.0);
+  }
+
   void headingControlLowPassAndFeedback() {
     NavigationParams n;
     // A constant desired rate: the filtered heading lags by about rate x cycle, the command turns

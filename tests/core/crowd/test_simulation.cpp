@@ -94,6 +94,30 @@ class TestSimulation : public QObject {
     QVERIFY(*m.min_distance_m > 0.5);
   }
 
+  void fasterWalkerSlowsBehindASlowerOne() {
+    // Same lane, the one behind three times as fast: heading avoidance alone swerves late and
+    // passes 0.56 m from the other's root; with the speed modulation it slows while the other is
+    // in its path ahead and keeps more room.
+    auto queue = [](bool speed_control) {
+      Scenario s;
+      s.avatars = {walker({3, 0}, 0, {{30, 0}}, 0), walker({0, 0}, 0, {{30, 0}}, 1)};
+      s.avatars[0].speed = 0.5;
+      s.avatars[1].speed = 1.5;
+      s.speed_control = speed_control;
+      return s;
+    };
+    Simulation with(*model_, queue(true), *maps_), without(*model_, queue(false), *maps_);
+    double slowest = 1;
+    run(with, 25, [&] { slowest = std::min(slowest, with.speed_scale(1)); });
+    run(without, 25);
+    const double dw = *with.metrics().min_distance_m, dwo = *without.metrics().min_distance_m;
+    qInfo("closest %.2f m with speed modulation (slowest scale %.2f), %.2f m without", dw, slowest, dwo);
+    QVERIFY(slowest < 0.9);
+    QVERIFY(dw > 0.8);
+    QVERIFY(dwo < 0.7);
+    QCOMPARE(with.speed_scale(0), 1.0);  // the one ahead never slows (nobody in front)
+  }
+
   void lockStepSynchronisesAndOffDoesNot() {
     Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/lockstep-crowd.json");
     s.avatars.resize(6);
