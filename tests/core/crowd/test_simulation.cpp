@@ -78,6 +78,28 @@ class TestSimulation : public QObject {
     }
   }
 
+  void pillarSlightlyLeftIsAKnownGap() {
+    // The same pillar 0.4 m LEFT of the line. The balanced straight walk drifts left (+8.9 deg/
+    // cycle, synthesis) and the heading feedback cancels that only after some metres: the avatar
+    // is already ~0.5 m left of its line before the pillar acts, i.e. the pillar is straight
+    // ahead, where eq. 12's sin(Delta phi) vanishes. Recorded as an expected failure; see
+    // docs/scenarios.md (known limits).
+    Scenario s;
+    s.avatars = {walker({0, 0}, 0, {{16, 0}}, 0)};
+    s.obstacles = {{{8, 0.4}, 0.4}};
+    Simulation sim(*model_, s, *maps_);
+    double closest = 1e9, y_before = 0;
+    run(sim, 20, [&] {
+      const Eigen::Vector2d p = sim.root_m(0);
+      closest = std::min(closest, (p - Eigen::Vector2d(8, 0.4)).norm());
+      if (std::abs(p.x() - 6) < 0.05) y_before = p.y();
+    });
+    qInfo("pillar on left: %.2f m left of the line at x = 6 m, closest %.2f m to the pillar's centre", y_before, closest);
+    QVERIFY(y_before > 0.3);  // the drift, before the pillar's term is large
+    QEXPECT_FAIL("", "pillar slightly left of the path is hit (drift of the straight walk; docs/scenarios.md)", Continue);
+    QVERIFY(closest > 0.4 + 0.3);
+  }
+
   void headOnPairBothDeviate() {
     Scenario s;
     s.avatars = {walker({0, 0}, 0, {{18, 0}}, 0), walker({18, 0.3}, std::numbers::pi, {{0, 0.3}}, 1)};
