@@ -196,6 +196,7 @@ Scenario scenario_from_json(const std::string& text, const std::string& file) {
   s.beta = root["beta"].number(0, -1, 1);
   if (root["alpha"].present()) s.alpha = root["alpha"].number(0, 100);
   if (root["speed_control"].present()) s.speed_control = root["speed_control"].boolean(true);
+  if (root["speed_min"].present()) s.speed_min = root["speed_min"].number(0.1, 1);
   if (root["generator"].present()) {
     if (root["avatars"].present()) root["avatars"].fail("give either avatars or a generator, not both");
     ScenarioGenerator g;

@@ -88,6 +88,7 @@ struct Scenario {
   double beta = 0;  // eq. 14's balance of the left and right curved walks
   std::optional<double> alpha;  // intra-avatar coupling of eq. 8 (default: SimulationOptions)
   std::optional<bool> speed_control;  // speed modulation on/off (default: NavigationParams)
+  std::optional<double> speed_min;    // its slowest omega0 scale (default: NavigationParams)
   std::vector<ScenarioAvatar> avatars;
   std::vector<Obstacle> obstacles;
   std::vector<Coupling> couplings;

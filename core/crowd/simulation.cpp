@@ -53,6 +53,7 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
   n_ = static_cast<int>(scenario_.avatars.size());
   dt_ = scenario_.dt_s;
   if (scenario_.speed_control) options_.navigation.speed_control = *scenario_.speed_control;
+  if (scenario_.speed_min) options_.navigation.min_speed = *scenario_.speed_min;
   build_styles();
   build_avatars();
   scratch_.resize(1);
