@@ -30,6 +30,25 @@ class TestScenario : public QObject {
     }
   }
 
+  void couplingPhaseGainAndSpeedFields() {
+    const std::string ok = R"({"format": "synergy-scenario", "version": 1, "avatars": [{"start": [0, 0]}],
+      "speed_control": false, "speed_min": 0.5,
+      "couplings": [{"group": 0, "strength": 1.0, "phase_gain": 0.4}]})";
+    const Scenario s = scenario_from_json(ok, "s.json");
+    QCOMPARE(s.couplings.at(0).phase_gain, 0.4);
+    QCOMPARE(s.speed_control.value_or(true), false);
+    QCOMPARE(s.speed_min.value_or(0), 0.5);
+    QCOMPARE(load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/lockstep-crowd.json").couplings.at(0).phase_gain, 0.4);
+    std::string bad_gain = ok;
+    bad_gain.replace(bad_gain.find("0.4"), 3, "0.9");
+    try {
+      scenario_from_json(bad_gain, "s.json");
+      QFAIL("no error");
+    } catch (const ScenarioError& e) {
+      QCOMPARE(std::string(e.what()), std::string("s.json: couplings[0].phase_gain: expected a number in 0 .. 0.5, found 0.9"));
+    }
+  }
+
   void badFieldsAreNamed() {
     QCOMPARE(message_of(bad("crossing.json")), bad("crossing.json") + ": avatars[3].goal: expected [x, y]");
     QCOMPARE(message_of(bad("bad_scale.json")), bad("bad_scale.json") + ": avatars[0].scale: expected a number in 0.2 .. 5, found -1");
