@@ -36,7 +36,30 @@ struct NavigationParams {
   double heading_gain = 1.0;         // 1/s: commanded rate per radian of heading error
   double heading_integral = 0.4;     // 1/(rad s): integral of the error, in units of turn
   double goal_radius_m = 1.0;        // a goal counts as reached within this distance
+  // Speed modulation (our addition; the paper's model steers only): an avatar slows down, via
+  // its eigenfrequency, for another one ahead in its path (see speed_for_obstacle_ahead).
+  bool speed_control = true;
+  double corridor_m = 0.8;      // half-width of the path ahead
+  double stop_gap_m = 0.6;      // gap ahead at which the slowest scale is reached
+  double free_gap_m = 1.6;      // gap ahead from which the avatar walks at full speed
+  double clearance_m = 0.8;     // a predicted closest approach below this is a predicted collision
+  double horizon_s = 2.5;       // predicted collisions later than this are ignored
+  double stop_time_s = 0.3;     // predicted collision this soon: the slowest scale
+  double min_speed = 0.3;       // slowest omega0 scale (the gait stays a walk)
+  double slow_down_cycles = 0.25, speed_up_cycles = 1.0;  // time constants of the scale
 };
+
+// Speed scale for one other avatar at `offset` (p_j - p_i) with relative velocity `vrel`
+// (v_j - v_i), for a walker heading along the unit vector `heading`. Only another AHEAD
+// (offset . heading > 0) counts: whoever has the other in front gives way, so of two side by
+// side the one slightly behind slows and the other walks on. The scale is the smaller of
+//   - the gap rule: the other within corridor_m of the walker's line, the scale falls linearly
+//     from 1 at a gap (along the heading) of free_gap_m to min_speed at stop_gap_m;
+//   - the predicted-collision rule (eq. 13's tau): approaching, closest approach
+//     |offset + tau vrel| below clearance_m within horizon_s, the scale falls linearly from 1 at
+//     tau = horizon_s to min_speed at tau = stop_time_s.
+double speed_for_obstacle_ahead(const Eigen::Vector2d& heading, const Eigen::Vector2d& offset,
+                                const Eigen::Vector2d& vrel, const NavigationParams& n);
 
 // The goal term of eq. 11: sin(phi_goal - phi).
 double h_goal(double phi, const Eigen::Vector2d& p, const Eigen::Vector2d& goal);
@@ -57,6 +80,9 @@ double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
 double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n);
 double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
                const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n);
+// h_avoid with |direction| given too (the simulation has it from the neighbour search); identical.
+double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double direction_norm, double d_m,
+               const NavigationParams& n);
 
 // The heading controller's state (all angles unwrapped, radians).
 struct HeadingState {
@@ -86,18 +112,33 @@ HeadingStep heading_control(const HeadingState& s, double rate_rad_s, double act
 // (cubic smoothstep) in between.
 double emotion_of_distance(double d_m, double threshold_m, double ramp_m);
 
-// The follower's eigenfrequency scale (section 3.4, Figure 5): PI control on the relative
-// distance error e = (d - d_set) / d_set; scale = clamp(1 + kp e + integral, lo, hi), the
-// integral (ki e dt) clamped to the same range so it does not wind up.
+// The follower's eigenfrequency scale (section 3.4, Figure 5): a PD law on the relative distance
+// error around a feed-forward, with an integral that only runs while the output is not saturated
+// (no wind-up during the catch-up):
+//   e = (d - d_set) / d_set,  de = (dd/dt) / d_set
+//   u = feedforward + kp e + kd de + integral,  scale = clamp(u, lo, hi)
+//   integral += ki e dt  only while lo < u < hi (clamped to +-0.5)
+// `feedforward` is the scale at which the follower would walk as fast as its leader (see
+// follower_feedforward); `rate_m_s` the rate of change of the distance (positive: falling behind).
 struct FollowerParams {
-  double kp = 1.5, ki = 0.3;
-  double lo = 0.5, hi = 1.9;
+  double kp = 2.5;  // per unit of relative error
+  double kd = 3.0;  // s: per unit of relative error rate
+  double ki = 1.0;  // 1/s
+  double lo = 0.5, hi = 1.9;  // the omega0 scales the gait stays a gait in
 };
 struct FollowerStep {
   double integral = 0;
   double omega_scale = 1;
 };
-FollowerStep follower_control(double integral, double d_m, double set_m, double dt, const FollowerParams& p = {});
+FollowerStep follower_control(double integral, double d_m, double rate_m_s, double set_m, double feedforward,
+                              double dt, const FollowerParams& p = {});
+
+// Feed-forward of the follower law: the scale that matches the leader's speed, from the actual
+// speeds (a gait's speed is proportional to omega0: the cycle is the same, only faster):
+// scale_now * |v_leader| / |v_follower|, clamped to [lo, hi]; `fallback` while the follower
+// hardly moves (|v_follower| < 0.05 m/s).
+double follower_feedforward(double scale_now, double leader_speed_m_s, double follower_speed_m_s, double fallback,
+                            const FollowerParams& p = {});
 
 // Angle in (-pi, pi].
 double wrap_angle(double a);

@@ -131,6 +131,7 @@ void read_coupling(const Field& f, Coupling& c) {
     f["mode"].fail("expected \"symmetric\" or \"leader\", found \"" + mode + "\"");
   if (c.mode == Coupling::Mode::leader) c.leader = static_cast<int>(f["leader"].integer(0, 10000000));
   c.strength = f["strength"].number(2, 0, 100);
+  c.phase_gain = f["phase_gain"].number(0, 0, 0.5);
   c.start_s = f["start_s"].number(0, 0, 1e6);
 }
 
@@ -210,6 +211,8 @@ Scenario scenario_from_json(const std::string& text, const std::string& file) {
     s.beta_auto = false;
   }
   if (root["alpha"].present()) s.alpha = root["alpha"].number(0, 100);
+  if (root["speed_control"].present()) s.speed_control = root["speed_control"].boolean(true);
+  if (root["speed_min"].present()) s.speed_min = root["speed_min"].number(0.1, 1);
   if (root["generator"].present()) {
     if (root["avatars"].present()) root["avatars"].fail("give either avatars or a generator, not both");
     ScenarioGenerator g;

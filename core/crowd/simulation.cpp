@@ -52,6 +52,8 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
     throw std::invalid_argument("Simulation: needs a 3-source model and its 3 oscillators' maps");
   n_ = static_cast<int>(scenario_.avatars.size());
   dt_ = scenario_.dt_s;
+  if (scenario_.speed_control) options_.navigation.speed_control = *scenario_.speed_control;
+  if (scenario_.speed_min) options_.navigation.min_speed = *scenario_.speed_min;
   build_styles();
   build_avatars();
   scratch_.resize(1);
@@ -146,6 +148,8 @@ void Simulation::build_avatars() {
   follow_distance_.resize(n);
   follow_integral_.assign(n, 0);
   follow_scale_.assign(n, 1);
+  follow_scale_lp_.assign(n, 1);
+  follow_ff_.assign(n, 1);
   oc1_force_.assign(n, 0);
   goals_.resize(n);
   reached_.assign(n, 0);
@@ -190,6 +194,10 @@ void Simulation::build_avatars() {
     poses_[i].orientations.resize(model_.skeleton.joints.size());
   }
   coupling_target_.assign(scenario_.couplings.size(), 0);
+  coupling_phase_.assign(scenario_.couplings.size(), 0);
+  coupling_order_.assign(scenario_.couplings.size(), 0);
+  phase_scale_.assign(n, 1);
+  speed_scale_.assign(n, 1);
   coupling_members_.assign(scenario_.couplings.size(), 0);
   for (size_t c = 0; c < scenario_.couplings.size(); ++c)
     for (int a = 0; a < n_; ++a) coupling_members_[c] += group_[idx(a)] == scenario_.couplings[c].group;
@@ -231,11 +239,21 @@ void Simulation::update_coupling_targets() {
     active = true;
     if (k.mode == Coupling::Mode::leader) {
       coupling_target_[c] = osc_[idx(k.leader)][0].v;
+      coupling_phase_[c] = oc1_phase_rad(k.leader);
+      coupling_order_[c] = 1;
     } else {
-      double sum = 0;  // the group's mean Oc1 velocity, in avatar order
+      // The group's mean Oc1 velocity and its Oc1 mean field R e^{i psi}, in avatar order.
+      double sum = 0, re = 0, im = 0;
       for (int a = 0; a < n_; ++a)
-        if (group_[idx(a)] == k.group) sum += osc_[idx(a)][0].v;
-      coupling_target_[c] = coupling_members_[c] > 0 ? sum / coupling_members_[c] : 0;
+        if (group_[idx(a)] == k.group) {
+          sum += osc_[idx(a)][0].v;
+          const double theta = oc1_phase_rad(a);
+          re += std::cos(theta), im += std::sin(theta);
+        }
+      const double m = std::max(coupling_members_[c], 1);
+      coupling_target_[c] = sum / m;
+      coupling_phase_[c] = std::atan2(im, re);
+      coupling_order_[c] = std::hypot(re, im) / m;
     }
   }
   if (any && active && !coupling_since_s_) {
@@ -248,7 +266,11 @@ void Simulation::update_coupling_targets() {
 void Simulation::navigate_range(int begin, int end, Scratch&) {
   const NavigationParams& nav = options_.navigation;
   const double radius = nav.neighbour_radius_m;
-  for (int a = begin; a < end; ++a) {
+  const std::vector<int>& order = grid_.order();
+  // Avatars in cell order (neighbours of consecutive avatars share cells: cache-friendly); each
+  // avatar's results depend only on the positions and velocities of the step, not on this order.
+  for (int q = begin; q < end; ++q) {
+    const int a = order[idx(q)];
     const size_t i = idx(a);
     const Eigen::Vector2d p = pos_[i];
     const double phi = heading_[i].desired_rad;
@@ -269,16 +291,25 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     const int rule = rule_[i];
     const bool other_groups = rule >= 0 && scenario_.emotions[idx(rule)].other_groups_only;
     double nearest = 1e300, nearest_for_emotion = 1e300;
+    // Speed modulation looks along the avatar's actual motion (the desired heading while it
+    // hardly moves).
+    const Eigen::Vector2d vi = vel_[i];
+    const double vn = vi.norm();
+    const Eigen::Vector2d walk = vn > 0.05 ? Eigen::Vector2d(vi / vn) : hv;
+    double speed = 1;
     int new_hits = 0;
     std::array<int, 4> contacts = {-1, -1, -1, -1};
     int n_contacts = 0;
-    grid_.for_each_neighbour(a, radius, [&](int j) {
-      const Eigen::Vector2d d = pos_[idx(j)] - p;
+    grid_.for_each_neighbour_sorted(a, radius, [&](int j, int k) {
+      const Eigen::Vector2d& pj = grid_.sorted_position(k);
+      const Eigen::Vector2d& vj = sorted_vel_[idx(k)];
+      const Eigen::Vector2d d = pj - p;
       const double dist = d.norm();
       nearest = std::min(nearest, dist);
       if (!other_groups || group_[idx(j)] != group_[i]) nearest_for_emotion = std::min(nearest_for_emotion, dist);
-      rate += nav.avoid_gain * h_avoid(hv, d, dist, nav);
-      rate += nav.pcoll_gain * h_pcoll(hv, p, vel_[i], pos_[idx(j)], vel_[idx(j)], nav);
+      rate += nav.avoid_gain * h_avoid(hv, d, dist, dist, nav);
+      rate += nav.pcoll_gain * h_pcoll(hv, p, vi, pj, vj, nav);
+      if (nav.speed_control) speed = std::min(speed, speed_for_obstacle_ahead(walk, d, vj - vi, nav));
       if (j > a && dist < options_.collision_m) {
         const auto& old = contacts_[i];
         if (std::find(old.begin(), old.end(), j) == old.end()) ++new_hits;
@@ -289,6 +320,10 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
       const Eigen::Vector2d d = o.center_m - p;
       const double surface = std::max(0.0, d.norm() - o.radius_m);
       rate += nav.avoid_gain * h_avoid(hv, d, surface, nav);
+    }
+    {  // slow down at once, speed up over about a cycle
+      const double tau = (speed < speed_scale_[i] ? nav.slow_down_cycles : nav.speed_up_cycles) * cycle_[i];
+      speed_scale_[i] += (speed - speed_scale_[i]) * std::min(1.0, dt_ / std::max(tau, dt_));
     }
     nearest_m_[i] = nearest;
     new_collisions_[i] = new_hits;
@@ -309,8 +344,18 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
 
     // Follower: eigenfrequency from the distance to the leader.
     if (leader >= 0) {
-      const double d = (pos_[idx(leader)] - p).norm();
-      const FollowerStep f = follower_control(follow_integral_[i], d, follow_distance_[i], dt_, options_.follower);
+      const Eigen::Vector2d to_leader = pos_[idx(leader)] - p;
+      const double d = to_leader.norm();
+      // dd/dt from the actual (low-passed) velocities; the feed-forward compares the speeds with
+      // the scale low-passed like the velocities (same lag), then follows over one cycle.
+      const double rate = d > 1e-9 ? to_leader.dot(vel_[idx(leader)] - vel_[i]) / d : 0;
+      const double half = std::min(1.0, dt_ / (0.5 * cycle_[i]));
+      follow_scale_lp_[i] += (follow_scale_[i] - follow_scale_lp_[i]) * half;
+      const double ff = follower_feedforward(follow_scale_lp_[i], vel_[idx(leader)].norm(), vel_[i].norm(),
+                                             follow_ff_[i], options_.follower);
+      follow_ff_[i] += (ff - follow_ff_[i]) * std::min(1.0, dt_ / cycle_[i]);
+      const FollowerStep f =
+          follower_control(follow_integral_[i], d, rate, follow_distance_[i], follow_ff_[i], dt_, options_.follower);
       follow_integral_[i] = f.integral;
       follow_scale_[i] = f.omega_scale;
       const double err = std::abs(d - follow_distance_[i]) / follow_distance_[i];
@@ -319,14 +364,18 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     }
 
     // Oc1 coupling force (eq. 8's velocity coupling, between avatars).
-    double force = 0;
+    // Phase term: the eigenfrequency scaled by 1 + gain R sin(psi - theta_i) (section 3.4).
+    double force = 0, phase_scale = 1;
     for (size_t c = 0; c < scenario_.couplings.size(); ++c) {
       const Coupling& k = scenario_.couplings[c];
       if (std::isnan(coupling_target_[c]) || k.group != group_[i] || (k.mode == Coupling::Mode::leader && k.leader == a))
         continue;
       force += k.strength * (coupling_target_[c] - osc_[i][0].v);
+      if (k.phase_gain > 0)
+        phase_scale += k.phase_gain * coupling_order_[c] * std::sin(coupling_phase_[c] - oc1_phase_rad(a));
     }
     oc1_force_[i] = force;
+    phase_scale_[i] = std::max(phase_scale, 0.2);
   }
 }
 
@@ -345,7 +394,7 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
     const double omega_mix = c[0] * A.omega0 + c[1] * B.omega0 + c[2] * L.omega0 + c[3] * R.omega0;
     const double period_mix = c[0] * style_period_s_[idx(style_a_[i])] + c[1] * style_period_s_[idx(style_b_[i])] +
                               c[2] * style_period_s_[idx(left_)] + c[3] * style_period_s_[idx(right_)];
-    const double omega = omega_mix * speed_[i] * follow_scale_[i];
+    const double omega = omega_mix * speed_[i] * follow_scale_[i] * phase_scale_[i] * speed_scale_[i];
     s.mix.omega0 = omega;
     omega_[i] = omega;
     cycle_[i] = period_mix * omega_mix / omega;
@@ -369,6 +418,8 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
 void Simulation::step(int threads) {
   auto t0 = std::chrono::steady_clock::now();
   grid_.build(pos_, options_.navigation.neighbour_radius_m);
+  sorted_vel_.resize(idx(n_));  // the velocities in the grid's cell order (sequential reads)
+  for (size_t k = 0; k < idx(n_); ++k) sorted_vel_[k] = vel_[idx(grid_.order()[k])];
   timing_.grid_s += seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   update_coupling_targets();
@@ -451,9 +502,16 @@ void Simulation::set_coupling(bool on) {
     for (size_t i = 0; i < groups.size(); ++i) {
       const bool first = i == 0 || groups[i] != groups[i - 1];
       const bool pair = i + 1 < groups.size() && groups[i + 1] == groups[i];
-      if (first && pair) scenario_.couplings.push_back({groups[i], Coupling::Mode::symmetric, -1, 2.0, time_s_});
+      if (first && pair) {
+        Coupling k;
+        k.group = groups[i];
+        k.start_s = time_s_;
+        scenario_.couplings.push_back(k);
+      }
     }
     coupling_target_.assign(scenario_.couplings.size(), kNone);
+    coupling_phase_.assign(scenario_.couplings.size(), 0);
+    coupling_order_.assign(scenario_.couplings.size(), 0);
     coupling_members_.assign(scenario_.couplings.size(), 0);
     for (size_t c = 0; c < scenario_.couplings.size(); ++c)
       for (int a = 0; a < n_; ++a) coupling_members_[c] += group_[idx(a)] == scenario_.couplings[c].group;
@@ -463,6 +521,10 @@ void Simulation::set_coupling(bool on) {
 
 void Simulation::set_coupling_strength(double strength) {
   for (Coupling& c : scenario_.couplings) c.strength = strength;
+}
+
+void Simulation::set_coupling_phase_gain(double gain) {
+  for (Coupling& c : scenario_.couplings) c.phase_gain = std::clamp(gain, 0.0, 0.5);
 }
 
 void Simulation::set_emotion_override(std::optional<double> mu) {
@@ -475,3 +537,4 @@ void Simulation::set_speed(double s) { std::fill(speed_.begin(), speed_.end(), s
 void Simulation::set_speed(int a, double s) { speed_.at(idx(a)) = std::clamp(s, 0.2, 5.0); }
 
 }  // namespace synergy
+
