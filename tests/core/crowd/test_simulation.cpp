@@ -78,6 +78,28 @@ class TestSimulation : public QObject {
     }
   }
 
+  void pillarSlightlyLeftIsAKnownGap() {
+    // The same pillar 0.4 m LEFT of the line. The balanced straight walk drifts left (+8.9 deg/
+    // cycle, synthesis) and the heading feedback cancels that only after some metres: the avatar
+    // is already ~0.5 m left of its line before the pillar acts, i.e. the pillar is straight
+    // ahead, where eq. 12's sin(Delta phi) vanishes. Recorded as an expected failure; see
+    // docs/scenarios.md (known limits).
+    Scenario s;
+    s.avatars = {walker({0, 0}, 0, {{16, 0}}, 0)};
+    s.obstacles = {{{8, 0.4}, 0.4}};
+    Simulation sim(*model_, s, *maps_);
+    double closest = 1e9, y_before = 0;
+    run(sim, 20, [&] {
+      const Eigen::Vector2d p = sim.root_m(0);
+      closest = std::min(closest, (p - Eigen::Vector2d(8, 0.4)).norm());
+      if (std::abs(p.x() - 6) < 0.05) y_before = p.y();
+    });
+    qInfo("pillar on left: %.2f m left of the line at x = 6 m, closest %.2f m to the pillar's centre", y_before, closest);
+    QVERIFY(y_before > 0.3);  // the drift, before the pillar's term is large
+    QEXPECT_FAIL("", "pillar slightly left of the path is hit (drift of the straight walk; docs/scenarios.md)", Continue);
+    QVERIFY(closest > 0.4 + 0.3);
+  }
+
   void headOnPairBothDeviate() {
     Scenario s;
     s.avatars = {walker({0, 0}, 0, {{18, 0}}, 0), walker({18, 0.3}, std::numbers::pi, {{0, 0.3}}, 1)};
@@ -92,6 +114,30 @@ class TestSimulation : public QObject {
     QVERIFY(dev0 > 0.5 && dev1 > 0.5);
     QCOMPARE(m.collisions, 0LL);
     QVERIFY(*m.min_distance_m > 0.5);
+  }
+
+  void fasterWalkerSlowsBehindASlowerOne() {
+    // Same lane, the one behind three times as fast: heading avoidance alone swerves late and
+    // passes 0.56 m from the other's root; with the speed modulation it slows while the other is
+    // in its path ahead and keeps more room.
+    auto queue = [](bool speed_control) {
+      Scenario s;
+      s.avatars = {walker({3, 0}, 0, {{30, 0}}, 0), walker({0, 0}, 0, {{30, 0}}, 1)};
+      s.avatars[0].speed = 0.5;
+      s.avatars[1].speed = 1.5;
+      s.speed_control = speed_control;
+      return s;
+    };
+    Simulation with(*model_, queue(true), *maps_), without(*model_, queue(false), *maps_);
+    double slowest = 1;
+    run(with, 25, [&] { slowest = std::min(slowest, with.speed_scale(1)); });
+    run(without, 25);
+    const double dw = *with.metrics().min_distance_m, dwo = *without.metrics().min_distance_m;
+    qInfo("closest %.2f m with speed modulation (slowest scale %.2f), %.2f m without", dw, slowest, dwo);
+    QVERIFY(slowest < 0.9);
+    QVERIFY(dw > 0.8);
+    QVERIFY(dwo < 0.7);
+    QCOMPARE(with.speed_scale(0), 1.0);  // the one ahead never slows (nobody in front)
   }
 
   void lockStepSynchronisesAndOffDoesNot() {
@@ -112,16 +158,52 @@ class TestSimulation : public QObject {
   }
 
   void followerCatchesUpAndKeepsItsDistance() {
+    // The bundled Figure 5 scenario, whole (40 s, the leader turns a corner at 23 s): after
+    // catching up the distance stays within +-20 % of the set 2.5 m (the target). The
+    // PI law before the PD law with feed-forward missed it (0.22-0.24: the integral wound up
+    // during the catch-up and the follower overshot).
     const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/follow-the-leader.json");
     Simulation sim(*model_, s, *maps_);
     run(sim, 4);
     QVERIFY(sim.omega0(1) > 1.3 * sim.omega0(0));  // far behind: the small one speeds up
-    run(sim, 26);
+    run(sim, 36);
     const double d = (sim.root_m(0) - sim.root_m(1)).norm();
     const SimulationMetrics m = sim.metrics();
     qInfo("distance %.2f m (set 2.5), largest error after catching up %.3f", d, m.follow_distance_error.value_or(-1));
-    QVERIFY(m.follow_distance_error && *m.follow_distance_error < 0.3);
+    QVERIFY(m.follow_distance_error && *m.follow_distance_error <= 0.2);
     QVERIFY(std::abs(d - 2.5) < 0.5);
+    QCOMPARE(m.collisions, 0LL);
+  }
+
+  void lockStepCrowdSynchronisesWithinThreeCycles() {
+    // The bundled lock-step crowd (20 avatars, coupling on at 5 s): the Oc1 phases lock within
+    // three gait cycles, no collisions, and every avatar keeps walking forward through the
+    // transition (the phase term moves the whole gait; eq. 8's velocity pull on Oc1 alone,
+    // strong enough to lock that fast, set Oc1 against Oc2/Oc3 and made avatars step back).
+    const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/lockstep-crowd.json");
+    Simulation sim(*model_, s, *maps_);
+    run(sim, 5);
+    std::vector<double> x0(static_cast<size_t>(sim.size()));
+    double slowest = 1e9;
+    for (int second = 0; second < 7; ++second) {
+      for (int a = 0; a < sim.size(); ++a) x0[static_cast<size_t>(a)] = sim.root_m(a).x();
+      run(sim, 1);
+      for (int a = 0; a < sim.size(); ++a) slowest = std::min(slowest, sim.root_m(a).x() - x0[static_cast<size_t>(a)]);
+    }
+    const SimulationMetrics m = sim.metrics();
+    qInfo("sync after %.2f cycles, spread now %.3f rad, slowest avatar %.2f m in a second, %lld collisions",
+          m.sync_cycles.value_or(-1), sim.phase_spread(0), slowest, m.collisions);
+    QVERIFY(m.sync_cycles && *m.sync_cycles <= 3);
+    QCOMPARE(m.collisions, 0LL);
+    QVERIFY(slowest > 0.3);
+    // The velocity coupling alone at the old strength (6/s, no phase term) takes longer.
+    Scenario v = s;
+    v.couplings[0].strength = 6;
+    v.couplings[0].phase_gain = 0;
+    Simulation velocity_only(*model_, v, *maps_);
+    run(velocity_only, 12);
+    qInfo("velocity coupling only: sync after %.2f cycles", velocity_only.metrics().sync_cycles.value_or(-1));
+    QVERIFY(!velocity_only.metrics().sync_cycles || *velocity_only.metrics().sync_cycles > 3);
   }
 
   void emotionSwitchesOnMeetingAndCanBeOverridden() {
