@@ -124,8 +124,8 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   form->addRow(tr("Between avatars"), lockstep_);
   coupling_ = make_slider(method_box);
   coupling_label_ = new QLabel(method_box);
-  coupling_->setToolTip(tr("Strength of the Oc1 coupling between avatars, 1/s (section 3.3)"));
-  coupling_->setValue(to_position(2.0, 0, kCouplingMax));
+  coupling_->setToolTip(tr("Gain of the Oc1 phase coupling between avatars (section 3.3; 0 leaves the weak velocity term)"));
+  coupling_->setValue(to_position(0.4, 0, kPhaseGainMax));
   form->addRow(tr("α between"), with_label(coupling_, coupling_label_, method_box));
   spread_label_ = new QLabel(method_box);
   form->addRow(tr("Oc1 spread"), spread_label_);
@@ -164,7 +164,7 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
     refresh();
   });
   connect(coupling_, &QSlider::valueChanged, this, [this] {
-    driver_->setCouplingStrength(to_value(coupling_, 0, kCouplingMax));
+    driver_->setCouplingPhaseGain(to_value(coupling_, 0, kPhaseGainMax));
     refresh();
   });
   connect(style_from_, &QComboBox::activated, this, &ControlPanel::applyStyles);
@@ -226,7 +226,7 @@ void ControlPanel::showSelectedStyles() {
 void ControlPanel::showRunningValues() {
   const QSignalBlocker b1(alpha_), b2(coupling_);
   alpha_->setValue(to_position(driver_->alpha(), 0, kAlphaMax));
-  coupling_->setValue(to_position(driver_->couplingStrength(), 0, kCouplingMax));
+  coupling_->setValue(to_position(driver_->couplingPhaseGain(), 0, kPhaseGainMax));
 }
 
 void ControlPanel::setScenarios(const QStringList& names, const QStringList& paths) {
@@ -251,7 +251,7 @@ void ControlPanel::refresh() {
   emotion_label_->setText(emotion_on_->isChecked() ? QString::number(to_value(emotion_, 0, 1), 'f', 2) : tr("g(d)"));
   omega_label_->setText(QString::number(to_value(omega_, kOmegaScaleMin, kOmegaScaleMax), 'f', 2));
   alpha_label_->setText(QString::number(to_value(alpha_, 0, kAlphaMax), 'f', 2));
-  coupling_label_->setText(QString::number(to_value(coupling_, 0, kCouplingMax), 'f', 2));
+  coupling_label_->setText(QString::number(to_value(coupling_, 0, kPhaseGainMax), 'f', 2));
   const Simulation* sim = driver_->simulation();
   if (!sim) {
     avatar_label_->setText(tr("(no scene)"));

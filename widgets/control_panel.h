@@ -33,7 +33,7 @@ class ControlPanel : public QWidget {
 
   // Ranges (documented in docs/gui.md and enforced by the sliders).
   static constexpr double kAlphaMax = 3.0;          // intra-avatar coupling
-  static constexpr double kCouplingMax = 12.0;      // inter-avatar coupling strength, 1/s
+  static constexpr double kPhaseGainMax = 0.5;      // inter-avatar coupling: the phase term's gain
   static constexpr double kOmegaScaleMin = 0.5, kOmegaScaleMax = 1.6;
 
   QSlider* alphaSlider() const { return alpha_; }

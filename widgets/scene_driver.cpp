@@ -44,7 +44,7 @@ void SceneDriver::applySettings() {
   if (alpha_touched_) sim_->set_alpha(alpha_);
   if (emotion_) sim_->set_emotion_override(emotion_);
   if (omega_scale_ != 1) sim_->set_speed(omega_scale_);
-  if (coupling_strength_ >= 0) sim_->set_coupling_strength(coupling_strength_);
+  if (coupling_phase_gain_ >= 0) sim_->set_coupling_phase_gain(coupling_phase_gain_);
   if (coupling_touched_) sim_->set_coupling(coupling_on_);
 }
 
@@ -82,10 +82,10 @@ double SceneDriver::alpha() const {
   return sim_->alpha(0);
 }
 
-double SceneDriver::couplingStrength() const {
-  if (coupling_strength_ >= 0) return coupling_strength_;
-  if (sim_ && !sim_->scenario().couplings.empty()) return sim_->scenario().couplings.front().strength;
-  return Coupling{}.strength;
+double SceneDriver::couplingPhaseGain() const {
+  if (coupling_phase_gain_ >= 0) return coupling_phase_gain_;
+  if (sim_ && !sim_->scenario().couplings.empty()) return sim_->scenario().couplings.front().phase_gain;
+  return Coupling{}.phase_gain;
 }
 
 void SceneDriver::setAlpha(double alpha, int avatar) {
@@ -104,9 +104,9 @@ void SceneDriver::setCoupling(bool on) {
   if (sim_) sim_->set_coupling(on);
 }
 
-void SceneDriver::setCouplingStrength(double strength) {
-  coupling_strength_ = strength;
-  if (sim_) sim_->set_coupling_strength(strength);
+void SceneDriver::setCouplingPhaseGain(double gain) {
+  coupling_phase_gain_ = gain;
+  if (sim_) sim_->set_coupling_phase_gain(gain);
 }
 
 void SceneDriver::setEmotion(std::optional<double> mu, int avatar) {

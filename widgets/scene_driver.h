@@ -52,14 +52,14 @@ class SceneDriver : public QObject {
   // Live controls; `avatar` < 0 applies to all.
   void setAlpha(double alpha, int avatar = -1);
   void setCoupling(bool on);
-  void setCouplingStrength(double strength);
+  void setCouplingPhaseGain(double gain);  // every coupling's phase term, 0 .. 0.5
   void setEmotion(std::optional<double> mu, int avatar = -1);
   void setOmegaScale(double scale, int avatar = -1);
   // The two styles mu morphs between (eq. 9-10). Errors go to error().
   void setStyles(const QString& from, const QString& to, int avatar = -1);
   // The running values: the scenario's own until the user changes them.
   double alpha() const;
-  double couplingStrength() const;
+  double couplingPhaseGain() const;
   bool couplingOn() const { return coupling_on_; }
   std::optional<double> emotion() const { return emotion_; }
   double omegaScale() const { return omega_scale_; }
@@ -96,7 +96,7 @@ class SceneDriver : public QObject {
   int threads_ = 2;
   int selected_ = 0;
   double alpha_ = 0.5;
-  double coupling_strength_ = -1;  // < 0: the scenario's own
+  double coupling_phase_gain_ = -1;  // < 0: the scenario's own
   bool coupling_on_ = false;
   bool coupling_touched_ = false;
   bool alpha_touched_ = false;  // the user set alpha: keep it over resets and scenarios  // the user switched coupling: keep it over resets

@@ -167,7 +167,7 @@ class TestStudio : public QObject {
     d->advance(4.0);
     const double weak = d->simulation()->phase_spread(group);
     c->couplingSlider()->setValue(c->couplingSlider()->maximum());
-    QCOMPARE(d->couplingStrength(), ControlPanel::kCouplingMax);
+    QCOMPARE(d->couplingPhaseGain(), ControlPanel::kPhaseGainMax);
     d->advance(6.0);
     const double strong = d->simulation()->phase_spread(group);
     qInfo("Oc1 phase spread: %.3f rad uncoupled, %.3f after 4 s at zero strength, %.3f after 6 s at full strength",
