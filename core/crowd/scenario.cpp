@@ -186,7 +186,7 @@ Scenario scenario_from_json(const std::string& text, const std::string& file) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers too large for a double (406)
     throw ScenarioError(file, "", std::string("not valid JSON (") + e.what() + ")");
   }
   const Field root(&doc, "", file);

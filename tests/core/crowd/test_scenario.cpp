@@ -58,6 +58,8 @@ class TestScenario : public QObject {
     QCOMPARE(message_of(bad("not_scenario.json")),
              bad("not_scenario.json") + ": format: not a scenario (expected \"synergy-scenario\")");
     QVERIFY(message_of(bad("truncated.json")).rfind(bad("truncated.json") + ": not valid JSON", 0) == 0);
+    // A number too large for a double (nlohmann's out_of_range 406, not a parse_error).
+    QVERIFY(message_of(bad("number_overflow.json")).rfind(bad("number_overflow.json") + ": not valid JSON", 0) == 0);
     QCOMPARE(message_of(bad("absent.json")), bad("absent.json") + ": cannot open: No such file or directory");
     // The user-settable parameters outside their documented ranges (docs/robustness.md).
     QCOMPARE(message_of(bad("bad_dt.json")), bad("bad_dt.json") + ": dt_s: expected a number in 0.0001 .. 0.1, found 0.5");

@@ -83,6 +83,8 @@ class TestModel : public QObject {
     QTest::newRow("range") << "\"frequency_hz\": " << "\"frequency_hz\": 99"
                            << "m.json: styles[0].frequency_hz: value 99";
     QTest::newRow("json") << "{" << "[" << "m.json: not valid JSON";
+    // Found by fuzz_model in CI: a number too large for a double threw past the parser's catch.
+    QTest::newRow("overflow") << "\"frequency_hz\": " << "\"frequency_hz\": 1e99999" << "m.json: not valid JSON";
   }
 
   void validationNamesTheField() {
