@@ -20,8 +20,13 @@ namespace {
 
 // sin(Delta phi) exp(-Delta phi^2 / 2 sigma_phi^2) exp(-d^2 / 2 sigma_d^2) for a unit heading h
 // and a direction u toward the other of length `norm` (passed in: the callers have it), zero for
-// |Delta phi| >= pi/2 (u behind the heading).
-double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double norm, double d, const NavigationParams& n) {
+// |Delta phi| >= pi/2 (u behind the heading). With clearance c > 0, |sin(Delta phi)| is raised to
+// at least min(1, c / norm), the sine of the angle at which a body c off the other's centre is
+// seen: the repeller treats the other as wide as the room needed to pass it, so it still pushes
+// when the other is dead ahead (eq. 12's sin(Delta phi) vanishes there). Exactly ahead it pushes
+// to the right: two avatars head-on both keep right.
+double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double norm, double d, double clearance,
+                 const NavigationParams& n) {
   const double hu = h.dot(u);
   if (!(hu > 0)) return 0;  // |Delta phi| >= pi/2 (tested before the square root: same result)
   if (norm < 1e-12) return 0;
@@ -30,34 +35,40 @@ double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double norm
   const double s = (h.y() * u.x() - h.x() * u.y()) / norm;  // sin(phi_i - phi_ij)
   const double dphi = std::atan2(s, c);
   const double sp = n.sigma_phi_rad, sd = n.sigma_d_m;
-  return s * std::exp(-dphi * dphi / (2 * sp * sp) - d * d / (2 * sd * sd));
+  double side = s;
+  if (clearance > 0) {
+    const double floor = std::min(1.0, clearance / norm);
+    if (std::abs(s) < floor) side = s > 0 ? floor : -floor;
+  }
+  return side * std::exp(-dphi * dphi / (2 * sp * sp) - d * d / (2 * sd * sd));
 }
 
 }  // namespace
 
-double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n) {
+double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n, double clearance_m) {
   if (d_m > n.avoid_range_m) return 0;
-  return repulsion({std::cos(phi), std::sin(phi)}, direction, direction.norm(), d_m, n);
+  return repulsion({std::cos(phi), std::sin(phi)}, direction, direction.norm(), d_m, clearance_m, n);
 }
 
-double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n) {
+double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n,
+               double clearance_m) {
   if (d_m > n.avoid_range_m) return 0;
-  return repulsion(heading, direction, direction.norm(), d_m, n);
+  return repulsion(heading, direction, direction.norm(), d_m, clearance_m, n);
 }
 
 double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double direction_norm, double d_m,
-               const NavigationParams& n) {
+               const NavigationParams& n, double clearance_m) {
   if (d_m > n.avoid_range_m) return 0;
-  return repulsion(heading, direction, direction_norm, d_m, n);
+  return repulsion(heading, direction, direction_norm, d_m, clearance_m, n);
 }
 
 double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
-               const Eigen::Vector2d& vj, const NavigationParams& n) {
-  return h_pcoll(Eigen::Vector2d(std::cos(phi), std::sin(phi)), pi, vi, pj, vj, n);
+               const Eigen::Vector2d& vj, const NavigationParams& n, double clearance_m) {
+  return h_pcoll(Eigen::Vector2d(std::cos(phi), std::sin(phi)), pi, vi, pj, vj, n, clearance_m);
 }
 
 double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
-               const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n) {
+               const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n, double clearance_m) {
   const Eigen::Vector2d vij = vj - vi, dij = pj - pi;
   const double approach = vij.dot(dij);
   const double vv = vij.squaredNorm();
@@ -67,7 +78,7 @@ double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const 
   if (!(heading.dot(u) > 0)) return 0;  // behind: repulsion would give 0 (skip the square root)
   const double d = u.norm();
   if (d > n.pcoll_range_m) return 0;
-  return repulsion(heading, u, d, d, n);
+  return repulsion(heading, u, d, d, clearance_m, n);
 }
 
 double speed_for_obstacle_ahead(const Eigen::Vector2d& h, const Eigen::Vector2d& offset, const Eigen::Vector2d& vrel,

@@ -23,11 +23,20 @@ namespace synergy {
 struct NavigationParams {
   // Eq. 11-13, the paper's constants.
   double sigma_phi_rad = std::numbers::pi / 6;
-  double sigma_d_m = 1.75;      // the paper: 1.5 ... 2 m
+  double sigma_d_m = 2.0;       // the paper: 1.5 ... 2 m (the upper end: walkers react earlier)
   double avoid_range_m = 4;     // h_avoid = 0 beyond (and for |Delta phi| >= pi/2)
   double pcoll_range_m = 8;     // h_pcoll = 0 for d_pc beyond (and for |Delta phi_pc| >= pi/2)
-  // Weights of the three terms of eq. 11 (1/s; the paper adds them with weight 1).
-  double goal_gain = 1, avoid_gain = 1, pcoll_gain = 1;
+  // Weights of the three terms of eq. 11 (1/s; the paper adds them with weight 1). Eq. 13's is
+  // raised: with our straight-walking legs (no drift to break the symmetry) two walkers head-on
+  // swerve too late at 1 (closest 0.65 m exactly head-on; 0.90 m at 1.5).
+  double goal_gain = 1, avoid_gain = 1, pcoll_gain = 1.5;
+  // Room the repellers of eq. 12-13 keep (our addition, see h_avoid): another avatar is treated
+  // as `avoid_clearance_m` wide, a circular obstacle as its radius plus that. 0: the paper's
+  // terms exactly as written, which vanish for anything dead ahead.
+  double avoid_clearance_m = 0.8;
+  // Of all the predicted collisions only the strongest term counts (our addition): eq. 13
+  // summed over every avatar of a dense crowd outweighs the goal and keeps walkers from it.
+  bool strongest_pcoll_only = true;
   // Neighbours are searched within this radius of the avatar's CURRENT position (grid cell size);
   // the predicted-collision term of a farther avatar is not evaluated.
   double neighbour_radius_m = 8;
@@ -35,6 +44,9 @@ struct NavigationParams {
   double max_turn_rate_rad_s = 0.5;  // commanded rate that gives the full curved walk (turn = +-1)
   double heading_gain = 1.0;         // 1/s: commanded rate per radian of heading error
   double heading_integral = 0.4;     // 1/(rad s): integral of the error, in units of turn
+  // The controller's actual heading: the direction of the avatar's velocity (true) or its
+  // pelvis's yaw (false; off by a degree or so from the direction of travel).
+  bool heading_from_velocity = true;
   double goal_radius_m = 1.0;        // a goal counts as reached within this distance
   // Speed modulation (our addition; the paper's model steers only): an avatar slows down, via
   // its eigenfrequency, for another one ahead in its path (see speed_for_obstacle_ahead).
@@ -67,22 +79,31 @@ double h_goal(double phi, const Eigen::Vector2d& p, const Eigen::Vector2d& goal)
 // Eq. 12: obstacle / avatar avoidance. `d_m` is the distance used in the Gaussian (for an avatar
 // the distance between the two roots; for a circular obstacle the distance to its surface),
 // `direction` the vector from p_i toward the other (any length > 0).
-double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n);
+//
+// With clearance_m > 0 (the simulation passes NavigationParams::avoid_clearance_m), |sin(Delta
+// phi)| is raised to at least min(1, clearance_m / |direction|): the other is repelled as if it
+// were that wide, so an obstacle or avatar straight ahead (sin(Delta phi) = 0, eq. 12 zero) is
+// still avoided, to the right when exactly ahead (two avatars head-on both keep right).
+double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n,
+               double clearance_m = 0);
 
 // Eq. 13: predicted-collision avoidance. The avatars approach only if v_ij . d_ij < 0 (v_ij =
 // v_j - v_i, d_ij = p_j - p_i); then tau = -v_ij.d_ij / |v_ij|^2, p_j^pc = p_j + tau v_j and the
 // term is eq. 12's with the direction and distance from p_i to p_j^pc (as the paper writes it).
+// clearance_m as for h_avoid, relative to the distance d_pc.
 double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
-               const Eigen::Vector2d& vj, const NavigationParams& n);
+               const Eigen::Vector2d& vj, const NavigationParams& n, double clearance_m = 0);
 
 // The same two terms with the heading given as its unit vector (cos phi, sin phi), computed once
 // per avatar instead of once per neighbour; identical results.
-double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n);
+double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n,
+               double clearance_m = 0);
 double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
-               const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n);
+               const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n,
+               double clearance_m = 0);
 // h_avoid with |direction| given too (the simulation has it from the neighbour search); identical.
 double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double direction_norm, double d_m,
-               const NavigationParams& n);
+               const NavigationParams& n, double clearance_m = 0);
 
 // The heading controller's state (all angles unwrapped, radians).
 struct HeadingState {
@@ -97,14 +118,16 @@ struct HeadingStep {
 };
 
 // One step of the heading control. `rate_rad_s` is dphi/dt of eq. 11 evaluated at the current
-// desired heading; `actual_rad` the heading the legs have actually produced (the propagation's).
+// desired heading; `actual_rad` the heading the legs have actually produced (the direction of the
+// avatar's motion, see NavigationParams::heading_from_velocity).
 //   desired  += rate dt
 //   filtered += (desired - filtered) dt / cycle_s                 (low-pass, section 4.3)
 //   error     = wrap(filtered - actual)
 //   turn      = clamp((dfiltered/dt + heading_gain error) / max_turn_rate + integral, -1, 1)
 // i.e. mu of the curved walk proportional to the commanded |dphi/dt|, normalised so that the
-// largest rate gives mu = 1, plus feedback on the heading error: the synthesized straight walks
-// drift (up to ~19 deg/cycle), and the feedback and its integral cancel that drift.
+// largest rate gives mu = 1, plus feedback on the heading error: what drift the synthesized
+// straight walks keep (a few deg/cycle with eq. 14's automatic beta, docs/drive.md), the feedback
+// and its integral cancel.
 HeadingStep heading_control(const HeadingState& s, double rate_rad_s, double actual_rad, double cycle_s,
                             double dt, const NavigationParams& n);
 

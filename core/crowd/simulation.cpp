@@ -300,6 +300,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     int new_hits = 0;
     std::array<int, 4> contacts = {-1, -1, -1, -1};
     int n_contacts = 0;
+    double strongest_pcoll = 0;
     grid_.for_each_neighbour_sorted(a, radius, [&](int j, int k) {
       const Eigen::Vector2d& pj = grid_.sorted_position(k);
       const Eigen::Vector2d& vj = sorted_vel_[idx(k)];
@@ -307,8 +308,13 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
       const double dist = d.norm();
       nearest = std::min(nearest, dist);
       if (!other_groups || group_[idx(j)] != group_[i]) nearest_for_emotion = std::min(nearest_for_emotion, dist);
-      rate += nav.avoid_gain * h_avoid(hv, d, dist, dist, nav);
-      rate += nav.pcoll_gain * h_pcoll(hv, p, vi, pj, vj, nav);
+      rate += nav.avoid_gain * h_avoid(hv, d, dist, dist, nav, nav.avoid_clearance_m);
+      const double hp = h_pcoll(hv, p, vi, pj, vj, nav, nav.avoid_clearance_m);
+      if (!nav.strongest_pcoll_only) {
+        rate += nav.pcoll_gain * hp;
+      } else if (std::abs(hp) > std::abs(strongest_pcoll)) {
+        strongest_pcoll = hp;
+      }
       if (nav.speed_control) speed = std::min(speed, speed_for_obstacle_ahead(walk, d, vj - vi, nav));
       if (j > a && dist < options_.collision_m) {
         const auto& old = contacts_[i];
@@ -316,10 +322,11 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
         if (n_contacts < 4) contacts[idx(n_contacts++)] = j;
       }
     });
+    rate += nav.pcoll_gain * strongest_pcoll;
     for (const Obstacle& o : scenario_.obstacles) {
       const Eigen::Vector2d d = o.center_m - p;
       const double surface = std::max(0.0, d.norm() - o.radius_m);
-      rate += nav.avoid_gain * h_avoid(hv, d, surface, nav);
+      rate += nav.avoid_gain * h_avoid(hv, d, surface, nav, o.radius_m + nav.avoid_clearance_m);
     }
     {  // slow down at once, speed up over about a cycle
       const double tau = (speed < speed_scale_[i] ? nav.slow_down_cycles : nav.speed_up_cycles) * cycle_[i];
@@ -328,7 +335,13 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     nearest_m_[i] = nearest;
     new_collisions_[i] = new_hits;
     contacts_[i] = contacts;
-    const HeadingStep h = heading_control(heading_[i], rate, props_[i].heading_rad, cycle_[i], dt_, nav);
+    // The heading the legs produce: the direction the avatar actually moves in (its velocity over
+    // about half a cycle), the pelvis's yaw while it hardly moves. The yaw swings with every step
+    // and differs from the direction of travel by a degree or so; fed back, that offset walks a
+    // "straight" avatar sideways.
+    double actual = props_[i].heading_rad;
+    if (nav.heading_from_velocity && vn > 0.3) actual += wrap_angle(std::atan2(vi.y(), vi.x()) - actual);
+    const HeadingStep h = heading_control(heading_[i], rate, actual, cycle_[i], dt_, nav);
     heading_[i] = h.state;
     turn_[i] = h.turn;
 

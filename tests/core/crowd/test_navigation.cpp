@@ -34,6 +34,25 @@ class TestNavigation : public QObject {
     QCOMPARE(h_avoid(0, Eigen::Vector2d(-1, 0.1), 1.0, n), 0.0);                      // behind
   }
 
+  void clearanceRepelsWhatIsDeadAhead() {
+    // Eq. 12 as written is zero for an obstacle straight ahead; with the clearance its sine is
+    // raised to clearance / distance, keeping its sign, and exactly ahead it turns right.
+    const NavigationParams n;
+    const double d = 2.0, c = 0.8, g = std::exp(-d * d / (2 * n.sigma_d_m * n.sigma_d_m));
+    QCOMPARE(h_avoid(0, Eigen::Vector2d(d, 0), d, n), 0.0);
+    QVERIFY(std::abs(h_avoid(0, Eigen::Vector2d(d, 0), d, n, c) - (-c / d * g)) < 1e-12);
+    const Eigen::Vector2d slightly_right(std::cos(-0.01), std::sin(-0.01));  // sin 0.01 < 0.4
+    const double r = h_avoid(0, slightly_right * d, d, n, c);
+    QVERIFY2(r > 0.39 * g && r < 0.4 * g, qPrintable(QString::number(r / g)));  // left, about 0.4
+    // Far off the line the clearance changes nothing.
+    const Eigen::Vector2d wide(std::cos(-0.8), std::sin(-0.8));
+    QCOMPARE(h_avoid(0, wide * d, d, n, c), h_avoid(0, wide * d, d, n));
+    // Eq. 13 the same way: exactly head-on, both keep right.
+    QCOMPARE(h_pcoll(0, {0, 0}, {1, 0}, {6, 0}, {-1, 0}, n), 0.0);
+    QVERIFY(h_pcoll(0, {0, 0}, {1, 0}, {6, 0}, {-1, 0}, n, c) < 0);
+    QVERIFY(h_pcoll(std::numbers::pi, {6, 0}, {-1, 0}, {0, 0}, {1, 0}, n, c) < 0);
+  }
+
   void predictedCollisionOnlyWhenApproaching() {
     const NavigationParams n;
     // Head-on, j slightly to the right (y < 0): i turns left.

@@ -57,10 +57,9 @@ class TestSimulation : public QObject {
   }
 
   void staticObstacleIsPassedOnTheFavouredSide() {
-    // Straight at a pillar slightly right of the line: passed on the left. (A pillar slightly
-    // LEFT of the line is not passed cleanly yet: the legs turn right at most ~19 deg/cycle
-    // against a left drift; see docs/scenarios.md.)
-    for (double side : {-1.0}) {
+    // Straight at a pillar slightly right of the line: passed on the left; slightly left: on the
+    // right.
+    for (double side : {-1.0, 1.0}) {
       Scenario s;
       s.avatars = {walker({0, 0}, 0, {{16, 0}}, 0)};
       s.obstacles = {{{8, 0.4 * side}, 0.4}};
@@ -78,48 +77,51 @@ class TestSimulation : public QObject {
     }
   }
 
-  void pillarSlightlyLeftIsAKnownGap() {
-    // The same pillar 0.4 m LEFT of the line. The balanced straight walk drifts left (+8.9 deg/
-    // cycle, synthesis) and the heading feedback cancels that only after some metres: the avatar
-    // is already ~0.5 m left of its line before the pillar acts, i.e. the pillar is straight
-    // ahead, where eq. 12's sin(Delta phi) vanishes. Recorded as an expected failure; see
-    // docs/scenarios.md (known limits).
+  void pillarDeadAheadIsPassed() {
+    // The same pillar exactly on the line: eq. 12 alone vanishes there and the avatar ran into
+    // it (root 0.22 m from the centre); the clearance floor makes it pass. It passes close: the
+    // root stays 0.15 m outside the pillar (docs/scenarios.md, known limits).
     Scenario s;
     s.avatars = {walker({0, 0}, 0, {{16, 0}}, 0)};
-    s.obstacles = {{{8, 0.4}, 0.4}};
+    s.obstacles = {{{8, 0}, 0.4}};
     Simulation sim(*model_, s, *maps_);
-    double closest = 1e9, y_before = 0;
-    run(sim, 20, [&] {
-      const Eigen::Vector2d p = sim.root_m(0);
-      closest = std::min(closest, (p - Eigen::Vector2d(8, 0.4)).norm());
-      if (std::abs(p.x() - 6) < 0.05) y_before = p.y();
-    });
-    qInfo("pillar on left: %.2f m left of the line at x = 6 m, closest %.2f m to the pillar's centre", y_before, closest);
-    QVERIFY(y_before > 0.3);  // the drift, before the pillar's term is large
-    QEXPECT_FAIL("", "pillar slightly left of the path is hit (drift of the straight walk; docs/scenarios.md)", Continue);
+    double closest = 1e9;
+    run(sim, 20, [&] { closest = std::min(closest, (sim.root_m(0) - Eigen::Vector2d(8, 0)).norm()); });
+    qInfo("pillar dead ahead: closest %.2f m to the centre of a 0.4 m pillar", closest);
+    QVERIFY(closest > 0.4 + 0.1);
+    QVERIFY(sim.goal_reached(0));
+    QEXPECT_FAIL("", "a pillar dead ahead is passed with less room than one beside the line (docs/scenarios.md)", Continue);
     QVERIFY(closest > 0.4 + 0.3);
   }
 
   void headOnPairBothDeviate() {
-    Scenario s;
-    s.avatars = {walker({0, 0}, 0, {{18, 0}}, 0), walker({18, 0.3}, std::numbers::pi, {{0, 0.3}}, 1)};
-    Simulation sim(*model_, s, *maps_);
-    double dev0 = 0, dev1 = 0;
-    run(sim, 12, [&] {
-      dev0 = std::max(dev0, std::abs(sim.root_m(0).y() - 0));
-      dev1 = std::max(dev1, std::abs(sim.root_m(1).y() - 0.3));
-    });
-    const SimulationMetrics m = sim.metrics();
-    qInfo("lateral deviations %.2f m and %.2f m, closest %.2f m", dev0, dev1, *m.min_distance_m);
-    QVERIFY(dev0 > 0.5 && dev1 > 0.5);
-    QCOMPARE(m.collisions, 0LL);
-    QVERIFY(*m.min_distance_m > 0.5);
+    // Exactly head-on and 0.3 m apart. Exactly head-on the gait's sway decides the side, the
+    // same for both (mirror images): they pass each other. 0.3 m apart each turns away from the
+    // other's side.
+    for (double offset : {0.0, 0.3}) {
+      Scenario s;
+      s.avatars = {walker({0, 0}, 0, {{18, 0}}, 0), walker({18, offset}, std::numbers::pi, {{0, offset}}, 1)};
+      Simulation sim(*model_, s, *maps_);
+      double dev0 = 0, dev1 = 0, y0 = 0, y1 = 0;
+      run(sim, 12, [&] {
+        const double e0 = sim.root_m(0).y(), e1 = sim.root_m(1).y() - offset;
+        if (std::abs(e0) > dev0) dev0 = std::abs(y0 = e0);
+        if (std::abs(e1) > dev1) dev1 = std::abs(y1 = e1);
+      });
+      const SimulationMetrics m = sim.metrics();
+      qInfo("offset %.1f m: lateral deviations %+.2f m and %+.2f m, closest %.2f m", offset, y0, y1, *m.min_distance_m);
+      QVERIFY(dev0 > 0.5 && dev1 > 0.5);
+      QVERIFY(y0 * y1 < 0);  // opposite ways, so they pass
+      if (offset > 0) QVERIFY(y0 < 0 && y1 > 0);  // each away from the other: to its own right
+      QCOMPARE(m.collisions, 0LL);
+      QVERIFY(*m.min_distance_m > 0.8);
+    }
   }
 
   void fasterWalkerSlowsBehindASlowerOne() {
     // Same lane, the one behind three times as fast: heading avoidance alone swerves late and
-    // passes 0.56 m from the other's root; with the speed modulation it slows while the other is
-    // in its path ahead and keeps more room.
+    // passes 0.87 m from the other's root; with the speed modulation it slows while the other is
+    // in its path ahead and keeps more room (1.03 m).
     auto queue = [](bool speed_control) {
       Scenario s;
       s.avatars = {walker({3, 0}, 0, {{30, 0}}, 0), walker({0, 0}, 0, {{30, 0}}, 1)};
@@ -136,7 +138,7 @@ class TestSimulation : public QObject {
     qInfo("closest %.2f m with speed modulation (slowest scale %.2f), %.2f m without", dw, slowest, dwo);
     QVERIFY(slowest < 0.9);
     QVERIFY(dw > 0.8);
-    QVERIFY(dwo < 0.7);
+    QVERIFY(dw > dwo + 0.1);
     QCOMPARE(with.speed_scale(0), 1.0);  // the one ahead never slows (nobody in front)
   }
 
