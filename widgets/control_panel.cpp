@@ -126,7 +126,7 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   coupling_label_ = new QLabel(method_box);
   coupling_->setToolTip(tr("Gain of the Oc1 phase coupling between avatars (section 3.3; 0 leaves the weak velocity term)"));
   coupling_->setValue(to_position(0.4, 0, kPhaseGainMax));
-  form->addRow(tr("α between"), with_label(coupling_, coupling_label_, method_box));
+  form->addRow(tr("phase coupling"), with_label(coupling_, coupling_label_, method_box));
   spread_label_ = new QLabel(method_box);
   form->addRow(tr("Oc1 spread"), spread_label_);
   layout->addWidget(method_box);
@@ -263,9 +263,16 @@ void ControlPanel::refresh() {
     if (!avatars_->hasFocus()) avatars_->setValue(sim->size());
     avatars_->setEnabled(sim->scenario().generator.has_value());
   }
+  // A scenario without couplings has nothing to switch on: the controls say so instead of
+  // showing a lock-step that does nothing.
+  const bool coupled = !sim->scenario().couplings.empty();
   {
     const QSignalBlocker block(lockstep_);
-    lockstep_->setChecked(sim->coupling_on());
+    lockstep_->setChecked(coupled && sim->coupling_on());
+    lockstep_->setEnabled(coupled);
+    coupling_->setEnabled(coupled);
+    lockstep_->setToolTip(coupled ? QString()
+                                  : tr("This scenario couples no avatars (its file has no \"couplings\"; see docs/scenarios.md)"));
   }
   const int a = driver_->selected();
   if (a != shown_avatar_) {
@@ -278,7 +285,8 @@ void ControlPanel::refresh() {
                                .arg(QString::fromStdString(sim->style_from(a)), QString::fromStdString(sim->style_to(a)))
                                .arg(sim->emotion(a), 0, 'f', 2)
                                .arg(1.0 / sim->cycle_s(a), 0, 'f', 2));
-    spread_label_->setText(tr("%1 rad (group %2)").arg(sim->phase_spread(sim->group(a)), 0, 'f', 3).arg(sim->group(a)));
+    spread_label_->setText(coupled ? tr("%1 rad (group %2)").arg(sim->phase_spread(sim->group(a)), 0, 'f', 3).arg(sim->group(a))
+                                   : tr("– (no coupling in this scenario)"));
   }
 }
 

@@ -182,6 +182,21 @@ class TestStudio : public QObject {
     QVERIFY(std::abs(d->simulation()->alpha(5) - ControlPanel::kAlphaMax / 3) < 0.01);
   }
 
+  void couplingControlsAreOffWithoutCouplings() {
+    // meeting-emotions couples nobody: the lock-step box and the phase-coupling slider are
+    // disabled and unticked, and the spread line says why, rather than a tick that does nothing.
+    StudioWindow w(test_options("meeting-emotions"));
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY2(w.waitUntilReady(60000), qPrintable(w.lastMessage()));
+    QVERIFY(w.driver()->simulation()->scenario().couplings.empty());
+    ControlPanel* c = w.controls();
+    QVERIFY(!c->lockStep()->isEnabled());
+    QVERIFY(!c->lockStep()->isChecked());
+    QVERIFY(!c->couplingSlider()->isEnabled());
+    QVERIFY(!c->lockStep()->toolTip().isEmpty());
+  }
+
   void emotionControlsMorphTheSelectedAvatar() {
     StudioWindow w(test_options("lockstep-crowd"));
     w.show();
