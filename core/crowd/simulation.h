@@ -184,6 +184,8 @@ class Simulation {
   std::vector<double> scale_, speed_, alpha_, mu_, mu_target_, mu_override_, turn_, omega_, cycle_;
   std::vector<double> follow_distance_, follow_integral_, follow_scale_, follow_scale_lp_, follow_ff_, oc1_force_;
   std::vector<std::vector<Eigen::Vector2d>> goals_;
+  std::vector<Eigen::Vector2d> goal_now_;  // goals_[a][goal_index_[a]], flat (one cache miss less)
+  std::vector<int> goal_count_;            // goals_[a].size()
   std::vector<char> reached_, caught_up_;
   std::vector<HeadingState> heading_;
   std::vector<Eigen::Vector2d> pos_, pos_next_, vel_;
