@@ -1,4 +1,5 @@
 // synergy evaluate: how faithful the synthesized walk of each style is to its capture.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -6,6 +7,7 @@
 #include "commands.h"
 #include "resources.h"
 #include "learn_args.h"
+#include "synergy/vaf.h"
 #include "synthesis/evaluate.h"
 
 namespace synergy::cli {
@@ -23,11 +25,69 @@ const char* const kEvaluateHelp =
     "and captured_cycle_turn_deg_per_cycle propagate the clips' own averaged cycle the same way:\n"
     "what the propagation makes of the capture without the synergies.\n"
     "\n"
+    "Then the targets over the styles evaluated: synthesis_vaf pooled over them (>= 0.95) and\n"
+    "per style (>= 0.90), foot skate (<= 2 cm/s and <= the clip's + 1), speed_ratio (0.9-1.1) and,\n"
+    "for curved walks (captured turn >= 10 deg a cycle), the turn relative to the capture's\n"
+    "(within 20 %). --json adds them as \"summary\": {\"styles\", \"pooled_synthesis_vaf\",\n"
+    "\"min_synthesis_vaf\", \"min_synthesis_vaf_style\", \"styles_vaf_at_least_0_90\",\n"
+    "\"styles_skate_within_target\", \"styles_speed_within_target\",\n"
+    "\"curved_walks\": [{\"name\", \"relative_error\"}]}.\n"
+    "\n"
     "Options:\n"
     "  --model MODEL       Model file (default: the bundled default model)\n"
     "  --json              {\"styles\": [{\"name\", \"model_vaf\", \"synthesis_vaf\", ...}]}\n"
     "  --label, --left-foot, --right-foot, --amc-fps: as for synergy learn (the cycles are\n"
     "                      resampled to the model's samples per cycle)\n";
+
+namespace {
+
+// The synthesis issue's targets over the evaluated styles.
+struct EvaluationSummary {
+  double pooled_synthesis_vaf = 0, min_vaf = 1;
+  std::string min_vaf_style, skate_misses, speed_misses;
+  int vaf_ok = 0, skate_ok = 0, speed_ok = 0;
+  struct Turn {
+    std::string name;
+    double synthesized_deg = 0, captured_deg = 0, relative_error = 0;
+  };
+  std::vector<Turn> turns;  // curved walks
+};
+
+EvaluationSummary summarize(const std::vector<StyleEvaluation>& styles) {
+  EvaluationSummary s;
+  std::vector<Eigen::MatrixXd> captured, synthesized;
+  char b[96];
+  for (const StyleEvaluation& e : styles) {
+    captured.push_back(e.captured_cycle);
+    synthesized.push_back(e.synthesized_cycle);
+    if (e.synthesis_vaf < s.min_vaf) {
+      s.min_vaf = e.synthesis_vaf;
+      s.min_vaf_style = e.name;
+    }
+    if (e.synthesis_vaf >= 0.90) ++s.vaf_ok;
+    if (e.foot_skate_cm_s <= 2 && e.foot_skate_cm_s <= e.reference_foot_skate_cm_s + 1) {
+      ++s.skate_ok;
+    } else {
+      std::snprintf(b, sizeof b, "%s %s %.2f (clip %.2f)", s.skate_misses.empty() ? "; above:" : ",", e.name.c_str(),
+                    e.foot_skate_cm_s, e.reference_foot_skate_cm_s);
+      s.skate_misses += b;
+    }
+    if (e.speed_ratio >= 0.9 && e.speed_ratio <= 1.1) {
+      ++s.speed_ok;
+    } else {
+      std::snprintf(b, sizeof b, "%s %s %.3f", s.speed_misses.empty() ? "; outside:" : ",", e.name.c_str(), e.speed_ratio);
+      s.speed_misses += b;
+    }
+    // A curved walk: the capture turns at least 10 degrees a cycle.
+    if (std::abs(e.reference_turn_deg_per_cycle) >= 10)
+      s.turns.push_back({e.name, e.turn_deg_per_cycle, e.reference_turn_deg_per_cycle,
+                         e.turn_deg_per_cycle / e.reference_turn_deg_per_cycle - 1});
+  }
+  s.pooled_synthesis_vaf = vaf(captured, synthesized);
+  return s;
+}
+
+}  // namespace
 
 int run_evaluate(const std::vector<std::string>& argv) {
   std::vector<std::string> options = kLearnOptionNames;
@@ -44,13 +104,14 @@ int run_evaluate(const std::vector<std::string>& argv) {
     std::printf("%-16s %7s %7s %9s %7s %6s %7s %7s %7s %6s %6s %7s\n", "style", "model", "synth", "synth-tab",
                 "svr", "speed", "turn", "captured", "skate", "clip", "cyc-sp", "cyc-turn");
   int skipped = 0;
+  std::vector<StyleEvaluation> done;
   for (size_t t = 0; t < set.trials.size(); ++t) {
     if (model.find_style(set.trials[t].name) < 0) {
       std::fprintf(stderr, "synergy evaluate: the model has no style '%s'; skipped\n", set.trials[t].name.c_str());
       ++skipped;
       continue;
     }
-    const StyleEvaluation e = evaluate_style(model, set, static_cast<int>(t), clips);
+    const StyleEvaluation& e = done.emplace_back(evaluate_style(model, set, static_cast<int>(t), clips));
     styles.push_back({{"name", e.name}, {"model_vaf", e.model_vaf}, {"synthesis_vaf", e.synthesis_vaf},
                       {"synthesis_vaf_table", e.synthesis_vaf_table},
                       {"svr_rms_max", e.svr_rms_max}, {"speed_ratio", e.speed_ratio},
@@ -66,8 +127,41 @@ int run_evaluate(const std::vector<std::string>& argv) {
                   e.turn_deg_per_cycle, e.reference_turn_deg_per_cycle, e.foot_skate_cm_s,
                   e.reference_foot_skate_cm_s, e.captured_cycle_speed_ratio, e.captured_cycle_turn_deg_per_cycle);
   }
-  if (a.flag("--json")) std::cout << nlohmann::json{{"styles", styles}}.dump(2) << "\n";
-  return styles.empty() && skipped > 0 ? 1 : 0;
+  if (done.empty()) {
+    if (a.flag("--json")) std::cout << nlohmann::json{{"styles", styles}}.dump(2) << "\n";
+    return skipped > 0 ? 1 : 0;
+  }
+  const EvaluationSummary sum = summarize(done);
+  if (a.flag("--json")) {
+    nlohmann::json turns = nlohmann::json::array();
+    for (const auto& t : sum.turns) turns.push_back({{"name", t.name}, {"relative_error", t.relative_error}});
+    std::cout << nlohmann::json{{"styles", styles},
+                                {"summary",
+                                 {{"styles", done.size()},
+                                  {"pooled_synthesis_vaf", sum.pooled_synthesis_vaf},
+                                  {"min_synthesis_vaf", sum.min_vaf},
+                                  {"min_synthesis_vaf_style", sum.min_vaf_style},
+                                  {"styles_vaf_at_least_0_90", sum.vaf_ok},
+                                  {"styles_skate_within_target", sum.skate_ok},
+                                  {"styles_speed_within_target", sum.speed_ok},
+                                  {"curved_walks", turns}}}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  const int n = static_cast<int>(done.size());
+  std::printf("\ntargets over these %d styles:\n", n);
+  std::printf("  pooled synthesis_vaf %.4f (>= 0.95: %s)\n", sum.pooled_synthesis_vaf,
+              sum.pooled_synthesis_vaf >= 0.95 ? "met" : "not met");
+  std::printf("  synthesis_vaf >= 0.90: %d of %d (lowest %.4f, %s)\n", sum.vaf_ok, n, sum.min_vaf,
+              sum.min_vaf_style.c_str());
+  std::printf("  foot skate <= 2 cm/s and <= the clip's + 1: %d of %d%s\n", sum.skate_ok, n, sum.skate_misses.c_str());
+  std::printf("  speed_ratio within 0.9-1.1: %d of %d%s\n", sum.speed_ok, n, sum.speed_misses.c_str());
+  for (const auto& t : sum.turns)
+    std::printf("  %s: turns %.1f° a cycle, the capture %.1f° (%+.0f %%; within 20 %%: %s)\n", t.name.c_str(),
+                t.synthesized_deg, t.captured_deg, 100 * t.relative_error,
+                std::abs(t.relative_error) <= 0.2 ? "met" : "not met");
+  return 0;
 }
 
 }  // namespace synergy::cli

@@ -177,6 +177,8 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
     return x;
   });
   e.synthesis_vaf = vaf({trial.cycle}, {synth});
+  e.captured_cycle = trial.cycle;
+  e.synthesized_cycle = synth;
   e.synthesis_vaf_table = vaf({trial.cycle}, {synth_t});
   // The captured averaged cycle, propagated the same way: what the propagation makes of the
   // capture itself, without the synergies.

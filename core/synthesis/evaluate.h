@@ -27,6 +27,8 @@ struct StyleEvaluation {
   // of the capture itself (speed per captured speed, and turn).
   double captured_cycle_speed_ratio = 0;
   double captured_cycle_turn_deg_per_cycle = 0;
+  // The two cycles synthesis_vaf compares (N x I, with means): for a VAF pooled over styles.
+  Eigen::MatrixXd captured_cycle, synthesized_cycle;
 };
 
 // Evaluates the trial `trial` of `set` (built against the model's reference rotations) with the

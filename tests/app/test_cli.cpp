@@ -219,6 +219,21 @@ class TestCli : public QObject {
     // turn-left curves left, within 20 % of the captured curvature.
     const QJsonObject left = styles[1].toObject();
     QVERIFY(std::abs(left["turn_deg_per_cycle"].toDouble() / left["reference_turn_deg_per_cycle"].toDouble() - 1) <= 0.2);
+    // The summary of the targets agrees with the rows: the pooled VAF lies between the two
+    // styles', the lowest is named, the curved walk (only turn-left) is listed with its error.
+    const QJsonObject sum = QJsonDocument::fromJson(r.out.toUtf8()).object()["summary"].toObject();
+    QCOMPARE(sum["styles"].toInt(), 2);
+    const double v0 = styles[0].toObject()["synthesis_vaf"].toDouble(), v1 = left["synthesis_vaf"].toDouble();
+    const double pooled = sum["pooled_synthesis_vaf"].toDouble();
+    QVERIFY2(pooled >= std::min(v0, v1) - 1e-12 && pooled <= std::max(v0, v1) + 1e-12, qPrintable(QString::number(pooled)));
+    QCOMPARE(sum["min_synthesis_vaf"].toDouble(), std::min(v0, v1));
+    QCOMPARE(sum["min_synthesis_vaf_style"].toString(), v0 < v1 ? QString("sad") : QString("turn-left"));
+    QCOMPARE(sum["styles_speed_within_target"].toInt(), 2);
+    const QJsonArray curved = sum["curved_walks"].toArray();
+    QCOMPARE(curved.size(), 1);
+    QCOMPARE(curved[0].toObject()["name"].toString(), QString("turn-left"));
+    QVERIFY(std::abs(curved[0].toObject()["relative_error"].toDouble() -
+                     (left["turn_deg_per_cycle"].toDouble() / left["reference_turn_deg_per_cycle"].toDouble() - 1)) < 1e-12);
     // A style the model does not know is skipped with a message.
     Run u = run_synergy({"evaluate", "--label", "moonwalk", dir + "/dataset-1_walk_sad_001.bvh"});
     QCOMPARE(u.code, 1);
