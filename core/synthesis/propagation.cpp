@@ -169,14 +169,26 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
       pose.orientations[static_cast<size_t>(j)] = turn * pose.orientations[static_cast<size_t>(j)];
     }
   }
-  // The new contact: the lowest point of the feet that are not swinging forward.
+  // The new contact: the lowest point of the feet that are not swinging forward. The contact
+  // points' world positions, once for both uses below.
+  const size_t n0 = fc.points[0].size(), n_points = n0 + fc.points[1].size();
+  constexpr size_t kStackPoints = 64;
+  std::array<Eigen::Vector3d, kStackPoints> stack_points;
+  std::vector<Eigen::Vector3d> heap_points;
+  Eigen::Vector3d* at = stack_points.data();
+  if (n_points > kStackPoints) {
+    heap_points.resize(n_points);
+    at = heap_points.data();
+  }
+  for (size_t k = 0; k < n_points; ++k)
+    at[k] = k < n0 ? contact_position(fc, pose, 0, static_cast<int>(k)) : contact_position(fc, pose, 1, static_cast<int>(k - n0));
+  auto point_at = [&](int f, size_t k) -> const Eigen::Vector3d& { return at[f == 0 ? k : n0 + k]; };
   std::array<double, 2> forward{};
   std::array<bool, 2> planted{};
   const Eigen::Vector2d ahead(std::cos(s.heading_rad), std::sin(s.heading_rad));
   for (int f = 0; f < 2; ++f) {
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (size_t k = 0; k < fc.points[static_cast<size_t>(f)].size(); ++k)
-      centre += contact_position(fc, pose, f, static_cast<int>(k));
+    for (size_t k = 0; k < fc.points[static_cast<size_t>(f)].size(); ++k) centre += point_at(f, k);
     centre /= std::max<double>(1, static_cast<double>(fc.points[static_cast<size_t>(f)].size()));
     forward[static_cast<size_t>(f)] = (ground_of(centre, up) - s.ground).dot(ahead);
     // Not moving forward (NaN on the first frame compares false: every foot may stand).
@@ -188,7 +200,7 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
   double low_foot = 1e300, low_candidate = 1e300;
   for (int f = 0; f < 2; ++f)
     for (size_t k = 0; k < fc.points[static_cast<size_t>(f)].size(); ++k) {
-      const double h = contact_position(fc, pose, f, static_cast<int>(k))(up);
+      const double h = point_at(f, k)(up);
       low_foot = std::min(low_foot, h);
       if ((planted[static_cast<size_t>(f)] || !any_planted) && h < low_candidate) {
         low_candidate = h;
@@ -204,7 +216,7 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
   }
   if (point != s.point) {
     s.point = point;
-    s.anchor = ground_of(contact_position(fc, pose, side, point), up);
+    s.anchor = ground_of(point_at(side, static_cast<size_t>(point)), up);
   }
   // Lowest point (joints, End Sites and heels) on the floor (height 0).
   double low = low_foot;
