@@ -75,7 +75,8 @@ const char* const kBenchHelp =
     "              X display (xvfb-run on a headless machine).\n"
     "  soak        A long run (not part of the tests): N avatars (default 1,000) in a plaza with\n"
     "              100 goals each, in groups of 100 whose Oc1 follow the group's first avatar\n"
-    "              (leader coupling, 6/s, alpha 2, as the lock-step scenario), for S simulated\n"
+    "              (leader coupling: velocity term 1/s, phase term 0.4, alpha 2, as lockstep-crowd;\n"
+    "              no speed modulation, which would take avatars out of step), for S simulated\n"
     "              seconds (default 3,600). Checks every step that no root or oscillator is NaN\n"
     "              or infinite and every simulated second all joints; prints, every simulated\n"
     "              10 minutes and at the end, the coupled groups' Oc1 phase spread, the guard's\n"
@@ -665,8 +666,20 @@ Scenario soak_scenario(int n, double seconds) {
   s.avatars = generate_avatars(g, s.seed);
   s.generator = g;
   for (int a = 0; a < n; ++a) s.avatars[static_cast<size_t>(a)].group = a / 100;
-  for (int leader = 0; leader < n; leader += 100)
-    if (leader + 1 < n) s.couplings.push_back({leader / 100, Coupling::Mode::leader, leader, 6.0, 0.0});
+  // Each group locked to its first avatar as lockstep-crowd locks (velocity term 1/s, phase term
+  // 0.4). Speed modulation is off: it sets an avatar's eigenfrequency, so one that slows for
+  // another ahead falls out of step (measured, 60 s: spread 1.2-3.1 rad with it, 0.02-0.03 without).
+  s.speed_control = false;
+  for (int leader = 0; leader < n; leader += 100) {
+    if (leader + 1 >= n) continue;
+    Coupling c;
+    c.group = leader / 100;
+    c.mode = Coupling::Mode::leader;
+    c.leader = leader;
+    c.strength = 1.0;
+    c.phase_gain = 0.4;
+    s.couplings.push_back(c);
+  }
   return s;
 }
 
