@@ -481,8 +481,10 @@ SimulationMetrics Simulation::metrics() const {
   return m;
 }
 
-void Simulation::set_alpha(double alpha) { std::fill(alpha_.begin(), alpha_.end(), alpha); }
-void Simulation::set_alpha(int a, double alpha) { alpha_.at(idx(a)) = alpha; }
+// alpha is clamped to the scenario file's range, 0 .. 100 (docs/robustness.md); NaN gives 0.
+static double alpha_in_range(double alpha) { return std::isnan(alpha) ? 0.0 : std::clamp(alpha, 0.0, 100.0); }
+void Simulation::set_alpha(double alpha) { std::fill(alpha_.begin(), alpha_.end(), alpha_in_range(alpha)); }
+void Simulation::set_alpha(int a, double alpha) { alpha_.at(idx(a)) = alpha_in_range(alpha); }
 
 void Simulation::set_coupling(bool on) {
   if (on && scenario_.couplings.empty()) {

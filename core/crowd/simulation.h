@@ -118,7 +118,8 @@ class Simulation {
   const Clip& frames() const { return frames_; }
 
   // --- live controls ---
-  void set_alpha(double alpha);              // every avatar's intra-avatar coupling
+  // Intra-avatar coupling alpha (eq. 8), clamped to 0 .. 100 (the scenario file's range; NaN: 0).
+  void set_alpha(double alpha);              // every avatar's
   void set_alpha(int a, double alpha);
   double alpha(int a) const { return alpha_[idx(a)]; }
   // Oc1 coupling between avatars: on/off and strength of every coupling of the scenario. Without

@@ -2,6 +2,7 @@
 // determinism. Short runs with few avatars (the bundled scenarios run in `synergy simulate`).
 #include <QTemporaryDir>
 #include <QtTest>
+#include <limits>
 #include <memory>
 
 #include "crowd/export.h"
@@ -326,6 +327,29 @@ class TestSimulation : public QObject {
     const GuardCounts g = sim.metrics().guard;
     QCOMPARE(g.substepped_steps, 2LL * 60);  // every step of both avatars
     QCOMPARE(g.resets(), 0LL);
+  }
+
+  void alphaIsClampedToTheScenarioRange() {
+    // The live control accepts what a scenario file accepts, 0 .. 100 (docs/robustness.md);
+    // beyond it the clamp keeps the guard's work bounded, NaN would poison every oscillator.
+    Scenario s;
+    s.avatars = {walker({0, 0}, 0, {{8, 0}}, 0), walker({0, 2}, 0, {{8, 2}}, 0)};
+    Simulation sim(*model_, s, *maps_);
+    sim.set_alpha(2.5);
+    QCOMPARE(sim.alpha(0), 2.5);
+    QCOMPARE(sim.alpha(1), 2.5);
+    sim.set_alpha(1e9);
+    QCOMPARE(sim.alpha(0), 100.0);
+    sim.set_alpha(-3);
+    QCOMPARE(sim.alpha(1), 0.0);
+    sim.set_alpha(1, std::numeric_limits<double>::infinity());
+    QCOMPARE(sim.alpha(1), 100.0);
+    sim.set_alpha(0, std::numeric_limits<double>::quiet_NaN());
+    QCOMPARE(sim.alpha(0), 0.0);
+    QCOMPARE(sim.alpha(1), 100.0);
+    run(sim, 1);
+    for (int a = 0; a < sim.size(); ++a)
+      for (const OscState& o : sim.oscillators(a)) QVERIFY(std::isfinite(o.y) && std::isfinite(o.v));
   }
 };
 
