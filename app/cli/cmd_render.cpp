@@ -71,7 +71,7 @@ void parse_size(const std::string& text, int& w, int& h) {
 }
 
 ModelData load_model_data(const std::string& path) {
-  auto model = std::make_shared<const Model>(load_model(path));
+  auto model = std::make_shared<const Model>(load_crowd_model(path));
   const int reference = neutral_style(*model);
   auto maps = std::make_shared<const std::vector<PhaseMaps>>(train_maps(*model, style_mix(*model, reference)));
   return {model, maps};

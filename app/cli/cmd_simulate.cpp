@@ -63,7 +63,7 @@ int run_simulate(const std::vector<std::string>& argv) {
   if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0, 1, 1000000), path);
   if (args.has("--duration")) scenario.duration_s = args.number("--duration", 0, 0.01, 1e6);
   const std::string model_path = args.value("--model", default_model_path());
-  const Model model = load_model(model_path);
+  const Model model = load_crowd_model(model_path);
   const int reference = neutral_style(model);
   const std::vector<PhaseMaps> maps = train_maps(model, style_mix(model, reference));
   Simulation sim(model, scenario, maps);

@@ -13,4 +13,12 @@ std::string default_model_path() { return resource_dir() + "/models/default.syne
 
 std::string scenario_path(const std::string& file_name) { return resource_dir() + "/scenarios/" + file_name; }
 
+Model load_crowd_model(const std::string& path) {
+  Model m = load_model(path);
+  if (m.source_count() != 3)
+    throw ModelError(path, "sources",
+                     "the crowd runtime needs a 3-source model, this one has " + std::to_string(m.source_count()));
+  return m;
+}
+
 }  // namespace synergy::cli

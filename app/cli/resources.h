@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "model/model.h"
+
 namespace synergy::cli {
 
 // The resource directory (models/, scenarios/): $SYNERGY_RESOURCES_DIR, else
@@ -17,5 +19,10 @@ std::string default_model_path();
 
 // A bundled scenario by file name, e.g. scenario_path("plaza.json").
 std::string scenario_path(const std::string& file_name);
+
+// load_model for the crowd runtime (simulate, render), which drives exactly three oscillators:
+// a model with another number of sources fails here with ModelError
+// "PATH: sources: the crowd runtime needs a 3-source model, this one has N".
+Model load_crowd_model(const std::string& path);
 
 }  // namespace synergy::cli

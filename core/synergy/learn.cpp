@@ -42,7 +42,10 @@ std::vector<LabelledClip> load_clips(const std::vector<std::string>& paths, cons
     try {
       c.analysis = analyse_clip(c.clip, analysis);
     } catch (const AnalysisError& e) {
-      throw AnalysisError(paths[i] + ": " + e.what());
+      // Name the file once: some analysis messages already start with the clip's source.
+      const std::string what = e.what(), prefix = paths[i] + ": ";
+      if (what.rfind(prefix, 0) == 0) throw;
+      throw AnalysisError(prefix + what);
     }
     c.label = i < o.labels.size() && !o.labels[i].empty() ? o.labels[i] : c.analysis.label.label;
     out.push_back(std::move(c));

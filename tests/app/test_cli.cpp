@@ -309,6 +309,75 @@ class TestCli : public QObject {
     }
   }
 
+  // A bad model given to simulate or evaluate, or a bad scenario given to simulate: one line on
+  // stderr, "synergy CMD: FILE: FIELD: REASON", exit status 1, no crash and nothing on stdout.
+  void simulateAndEvaluateNameTheBadFileAndField() {
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    const QString clip = good();
+    auto expect = [](const Run& r, const QString& command, const QString& message) {
+      const QString line = "synergy " + command + ": " + message + "\n";
+      QVERIFY2(r.code == 1, qPrintable(QString("exit %1 for %2: %3").arg(r.code).arg(message, r.err)));
+      QVERIFY2(r.err == line, qPrintable("expected: " + line + "found:    " + r.err));
+      QVERIFY2(r.out.isEmpty(), qPrintable(r.out));
+    };
+    const std::pair<const char*, const char*> models[] = {
+        {"samples_absurd.json", "samples: value 2000000000 outside 8..100000"},
+        {"sources_mismatch.json", "sources[0]: expected 8 values, found 7"},
+        {"delay_out_of_range.json", "delays[1][0]: value 3.500000 outside -0.500000..0.500000"},
+        {"frequency_zero.json", "styles[0].frequency_hz: value 0.000000 outside 0.050000..20.000000"},
+        {"parent_forward.json", "skeleton.joints[1].parent: value 2 outside 0..0"},
+        {"weights_null.json", "styles[0].weights[2]: expected an array"},
+        {"too_many_sources.json", "sources: expected 1 to 64 sources"},
+        {"newer_version.json", "version: version 2 is newer than this program reads (1); update Synergy Studio"},
+    };
+    for (const auto& [name, reason] : models) {
+      const QString model = bad("models/") + name;
+      expect(run_synergy({"simulate", scenario, "--model", model, "--duration", "0.1"}), "simulate",
+             model + ": " + reason);
+      expect(run_synergy({"evaluate", "--model", model, clip}), "evaluate", model + ": " + reason);
+    }
+    // Valid, but one source: the crowd runtime needs three (it used to fail with no file named).
+    const QString tiny = bad("models/tiny.synergy.json");
+    expect(run_synergy({"simulate", scenario, "--model", tiny, "--duration", "0.1"}), "simulate",
+           tiny + ": sources: the crowd runtime needs a 3-source model, this one has 1");
+    // Not JSON, a directory, absent.
+    Run trunc = run_synergy({"evaluate", "--model", bad("models/truncated_styles.json"), clip});
+    QCOMPARE(trunc.code, 1);
+    QVERIFY2(trunc.err.startsWith("synergy evaluate: " + bad("models/truncated_styles.json") + ": not valid JSON ("),
+             qPrintable(trunc.err));
+    expect(run_synergy({"simulate", scenario, "--model", bad("models")}), "simulate",
+           bad("models") + ": is a directory, not a file");
+    expect(run_synergy({"evaluate", "--model", bad("models/absent.json"), clip}), "evaluate",
+           bad("models/absent.json") + ": cannot open: No such file or directory");
+    // A clip too short for gait cycles is named once (it used to be named twice).
+    expect(run_synergy({"evaluate", clip}), "evaluate",
+           clip + ": 2 frames; at least 3 are needed to find gait cycles");
+
+    const std::pair<const char*, const char*> scenarios[] = {
+        {"bad_alpha.json", "alpha: expected a number in 0 .. 100, found 1000"},
+        {"bad_dt.json", "dt_s: expected a number in 0.0001 .. 0.1, found 0.5"},
+        {"bad_speed.json", "avatars[0].speed: expected a number in 0.2 .. 5, found 0"},
+        {"bad_leader.json", "avatars[0].follow.leader: no avatar 4 (there are 1)"},
+        {"bad_mode.json", "couplings[0].mode: expected \"symmetric\" or \"leader\", found \"sideways\""},
+        {"not_scenario.json", "format: not a scenario (expected \"synergy-scenario\")"},
+        {"plaza_goals_absurd.json",
+         "generator.goals: 1000000 avatars x 1000 goals is more than 10000000 goals in all"},
+    };
+    for (const auto& [name, reason] : scenarios) {
+      const QString file = bad("scenarios/") + name;
+      expect(run_synergy({"simulate", file, "--duration", "0.1"}), "simulate", file + ": " + reason);
+    }
+    Run overflow = run_synergy({"simulate", bad("scenarios/number_overflow.json")});
+    QCOMPARE(overflow.code, 1);
+    QVERIFY2(overflow.err.startsWith("synergy simulate: " + bad("scenarios/number_overflow.json") + ": not valid JSON ("),
+             qPrintable(overflow.err));
+    Run style = run_synergy({"simulate", bad("scenarios/unknown_style.json")});
+    QCOMPARE(style.code, 1);
+    QVERIFY2(style.err.startsWith("synergy simulate: " + bad("scenarios/unknown_style.json") +
+                                  ": avatars[0].style: no style 'moonwalk' in the model (it has "),
+             qPrintable(style.err));
+  }
+
   // An installed synergy (<prefix>/bin/synergy) takes its default model from
   // <prefix>/share/synergy-studio, whatever the prefix, and SYNERGY_RESOURCES_DIR overrides it.
   void resourcesFromInstallPrefix() {
