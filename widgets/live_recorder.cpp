@@ -4,11 +4,13 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
+#include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "scene_driver.h"
+#include "video_export.h"
 #include "vtk_view.h"
 
 namespace synergy {
@@ -58,9 +60,20 @@ int LiveRecorder::stop() {
     QFile::remove(temp_);
     return 0;
   }
-  QFile::remove(path_);
-  if (!QFile::rename(temp_, path_)) {
-    Q_EMIT failed(QStringLiteral("%1: cannot move the recording into place (kept as %2)").arg(path_, temp_));
+  // A write that failed (full disk) leaves a file that does not play back: removed, never kept.
+  const std::string broken = check_video_file(temp_.toStdString(), written);
+  if (!broken.empty()) {
+    QFile::remove(temp_);
+    Q_EMIT failed(QStringLiteral("%1: the recording could not be written (%2; disk full?); no file was kept")
+                      .arg(path_, QString::fromStdString(broken)));
+    return 0;
+  }
+  // rename(2) replaces an older file at once: there is always the old or the new one.
+  std::error_code ec;
+  std::filesystem::rename(temp_.toStdString(), path_.toStdString(), ec);
+  if (ec) {
+    Q_EMIT failed(QStringLiteral("%1: cannot move the recording into place (kept as %2): %3")
+                      .arg(path_, temp_, QString::fromStdString(ec.message())));
     return written;
   }
   return written;

@@ -28,7 +28,8 @@ class LiveRecorder : public QObject {
   // Starts recording the view at its current size (made even). Returns false and sets `error`
   // (naming the file) when the writer cannot be opened.
   bool start(const QString& path, double fps, const QString& codec, QString* error);
-  // Finishes the file. Returns the frames written (0: nothing was kept, no file left).
+  // Finishes the file. Returns the frames written (0: nothing was kept, no file left). A file
+  // that does not play back (a write failed) is removed: failed() says so and stop() returns 0.
   int stop();
   bool recording() const { return writer_ != nullptr; }
   int frames() const { return frames_; }

@@ -572,8 +572,9 @@ int StudioWindow::stopRecording() {
   record_action_->setText(tr("Record live view"));
   if (frames > 0)
     report(tr("Saved recording %1: %2 frames").arg(path).arg(frames));
-  else
+  else if (recorder_->frames() == 0)
     report(tr("Recording stopped before the first frame: no file written"));
+  // else written but not kept (it did not play back): the recorder's failed() has said so.
   return frames;
 }
 

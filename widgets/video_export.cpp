@@ -31,6 +31,20 @@ std::string check_video_settings(const VideoSettings& s) {
   return {};
 }
 
+std::string check_video_file(const std::string& path, int frames) {
+  cv::VideoCapture video(path, cv::CAP_FFMPEG);
+  if (!video.isOpened()) return "the written file does not open as a video";
+  const double count = video.get(cv::CAP_PROP_FRAME_COUNT);
+  if (!(count >= 1)) return "its frame count cannot be read: the container was not finalised";
+  const long long counted = std::llround(count);
+  if (counted != frames)
+    return "it holds " + std::to_string(counted) + " of the " + std::to_string(frames) + " frames written";
+  cv::Mat last;  // the container's index can be right while the data is cut short
+  video.set(cv::CAP_PROP_POS_FRAMES, frames - 1);
+  if (!video.read(last) || last.empty()) return "its last frame cannot be read back";
+  return {};
+}
+
 VideoResult export_video(const ModelData& data, const Scenario& scenario, const VideoSettings& settings,
                          const std::function<bool(int, int)>& progress) {
   const std::string bad = check_video_settings(settings);
@@ -113,6 +127,14 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
   if (result.frames == 0) {
     std::filesystem::remove(temp, ec);
   } else {
+    // OpenCV's write() reports nothing: a full disk or a size limit shows only as a file that does
+    // not play back. Such a file is removed, never moved into place.
+    const std::string broken = check_video_file(temp.string(), result.frames);
+    if (!broken.empty()) {
+      std::filesystem::remove(temp, ec);
+      throw std::runtime_error(settings.path + ": the video could not be written (" + broken +
+                               "; disk full?); no file was kept");
+    }
     std::filesystem::rename(temp, target, ec);
     if (ec) {
       std::filesystem::remove(temp, ec);

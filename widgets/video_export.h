@@ -38,10 +38,17 @@ struct VideoResult {
 };
 
 // Writes the video. `progress(frame, total)` is called after every frame; returning false
-// cancels. Throws std::runtime_error naming the file on a bad setting, a codec that cannot be
-// opened or a write failure (no file is left under settings.path then).
+// cancels: the frames written so far are finalised and kept (VideoResult::cancelled), none written
+// leaves no file. Throws std::runtime_error naming the file on a bad setting, a codec that cannot
+// be opened or a write failure, including a finished file that does not read back
+// (check_video_file): no new file is left under settings.path then, and an older file there is
+// left as it was.
 VideoResult export_video(const ModelData& data, const Scenario& scenario, const VideoSettings& settings,
                          const std::function<bool(int, int)>& progress = {});
+
+// Checks that a finished video file opens, holds `frames` frames and that its last frame
+// decodes. Returns an empty string when it does, else what is wrong.
+std::string check_video_file(const std::string& path, int frames);
 
 // Checks the settings (size 16..7680 x 16..4320 and even, fps 1..240, duration > 0 and at most
 // an hour, FourCC of 4 characters). Returns an empty string when valid, else the reason.

@@ -13,6 +13,8 @@
 #include "synthesis/synthesis.h"
 
 #ifdef SYNERGY_WITH_RENDER
+#include <csignal>
+#include <signal.h>
 #include <unistd.h>
 
 #include "model_data.h"
@@ -27,7 +29,10 @@ const char* const kRenderHelp =
     "\n"
     "Renders the scenario offline to a video: the simulation advances a fixed number of steps per\n"
     "frame (not wall-clock), so the video is smooth on any machine. The file is written under a\n"
-    "temporary name and renamed when complete; on an error no file is left.\n"
+    "temporary name and renamed when complete; on an error no file is left (an older file of that\n"
+    "name stays as it was). Interrupted (Ctrl-C, SIGTERM), it stops after the current frame and\n"
+    "keeps the frames written as a finalised, playable file, says so and exits with status 130;\n"
+    "a second Ctrl-C stops at once.\n"
     "Needs an X display (Debian's VTK has no EGL/OSMesa): on a machine without one, run it as\n"
     "  xvfb-run -a -s '-screen 0 1280x800x24' synergy render ...\n"
     "\n"
@@ -46,6 +51,20 @@ const char* const kRenderHelp =
 #ifdef SYNERGY_WITH_RENDER
 
 namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_interrupt(int) { g_interrupted = 1; }
+
+// SIGINT and SIGTERM end the export after the current frame (the file is finalised); the handler
+// is reset by the first signal, so a second one stops the program at once.
+void stop_export_on_interrupt() {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 std::string default_codec(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
@@ -100,24 +119,35 @@ int run_render(const std::vector<std::string>& argv) {
   if (!bad.empty()) throw UsageError(bad);
   const ModelData data = load_model_data(args.value("--model", default_model_path()));
   const bool tty = !args.flag("--json");
+  stop_export_on_interrupt();
   const VideoResult r = export_video(data, scenario, s, [tty](int frame, int total) {
     if (tty && (frame % 30 == 0 || frame == total)) {
       std::fprintf(stderr, "\rrendering frame %d of %d", frame, total);
       if (frame == total) std::fputc('\n', stderr);
     }
-    return true;
+    return g_interrupted == 0;
   });
+  if (r.cancelled) {
+    if (tty) std::fputc('\n', stderr);
+    if (r.frames > 0)
+      std::fprintf(stderr, "synergy render: %s: interrupted after %d of %d frames; kept as a finalised, playable video\n",
+                   output.c_str(), r.frames, r.frames_planned);
+    else
+      std::fprintf(stderr, "synergy render: %s: interrupted before the first frame; no file was written\n",
+                   output.c_str());
+  }
   if (args.flag("--json")) {
     std::cout << nlohmann::json{{"output", output},       {"frames", r.frames}, {"width", s.width},
                                 {"height", s.height},     {"fps", s.fps},       {"codec", s.codec},
-                                {"seconds", r.seconds},   {"render_fps", r.render_fps()}}
+                                {"seconds", r.seconds},   {"render_fps", r.render_fps()},
+                                {"cancelled", r.cancelled}, {"frames_planned", r.frames_planned}}
                      .dump()
               << "\n";
-  } else {
+  } else if (!r.cancelled) {
     std::printf("%s: %d frames %dx%d at %g fps (%s), rendered in %.1f s (%.1f frames/s)\n", output.c_str(), r.frames,
                 s.width, s.height, s.fps, s.codec.c_str(), r.seconds, r.render_fps());
   }
-  return 0;
+  return r.cancelled ? 130 : 0;
 }
 
 // Video export speed: N avatars of the plaza scenario at WxH for a few seconds of video.

@@ -2,9 +2,15 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QElapsedTimer>
 #include <QProcess>
+#include <QRegularExpression>
+#include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <csignal>
+#include <signal.h>
+#include <sys/resource.h>
 
 #include "test_support.h"
 
@@ -376,6 +382,82 @@ class TestCli : public QObject {
     QVERIFY2(style.err.startsWith("synergy simulate: " + bad("scenarios/unknown_style.json") +
                                   ": avatars[0].style: no style 'moonwalk' in the model (it has "),
              qPrintable(style.err));
+  }
+
+  // synergy render interrupted (SIGINT, as Ctrl-C) stops after the current frame and keeps what
+  // it wrote as a finalised, playable file, says so and exits 130; a write that fails part-way
+  // (a 64 KiB file-size limit: write(2) fails with EFBIG) leaves no new file and the older one as
+  // it was, and says so.
+  void renderInterruptedOrFailedLosesNothing() {
+#ifndef SYNERGY_TEST_RENDER
+    QSKIP("this build has no renderer (SYNERGY_BUILD_GUI=OFF)");
+#else
+    if (qEnvironmentVariableIsEmpty("DISPLAY")) QSKIP("synergy render needs an X display (run under xvfb-run)");
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/follow-the-leader.json");
+    QTemporaryDir dir;
+    const QString cut = dir.filePath("cut.mp4");
+    QProcess p;
+    p.start(QStringLiteral(SYNERGY_CLI),
+            {"render", scenario, "-o", cut, "--size", "320x240", "--fps", "10", "--duration", "600"});
+    QVERIFY(p.waitForStarted());
+    QByteArray err;
+    QElapsedTimer clock;
+    clock.start();
+    while (!err.contains("rendering frame 30 of 6000") && clock.elapsed() < 300000 && p.state() == QProcess::Running) {
+      p.waitForReadyRead(1000);
+      err += p.readAllStandardError();
+    }
+    QVERIFY2(err.contains("rendering frame 30 of 6000"), err.constData());
+    QVERIFY(::kill(static_cast<pid_t>(p.processId()), SIGINT) == 0);
+    QVERIFY(p.waitForFinished(120000));
+    err += p.readAllStandardError();
+    QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(p.exitCode(), 130);
+    const QRegularExpression said(QRegularExpression::escape(cut) +
+                                  ": interrupted after (\\d+) of 6000 frames; kept as a finalised, playable video\n");
+    const QRegularExpressionMatch m = said.match(QString::fromUtf8(err));
+    QVERIFY2(m.hasMatch(), err.constData());
+    const int kept = m.captured(1).toInt();
+    QVERIFY2(kept >= 30 && kept < 6000, qPrintable(QString::number(kept)));
+    QVERIFY(QFile::exists(cut));
+    QVERIFY(!QFile::exists(dir.filePath(".cut.partial.mp4")));
+    const QString ffprobe = QStandardPaths::findExecutable("ffprobe");
+    if (!ffprobe.isEmpty()) {  // decoded to the end by another program: every frame kept is there
+      QProcess probe;
+      probe.start(ffprobe, {"-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                            "stream=nb_read_frames", "-of", "csv=p=0", cut});
+      QVERIFY(probe.waitForFinished(60000));
+      QCOMPARE(probe.exitCode(), 0);
+      QCOMPARE(QString::fromUtf8(probe.readAllStandardOutput()).trimmed().toInt(), kept);
+    }
+
+    // The file-size limit: the writer fails part-way, the file does not read back, it is removed.
+    const QString full = dir.filePath("full.mkv");
+    {
+      QFile old(full);
+      QVERIFY(old.open(QIODevice::WriteOnly));
+      old.write("an older video");
+    }
+    QProcess limited;
+    limited.setChildProcessModifier([] {
+      ::signal(SIGXFSZ, SIG_IGN);
+      const rlimit limit{64 * 1024, 64 * 1024};
+      ::setrlimit(RLIMIT_FSIZE, &limit);
+    });
+    limited.start(QStringLiteral(SYNERGY_CLI),
+                  {"render", scenario, "-o", full, "--size", "320x240", "--fps", "10", "--duration", "3"});
+    QVERIFY(limited.waitForFinished(300000));
+    const QString lerr = QString::fromUtf8(limited.readAllStandardError());
+    QCOMPARE(limited.exitStatus(), QProcess::NormalExit);
+    QVERIFY2(limited.exitCode() == 1, qPrintable(lerr));
+    QVERIFY2(lerr.contains(QRegularExpression("synergy render: " + QRegularExpression::escape(full) +
+                                              ": the video could not be written \\(.+; disk full\\?\\); no file was kept\n$")),
+             qPrintable(lerr));
+    QFile old(full);
+    QVERIFY(old.open(QIODevice::ReadOnly));
+    QCOMPARE(old.readAll(), QByteArray("an older video"));
+    QVERIFY(!QFile::exists(dir.filePath(".full.partial.mkv")));
+#endif
   }
 
   // An installed synergy (<prefix>/bin/synergy) takes its default model from

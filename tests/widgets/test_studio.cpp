@@ -14,6 +14,8 @@
 #include <QTemporaryDir>
 #include <QtCharts/QChart>
 #include <QtTest>
+#include <csignal>
+#include <sys/resource.h>
 #include <opencv2/videoio.hpp>
 #include <vtkRenderer.h>
 
@@ -328,6 +330,46 @@ class TestStudio : public QObject {
     QCOMPARE(w.stopRecording(), 0);
     QVERIFY(!QFile::exists(dir.filePath("empty.mp4")));
     QVERIFY(!QFile::exists(dir.filePath(".empty.partial.mp4")));
+  }
+
+  // A live recording whose writes fail part-way (a 64 KiB file-size limit, as a full disk: write(2)
+  // fails with EFBIG) does not play back: it is removed, never put in place of an older file, and
+  // the window says so.
+  void failedRecordingLeavesNoBrokenFile() {
+    StudioWindow w(test_options("lockstep-crowd"));
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.waitUntilReady(60000));
+    QTemporaryDir dir;
+    const QString path = dir.filePath("live.mkv");
+    {
+      QFile old(path);
+      QVERIFY(old.open(QIODevice::WriteOnly));
+      old.write("an older recording");
+    }
+    SceneDriver* d = w.driver();
+    d->pause();
+    rlimit before{};
+    QVERIFY(::getrlimit(RLIMIT_FSIZE, &before) == 0);
+    const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit small{64 * 1024, before.rlim_max};
+    QVERIFY(::setrlimit(RLIMIT_FSIZE, &small) == 0);
+    int frames = -1;
+    if (w.startRecording(path, 10, QStringLiteral("FFV1"))) {
+      for (int k = 0; k < 20; ++k) d->advance(0.1);
+      frames = w.stopRecording();
+    }
+    ::setrlimit(RLIMIT_FSIZE, &before);
+    std::signal(SIGXFSZ, old_handler);
+    QCOMPARE(frames, 0);
+    QVERIFY2(w.lastMessage().startsWith(path + ": the recording could not be written (") &&
+                 w.lastMessage().endsWith("; disk full?); no file was kept"),
+             qPrintable(w.lastMessage()));
+    QFile old(path);
+    QVERIFY(old.open(QIODevice::ReadOnly));
+    QCOMPARE(old.readAll(), QByteArray("an older recording"));
+    QVERIFY(!QFile::exists(dir.filePath(".live.partial.mkv")));
   }
 
   void cancelledVideoIsFinalisedAndPlayable() {
