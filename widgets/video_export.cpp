@@ -1,5 +1,6 @@
 #include "video_export.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -36,11 +37,13 @@ std::string check_video_file(const std::string& path, int frames) {
   if (!video.isOpened()) return "the written file does not open as a video";
   const double count = video.get(cv::CAP_PROP_FRAME_COUNT);
   if (!(count >= 1)) return "its frame count cannot be read: the container was not finalised";
+  // WebM and Matroska give the count as duration x fps, which may round one frame off on a long
+  // video: a false alarm here would delete a good render, so one frame of slack.
   const long long counted = std::llround(count);
-  if (counted != frames)
+  if (counted < frames - 1 || counted > frames + 1)
     return "it holds " + std::to_string(counted) + " of the " + std::to_string(frames) + " frames written";
   cv::Mat last;  // the container's index can be right while the data is cut short
-  video.set(cv::CAP_PROP_POS_FRAMES, frames - 1);
+  video.set(cv::CAP_PROP_POS_FRAMES, static_cast<double>(std::min<long long>(counted, frames) - 1));
   if (!video.read(last) || last.empty()) return "its last frame cannot be read back";
   return {};
 }

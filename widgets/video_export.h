@@ -46,8 +46,9 @@ struct VideoResult {
 VideoResult export_video(const ModelData& data, const Scenario& scenario, const VideoSettings& settings,
                          const std::function<bool(int, int)>& progress = {});
 
-// Checks that a finished video file opens, holds `frames` frames and that its last frame
-// decodes. Returns an empty string when it does, else what is wrong.
+// Checks that a finished video file opens, holds `frames` frames (within one: WebM and Matroska
+// estimate the count from the duration) and that its last frame decodes. Returns an empty string
+// when it does, else what is wrong.
 std::string check_video_file(const std::string& path, int frames);
 
 // Checks the settings (size 16..7680 x 16..4320 and even, fps 1..240, duration > 0 and at most
