@@ -1,5 +1,6 @@
 #include "video_export.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -28,6 +29,22 @@ std::string check_video_settings(const VideoSettings& s) {
   if (!(s.duration_s > 0 && s.duration_s <= 3600)) return "duration must be within 0..3600 s";
   if (s.codec.size() != 4) return "codec must be a FourCC of 4 characters (avc1, mp4v, MJPG, VP80, FFV1)";
   if (s.threads < 1 || s.threads > 64) return "threads must be within 1..64";
+  return {};
+}
+
+std::string check_video_file(const std::string& path, int frames) {
+  cv::VideoCapture video(path, cv::CAP_FFMPEG);
+  if (!video.isOpened()) return "the written file does not open as a video";
+  const double count = video.get(cv::CAP_PROP_FRAME_COUNT);
+  if (!(count >= 1)) return "its frame count cannot be read: the container was not finalised";
+  // WebM and Matroska give the count as duration x fps, which may round one frame off on a long
+  // video: a false alarm here would delete a good render, so one frame of slack.
+  const long long counted = std::llround(count);
+  if (counted < frames - 1 || counted > frames + 1)
+    return "it holds " + std::to_string(counted) + " of the " + std::to_string(frames) + " frames written";
+  cv::Mat last;  // the container's index can be right while the data is cut short
+  video.set(cv::CAP_PROP_POS_FRAMES, static_cast<double>(std::min<long long>(counted, frames) - 1));
+  if (!video.read(last) || last.empty()) return "its last frame cannot be read back";
   return {};
 }
 
@@ -113,6 +130,14 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
   if (result.frames == 0) {
     std::filesystem::remove(temp, ec);
   } else {
+    // OpenCV's write() reports nothing: a full disk or a size limit shows only as a file that does
+    // not play back. Such a file is removed, never moved into place.
+    const std::string broken = check_video_file(temp.string(), result.frames);
+    if (!broken.empty()) {
+      std::filesystem::remove(temp, ec);
+      throw std::runtime_error(settings.path + ": the video could not be written (" + broken +
+                               "; disk full?); no file was kept");
+    }
     std::filesystem::rename(temp, target, ec);
     if (ec) {
       std::filesystem::remove(temp, ec);
