@@ -473,14 +473,18 @@ double matched_correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return best;
 }
 
+// The averaged gait cycles of the capture files after the bench's name, cut with synergy learn's
+// default options.
+std::vector<Eigen::MatrixXd> capture_cycles(const Args& args, const std::string& bench) {
+  const std::vector<std::string> files(args.positional().begin() + 1, args.positional().end());
+  if (files.empty()) throw UsageError("bench " + bench + " needs capture files");
+  return trial_cycles(build_trials(load_clips(files, LearnOptions{})));
+}
+
 // Every start of the demixing run on its own to convergence: the spread of the optima (VAF) and
 // how well the sources agree with the best one's.
 int bench_starts(const Args& args) {
-  std::vector<std::string> files(args.positional().begin() + 1, args.positional().end());
-  if (files.empty()) throw UsageError("bench starts needs capture files");
-  LearnOptions o;
-  const TrialSet set = build_trials(load_clips(files, o));
-  const std::vector<Eigen::MatrixXd> data = trial_cycles(set);
+  const std::vector<Eigen::MatrixXd> data = capture_cycles(args, "starts");
   AnechoicOptions a;
   a.sources = args.integer("--sources", 3, 1, 16);
   a.max_iterations = args.integer("--iterations", 1000, 1, 100000);
@@ -555,15 +559,10 @@ int bench_starts(const Args& args) {
   return 0;
 }
 
-
 // The learner as synergy learn runs it (all restarts, keep the best), for several seeds and on
 // slightly perturbed data: how far its sources move (correlation with the first seed's).
 int bench_stability(const Args& args) {
-  std::vector<std::string> files(args.positional().begin() + 1, args.positional().end());
-  if (files.empty()) throw UsageError("bench stability needs capture files");
-  LearnOptions o;
-  const TrialSet set = build_trials(load_clips(files, o));
-  const std::vector<Eigen::MatrixXd> data = trial_cycles(set);
+  const std::vector<Eigen::MatrixXd> data = capture_cycles(args, "stability");
   AnechoicOptions a;
   a.sources = args.integer("--sources", a.sources, 1, 16);
   a.restarts = args.integer("--restarts", a.restarts, 1, 1000);
