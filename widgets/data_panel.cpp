@@ -127,7 +127,7 @@ void DataPanel::preview(int row) {
   } catch (const std::exception& e) {
     const QString why = QString::fromStdString(e.what());
     preview_->clear(tr("Cannot compare %1 with the model: %2").arg(QFileInfo(path).fileName(), why));
-    Q_EMIT message(why);
+    Q_EMIT failed(why);  // shown as an error
   }
 }
 

@@ -49,7 +49,7 @@ class DataPanel : public QWidget {
 
  Q_SIGNALS:
   void learned(std::shared_ptr<const Model> model);
-  void failed(const QString& message);
+  void failed(const QString& message);  // learning failed, or a clip could not be previewed
   void message(const QString& text);
 
  protected:

@@ -202,8 +202,8 @@ void StudioWindow::buildDocks() {
   connect(controls_, &ControlPanel::avatarCountChosen, this, [this](int n) {
     if (!scenario_.generator) return;
     try {
-      scenario_ = with_avatar_count(scenario_, n, scenario_path_.toStdString());
-      startScenario();
+      Scenario s = with_avatar_count(scenario_, n, scenario_path_.toStdString());
+      if (!model_.maps || startScenario(s)) scenario_ = std::move(s);
     } catch (const std::exception& e) {
       report(QString::fromStdString(e.what()), true);
     }
@@ -394,31 +394,39 @@ bool StudioWindow::saveModel(const QString& path) {
 }
 
 bool StudioWindow::openScenario(const QString& path) {
+  Scenario s;
   try {
-    Scenario s = load_scenario(path.toStdString());
-    scenario_ = std::move(s);
-    scenario_path_ = path;
-    scenario_loaded_ = true;
-    controls_->setCurrentScenario(path);
-    report(tr("Scenario %1: %2 avatars, %3 s").arg(QFileInfo(path).completeBaseName()).arg(scenario_.avatars.size()).arg(scenario_.duration_s));
-    if (model_.maps) startScenario();
-    return true;
+    s = load_scenario(path.toStdString());
   } catch (const std::exception& e) {
     report(QString::fromStdString(e.what()), true);
     return false;
   }
+  // A scenario the model cannot run (a style it does not have): its error, and the scene that
+  // was running goes on.
+  if (model_.maps && !startScenario(s)) return false;
+  scenario_ = std::move(s);
+  scenario_path_ = path;
+  scenario_loaded_ = true;
+  controls_->setCurrentScenario(path);
+  report(tr("Scenario %1: %2 avatars, %3 s").arg(QFileInfo(path).completeBaseName()).arg(scenario_.avatars.size()).arg(scenario_.duration_s));
+  return true;
 }
 
-void StudioWindow::startScenario() {
-  if (!scenario_loaded_ || !model_.maps) return;
+bool StudioWindow::startScenario() { return scenario_loaded_ && startScenario(scenario_); }
+
+bool StudioWindow::startScenario(const Scenario& scenario) {
+  if (!model_.maps) return false;
+  const bool was_playing = driver_->playing() || !driver_->running();
   try {
-    const bool was_playing = driver_->playing() || !driver_->running();
     driver_->pause();
-    driver_->start(model_, scenario_);
+    driver_->start(model_, scenario);
     if (was_playing) driver_->play();
     view_->requestRender();
+    return true;
   } catch (const std::exception& e) {
+    if (was_playing && driver_->running()) driver_->play();  // the scene before goes on
     report(QString::fromStdString(e.what()), true);
+    return false;
   }
 }
 

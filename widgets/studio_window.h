@@ -86,7 +86,10 @@ class StudioWindow : public QMainWindow {
   void buildMenus();
   void buildDocks();
   void mapsTrained();
-  void startScenario();
+  // (Re)starts the scene with the current scenario, or with `scenario`; false (error reported,
+  // the scene before goes on) when the model cannot run it or there is no model yet.
+  bool startScenario();
+  bool startScenario(const Scenario& scenario);
   void onStepped();
   void exportVideoWithDialog();
   void addRecent(const QString& path);

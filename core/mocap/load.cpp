@@ -42,6 +42,8 @@ std::string asf_for_amc(const std::string& amc_path) {
 }
 
 Clip load_clip(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;  // a directory is said to be one, whatever its name ends with
+  if (std::filesystem::is_directory(path, ec)) throw MocapError(path, 0, "is a directory, not a file");
   const std::string ext = lower_extension(path);
   if (ext == ".bvh") return read_bvh(path);
   if (ext == ".amc") return read_asf_amc(asf_for_amc(path), path, options.amc_frame_rate_hz);

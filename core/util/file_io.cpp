@@ -41,7 +41,9 @@ std::string file_name_of(const std::string& path) {
 }
 
 std::string read_text_file(const std::string& path, std::uint64_t max_bytes) {
-  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  // O_NONBLOCK: opening a named pipe (or a device) must not wait for a writer; such files are
+  // refused below. Reads of a regular file ignore the flag.
+  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) throw MocapError(path, 0, "cannot open: " + errno_text(errno));
   struct stat st {};
   if (::fstat(fd.get(), &st) != 0) throw MocapError(path, 0, "cannot stat: " + errno_text(errno));

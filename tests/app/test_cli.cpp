@@ -12,6 +12,11 @@
 #include <signal.h>
 #include <sys/resource.h>
 
+#include <sys/stat.h>
+
+#include <filesystem>
+
+#include "mocap/bvh.h"
 #include "test_support.h"
 
 namespace {
@@ -71,6 +76,38 @@ class TestCli : public QObject {
     Run c = run_synergy({"dance"});
     QCOMPARE(c.code, 2);
     QVERIFY(c.err.contains("unknown command 'dance'"));
+  }
+
+  // Every malformed BVH of tests/data/bad/, a directory and a named pipe: exit 1 and the reader's
+  // own message (file, line, reason) on stderr, word for word; the pipe is refused at once by
+  // every loader, not waited on.
+  void everyBadCaptureGivesTheReadersMessage() {
+    QTemporaryDir dir;
+    const QString fifo = dir.filePath("pipe.bvh");
+    QCOMPARE(::mkfifo(fifo.toLocal8Bit().constData(), 0600), 0);
+    QStringList files = {fifo, dir.path()};
+    for (const auto& e : std::filesystem::directory_iterator(synergy::test::test_data_dir() + "/bad"))
+      if (e.path().extension() == ".bvh") files << QString::fromStdString(e.path().string());
+    QVERIFY(files.size() >= 29);
+    for (const QString& f : files) {
+      QString expected;
+      try {
+        synergy::read_bvh(f.toStdString());
+      } catch (const std::exception& e) {
+        expected = QString::fromStdString(e.what());
+      }
+      QVERIFY2(expected.startsWith(f + ":"), qPrintable(f + " gave " + expected));
+      Run r = run_synergy({"info", f});
+      QCOMPARE(r.code, 1);
+      QCOMPARE(r.err.trimmed(), expected);
+    }
+    const QString clip = good();
+    Run sim = run_synergy({"simulate", fifo});
+    QCOMPARE(sim.code, 1);
+    QVERIFY2(sim.err.trimmed().endsWith(fifo + ": is not a regular file"), qPrintable(sim.err));
+    Run ev = run_synergy({"evaluate", "--model", fifo, clip});
+    QCOMPARE(ev.code, 1);
+    QVERIFY2(ev.err.trimmed().endsWith(fifo + ": is not a regular file"), qPrintable(ev.err));
   }
 
   void badFileIsReportedAndOthersStillAre() {

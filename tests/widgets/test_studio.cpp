@@ -15,11 +15,17 @@
 #include <QtCharts/QChart>
 #include <QtTest>
 #include <csignal>
+#include <filesystem>
+#include <sys/stat.h>
 #include <sys/resource.h>
 #include <opencv2/videoio.hpp>
 #include <vtkRenderer.h>
 
 #include "clip_preview.h"
+#include "crowd/scenario.h"
+#include "crowd/simulation.h"
+#include "mocap/bvh.h"
+#include "model/model.h"
 #include "control_panel.h"
 #include "crowd_scene.h"
 #include "data_panel.h"
@@ -404,6 +410,67 @@ class TestStudio : public QObject {
     QVERIFY(video.isOpened());
     const int frames = count_frames(video);
     QCOMPARE(frames, 7);
+  }
+
+  // Every file of the malformed corpus (tests/data/bad/: BVH, models, scenarios), a directory
+  // and a named pipe, opened where the studio opens such files: the message shown is the
+  // loader's own (file, line where it has one, reason), word for word, and the window carries on.
+  void everyBadFileShowsItsLoadersMessage() {
+    StudioWindow w(test_options());
+    w.show();
+    QVERIFY(w.waitUntilReady(60000));
+    auto error_of = [](auto&& load) -> QString {
+      try {
+        load();
+      } catch (const std::exception& e) {
+        return QString::fromStdString(e.what());
+      }
+      return {};
+    };
+    namespace fs = std::filesystem;
+    const fs::path bad = test::test_data_dir() + "/bad";
+    QTemporaryDir dir;
+    const std::string fifo = dir.filePath("pipe.bvh").toStdString();
+    QCOMPARE(::mkfifo(fifo.c_str(), 0600), 0);
+    std::vector<std::string> captures = {fifo, dir.path().toStdString()};
+    std::vector<std::string> models = {fifo, dir.path().toStdString()}, scenarios = models;
+    for (const auto& e : fs::directory_iterator(bad))
+      if (e.path().extension() == ".bvh") captures.push_back(e.path().string());
+    for (const auto& e : fs::directory_iterator(bad / "models"))
+      if (e.path().extension() == ".json" && e.path().filename() != "tiny.synergy.json") models.push_back(e.path().string());
+    for (const auto& e : fs::directory_iterator(bad / "scenarios"))
+      if (e.path().extension() == ".json" && e.path().filename() != "stiff.json") scenarios.push_back(e.path().string());
+    QVERIFY(captures.size() >= 29 && models.size() >= 18 && scenarios.size() >= 14);
+    // A capture: previewed in the Data panel (it is loaded to compare it with the model).
+    for (const std::string& path : captures) {
+      const QString expected = error_of([&] { read_bvh(path); });
+      QVERIFY2(expected.startsWith(QString::fromStdString(path) + ":"), qPrintable(expected));
+      w.data()->clearFiles();
+      w.data()->addFiles({QString::fromStdString(path)});
+      w.data()->preview(0);
+      QCOMPARE(w.lastMessage(), expected);
+    }
+    for (const std::string& path : models) {
+      const QString expected = error_of([&] { load_model(path); });
+      QVERIFY2(expected.startsWith(QString::fromStdString(path) + ":"), qPrintable(expected));
+      QVERIFY(!w.openModel(QString::fromStdString(path)));
+      QCOMPARE(w.lastMessage(), expected);
+    }
+    // A scenario is checked against the model too (unknown_style.json loads, but the model has
+    // no such style).
+    const ModelData running = w.modelData();
+    for (const std::string& path : scenarios) {
+      const QString expected = error_of([&] { Simulation(*running.model, load_scenario(path), *running.maps); });
+      QVERIFY2(expected.startsWith(QString::fromStdString(path) + ":"), qPrintable(expected));
+      QVERIFY(!w.openScenario(QString::fromStdString(path)));
+      QCOMPARE(w.lastMessage(), expected);
+    }
+    // The model and the scene it had are still there and walking.
+    QCOMPARE(w.modelData().model, running.model);
+    QVERIFY(w.sceneReady());
+    const double t0 = w.driver()->simulation()->time_s();
+    QTest::qWait(400);
+    QVERIFY(w.driver()->simulation()->time_s() > t0);
   }
 
   void badFilesAreReportedAndTheWindowCarriesOn() {

@@ -1,6 +1,8 @@
 // BVH reading, writing and forward kinematics, on small hand-written files, on every Bandai
 // clip, and on the malformed fixtures in tests/data/bad/.
 #include <QtTest>
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <numbers>
 #include <sstream>
@@ -265,6 +267,23 @@ class TestBvh : public QObject {
       QFAIL("no error");
     } catch (const MocapError& e) {
       QVERIFY(std::string(e.what()).find("is a directory") != std::string::npos);
+    }
+    // A named pipe nobody writes to: refused at once, not waited on (it used to hang every
+    // loader in open()).
+    QTemporaryDir dir;
+    const std::string fifo = dir.filePath("pipe.bvh").toStdString();
+    QCOMPARE(::mkfifo(fifo.c_str(), 0600), 0);
+    try {
+      read_bvh(fifo);
+      QFAIL("no error");
+    } catch (const MocapError& e) {
+      QCOMPARE(std::string(e.what()), fifo + ": is not a regular file");
+    }
+    try {
+      read_bvh("/dev/zero");  // endless: refused, not read
+      QFAIL("no error");
+    } catch (const MocapError& e) {
+      QCOMPARE(std::string(e.what()), std::string("/dev/zero: is not a regular file"));
     }
   }
 };
