@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -72,8 +73,37 @@ Eigen::Vector3d quat_log(const Eigen::Quaterniond& q_in) {
 }
 
 Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v) {
-  const double angle = v.norm();
-  if (angle < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
+  // Up to pi (quat_log's range, and every joint of a synthesized figure), cos(x) and sin(x)/x
+  // for x = angle / 2 <= pi / 2 from their Taylor series to x^22: the first omitted terms are
+  // below 2e-17, i.e. within rounding of sin/cos, without their call, the square root or the
+  // division. The crowd runtime does this for every joint of every avatar each step (it took
+  // 13 % of a step through sin/cos); tests/core/mocap/test_rotation.cpp compares it with
+  // Eigen's AngleAxis.
+  static constexpr auto taylor = [] {
+    std::array<std::array<double, 12>, 2> k{};  // k[0][n] = (-1)^n / (2n)!, k[1][n] = (-1)^n / (2n+1)!
+    double f = 1;
+    for (int n = 0; n < 12; ++n) {
+      if (n > 0) f *= -static_cast<double>(2 * n - 1) * static_cast<double>(2 * n);
+      k[0][static_cast<size_t>(n)] = 1 / f;
+      k[1][static_cast<size_t>(n)] = 1 / (f * static_cast<double>(2 * n + 1));
+    }
+    return k;
+  }();
+  const double t2 = v.squaredNorm();
+  if (t2 <= std::numbers::pi * std::numbers::pi) {
+    // Estrin's scheme (pairs, then pairs of pairs), not Horner's: a short chain of dependent
+    // operations, so the joints of a pose overlap.
+    const double x2 = 0.25 * t2, x4 = x2 * x2, x8 = x4 * x4;
+    auto series = [&](const std::array<double, 12>& k) {
+      const double p0 = k[0] + k[1] * x2, p1 = k[2] + k[3] * x2, p2 = k[4] + k[5] * x2;
+      const double p3 = k[6] + k[7] * x2, p4 = k[8] + k[9] * x2, p5 = k[10] + k[11] * x2;
+      return (p0 + p1 * x4) + x8 * ((p2 + p3 * x4) + x8 * (p4 + p5 * x4));
+    };
+    const double c = series(taylor[0]), s = series(taylor[1]);
+    const double h = 0.5 * s;  // sin(angle / 2) / angle
+    return Eigen::Quaterniond(c, h * v.x(), h * v.y(), h * v.z());
+  }
+  const double angle = std::sqrt(t2);  // beyond pi (or NaN)
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle));
 }
 

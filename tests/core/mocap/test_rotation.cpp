@@ -68,6 +68,30 @@ class TestRotation : public QObject {
     QVERIFY((quat_log(q) - quat_log(nq)).norm() < 1e-12);
   }
 
+  // quat_exp's series (angles up to pi) agrees with Eigen's AngleAxis (sin and cos) to rounding,
+  // near zero, near pi and beyond it, and gives unit quaternions.
+  void expMatchesAngleAxis() {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double worst = 0, worst_norm = 0;
+    for (int n = 0; n < 20000; ++n) {
+      Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+      if (axis.norm() < 1e-3) continue;
+      axis.normalize();
+      // Angles 0 .. 4 (past pi, where the other branch takes over), some tiny.
+      const double angle = n % 10 == 0 ? 1e-9 * (u(rng) + 1) : 2 * (u(rng) + 1);
+      const Eigen::Quaterniond q = quat_exp(angle * axis);
+      const Eigen::Quaterniond ref(Eigen::AngleAxisd(angle, axis));
+      worst = std::max(worst, (q.coeffs() - ref.coeffs()).cwiseAbs().maxCoeff());
+      worst_norm = std::max(worst_norm, std::abs(q.norm() - 1));
+    }
+    QVERIFY2(worst < 5e-16, qPrintable(QString::number(worst)));
+    QVERIFY2(worst_norm < 5e-16, qPrintable(QString::number(worst_norm)));
+    QCOMPARE(quat_exp(Eigen::Vector3d::Zero()).coeffs(), Eigen::Quaterniond::Identity().coeffs());
+    const double pi = std::numbers::pi;
+    QVERIFY((quat_exp(Eigen::Vector3d(0, 0, pi)).coeffs() - Eigen::Quaterniond(0, 0, 0, 1).coeffs()).norm() < 1e-15);
+  }
+
   void signContinuityAndMean() {
     std::vector<Eigen::Quaterniond> track;
     for (int f = 0; f < 50; ++f) {
