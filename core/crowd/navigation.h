@@ -75,6 +75,8 @@ double speed_for_obstacle_ahead(const Eigen::Vector2d& heading, const Eigen::Vec
 
 // The goal term of eq. 11: sin(phi_goal - phi).
 double h_goal(double phi, const Eigen::Vector2d& p, const Eigen::Vector2d& goal);
+// The same for the unit heading (cos phi, sin phi).
+double h_goal(const Eigen::Vector2d& heading, const Eigen::Vector2d& p, const Eigen::Vector2d& goal);
 
 // Eq. 12: obstacle / avatar avoidance. `d_m` is the distance used in the Gaussian (for an avatar
 // the distance between the two roots; for a circular obstacle the distance to its surface),

@@ -284,7 +284,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     double rate = 0;
     const int leader = follow_[i];
     if (leader >= 0) {
-      rate += nav.goal_gain * h_goal(phi, p, pos_[idx(leader)]);
+      rate += nav.goal_gain * h_goal(hv, p, pos_[idx(leader)]);
     } else if (goal_index_[i] < goal_count_[i]) {
       const Eigen::Vector2d g = goal_now_[i];
       if ((g - p).norm() <= nav.goal_radius_m) {
@@ -294,7 +294,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
           goal_now_[i] = goals_[i][idx(goal_index_[i])];
         }
       } else {
-        rate += nav.goal_gain * h_goal(phi, p, g);
+        rate += nav.goal_gain * h_goal(hv, p, g);
       }
     }
     const int rule = rule_[i];

@@ -28,8 +28,19 @@ class TestNavigation : public QObject {
     const Eigen::Vector2d dir(std::cos(-dphi), std::sin(-dphi));
     const double expected = std::sin(dphi) * std::exp(-dphi * dphi / (2 * n.sigma_phi_rad * n.sigma_phi_rad)) *
                             std::exp(-d * d / (2 * n.sigma_d_m * n.sigma_d_m));
-    QVERIFY(std::abs(h_avoid(0, dir, d, n) - expected) < 1e-12);
+    // Delta phi comes from a polynomial arctangent (error <= 2e-8 rad; sweep below).
+    QVERIFY(std::abs(h_avoid(0, dir, d, n) - expected) < 1e-9);
     QVERIFY(h_avoid(0, Eigen::Vector2d(std::cos(dphi), std::sin(dphi)), d, n) < 0);  // on the left: turn right
+    // Every direction in front, both sides, against eq. 12 with std::atan2.
+    double worst = 0;
+    for (int k = -999; k <= 999; ++k) {
+      const double a = k * (std::numbers::pi / 2) / 1000;  // -pi/2 < a < pi/2
+      const Eigen::Vector2d u(std::cos(a), std::sin(a));
+      const double e = std::sin(-a) * std::exp(-a * a / (2 * n.sigma_phi_rad * n.sigma_phi_rad)) *
+                       std::exp(-d * d / (2 * n.sigma_d_m * n.sigma_d_m));
+      worst = std::max(worst, std::abs(h_avoid(0, 3 * u, d, n) - e));
+    }
+    QVERIFY2(worst < 1e-8, qPrintable(QString::number(worst)));
     QCOMPARE(h_avoid(0, dir, 4.01, n), 0.0);                                       // beyond 4 m
     QCOMPARE(h_avoid(0, Eigen::Vector2d(-1, 0.1), 1.0, n), 0.0);                      // behind
   }
