@@ -1,7 +1,9 @@
 # Front ends: the `synergy` CLI (core only) and the `synergy-studio` GUI (widgets).
 find_package(nlohmann_json 3.10 REQUIRED)
+include(GNUInstallDirs)
 
-add_executable(synergy
+# The CLI's commands, shared by `synergy` and its renderer helper (cmd_render.cpp differs).
+add_library(synergy_cli_commands OBJECT
   cli/main.cpp
   cli/cmd_info.cpp
   cli/cmd_bench.cpp
@@ -10,21 +12,30 @@ add_executable(synergy
   cli/cmd_export_csv.cpp
   cli/cmd_evaluate.cpp
   cli/cmd_simulate.cpp
-  cli/cmd_render.cpp
   cli/args.cpp
   cli/resources.cpp
 )
-target_link_libraries(synergy PRIVATE synergy_core nlohmann_json::nlohmann_json synergy_warnings)
-install(TARGETS synergy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
+target_link_libraries(synergy_cli_commands PUBLIC synergy_core nlohmann_json::nlohmann_json PRIVATE synergy_warnings)
 # Both programs find their resources with util/resources.h: $SYNERGY_RESOURCES_DIR, the install
 # layout (<bindir>/../share/synergy-studio), else the source tree's resources/ compiled in here.
-target_compile_definitions(synergy PRIVATE
+target_compile_definitions(synergy_cli_commands PRIVATE
   SYNERGY_BUILD_TREE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
 
+add_executable(synergy cli/cmd_render.cpp)
+target_link_libraries(synergy PRIVATE synergy_cli_commands synergy_warnings)
+install(TARGETS synergy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
+
 if(SYNERGY_BUILD_GUI)
-  # synergy render / bench video: the VTK + OpenCV renderer (no Qt).
-  target_link_libraries(synergy PRIVATE synergy_render)
-  target_compile_definitions(synergy PRIVATE SYNERGY_WITH_RENDER)
+  # synergy render / bench video run in synergy-render, the CLI with the VTK + OpenCV renderer
+  # (no Qt), which `synergy` executes for them: `synergy` itself then loads no rendering
+  # libraries (0.43 s and 65 MB of them at every start before).
+  add_executable(synergy-render cli/cmd_render.cpp)
+  find_package(X11 REQUIRED)  # to tell "no X display" before VTK aborts on it
+  target_link_libraries(synergy-render PRIVATE synergy_cli_commands synergy_render X11::X11 synergy_warnings)
+  target_compile_definitions(synergy-render PRIVATE SYNERGY_WITH_RENDER)
+  target_compile_definitions(synergy PRIVATE SYNERGY_RENDER_HELPER="synergy-render")
+  add_dependencies(synergy synergy-render)
+  install(TARGETS synergy-render RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/synergy-studio COMPONENT Runtime)
   find_package(Qt6 REQUIRED COMPONENTS Widgets)
   add_executable(synergy-studio studio/main.cpp)
   target_link_libraries(synergy-studio PRIVATE synergy_widgets Qt6::Widgets synergy_warnings)

@@ -12,8 +12,21 @@
 #include "crowd/scenario.h"
 #include "synthesis/synthesis.h"
 
+#if defined(SYNERGY_RENDER_HELPER) && !defined(SYNERGY_WITH_RENDER)
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+
+#include "util/resources.h"
+#endif
+
 #ifdef SYNERGY_WITH_RENDER
+#include <X11/Xlib.h>
+
 #include <csignal>
+#include <cstdlib>
 #include <signal.h>
 #include <unistd.h>
 
@@ -96,6 +109,17 @@ ModelData load_model_data(const std::string& path) {
   return {model, maps};
 }
 
+// VTK aborts the process when it cannot reach an X server: check first and say what to do.
+void require_display() {
+  const char* display = std::getenv("DISPLAY");
+  Display* d = display && *display ? XOpenDisplay(nullptr) : nullptr;
+  if (!d)
+    throw std::runtime_error(std::string(display && *display ? "cannot open the X display " + std::string(display)
+                                                             : std::string("no X display (DISPLAY is not set)")) +
+                             "; on a machine without one run it as xvfb-run -a -s '-screen 0 1280x800x24' synergy ...");
+  XCloseDisplay(d);
+}
+
 }  // namespace
 
 int run_render(const std::vector<std::string>& argv) {
@@ -108,6 +132,7 @@ int run_render(const std::vector<std::string>& argv) {
   Scenario scenario = load_scenario(scenario_path);
   if (args.has("--avatars"))
     scenario = with_avatar_count(scenario, args.integer("--avatars", 0, 1, 1000000), scenario_path);
+  require_display();
   VideoSettings s;
   s.path = output;
   parse_size(args.value("--size", "1280x720"), s.width, s.height);
@@ -155,6 +180,7 @@ int run_bench_video(const std::vector<std::string>& argv) {
   Args args(argv, {"--json"}, {"--avatars", "--size", "--frames", "--model", "--codec"});
   const int avatars = args.integer("--avatars", 50, 1, 10000);
   const int frames = args.integer("--frames", 150, 1, 100000);
+  require_display();
   VideoSettings s;
   parse_size(args.value("--size", "1280x720"), s.width, s.height);
   s.codec = args.value("--codec", "avc1");
@@ -177,6 +203,51 @@ int run_bench_video(const std::vector<std::string>& argv) {
     std::printf("video export: %d avatars, %dx%d %s: %d frames in %.2f s = %.1f frames/s\n", avatars, s.width,
                 s.height, s.codec.c_str(), r.frames, r.seconds, r.render_fps());
   return 0;
+}
+
+#elif defined(SYNERGY_RENDER_HELPER)
+
+// `synergy` itself links neither VTK nor OpenCV (every other command starts in milliseconds
+// instead of loading some 280 shared libraries); render and bench video run in the helper
+// program built with them, which replaces this process (same PID, so signals reach it).
+namespace {
+
+[[noreturn]] void run_helper(std::vector<std::string> argv) {
+  const std::string here = executable_dir();
+  // Beside this program in the build tree; <prefix>/libexec/synergy-studio/ when installed.
+  const std::string candidates[] = {here + "/" SYNERGY_RENDER_HELPER,
+                                    here + "/../libexec/synergy-studio/" SYNERGY_RENDER_HELPER};
+  const std::string* helper = nullptr;
+  for (const std::string& c : candidates)
+    if (::access(c.c_str(), X_OK) == 0) {
+      helper = &c;
+      break;
+    }
+  if (!helper)
+    throw std::runtime_error("the renderer " SYNERGY_RENDER_HELPER " is not installed (looked in " + candidates[0] +
+                             " and " + candidates[1] + ")");
+  // The helper finds the resources this program found (its own place is elsewhere).
+  ::setenv("SYNERGY_RESOURCES_DIR", resource_dir().c_str(), 0);
+  argv.insert(argv.begin(), SYNERGY_RENDER_HELPER);
+  std::vector<char*> c_argv;
+  for (std::string& a : argv) c_argv.push_back(a.data());
+  c_argv.push_back(nullptr);
+  std::fflush(stdout);
+  ::execv(helper->c_str(), c_argv.data());
+  throw std::runtime_error("cannot run " + *helper + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+int run_render(const std::vector<std::string>& argv) {
+  std::vector<std::string> a = {"render"};
+  a.insert(a.end(), argv.begin(), argv.end());
+  run_helper(std::move(a));
+}
+int run_bench_video(const std::vector<std::string>& argv) {
+  std::vector<std::string> a = {"bench", "video"};
+  a.insert(a.end(), argv.begin(), argv.end());
+  run_helper(std::move(a));
 }
 
 #else

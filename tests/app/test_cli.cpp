@@ -445,6 +445,40 @@ class TestCli : public QObject {
              qPrintable(style.err));
   }
 
+  // `synergy` starts without the rendering libraries: render and bench video run in the
+  // synergy-render helper beside it, which says clearly when there is no X display (VTK used to
+  // abort the process).
+  void renderWithoutDisplaySaysSo() {
+#ifndef SYNERGY_TEST_RENDER
+    QSKIP("this build has no renderer (SYNERGY_BUILD_GUI=OFF)");
+#else
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/follow-the-leader.json");
+    QTemporaryDir dir;
+    for (const QString& display : {QString(), QStringLiteral(":97")}) {
+      QProcess p;
+      QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+      if (display.isEmpty()) env.remove("DISPLAY");
+      else env.insert("DISPLAY", display);
+      p.setProcessEnvironment(env);
+      p.start(QStringLiteral(SYNERGY_CLI), {"render", scenario, "-o", dir.filePath("x.mp4"), "--duration", "1"});
+      QVERIFY(p.waitForFinished(60000));
+      const QString err = QString::fromUtf8(p.readAllStandardError());
+      QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+      QCOMPARE(p.exitCode(), 1);
+      QVERIFY2(err.startsWith(display.isEmpty() ? "synergy render: no X display (DISPLAY is not set); "
+                                                : "synergy render: cannot open the X display :97; "),
+               qPrintable(err));
+      QVERIFY(err.contains("xvfb-run"));
+      QVERIFY(!QFile::exists(dir.filePath("x.mp4")));
+    }
+    // The CLI itself links no VTK: its other commands start without loading it.
+    QProcess ldd;
+    ldd.start("ldd", {QStringLiteral(SYNERGY_CLI)});
+    if (ldd.waitForFinished(10000) && ldd.exitCode() == 0)
+      QVERIFY2(!ldd.readAllStandardOutput().contains("libvtk"), "synergy links VTK");
+#endif
+  }
+
   // synergy render interrupted (SIGINT, as Ctrl-C) stops after the current frame and keeps what
   // it wrote as a finalised, playable file, says so and exits 130; a write that fails part-way
   // (a 64 KiB file-size limit: write(2) fails with EFBIG) leaves no new file and the older one as
