@@ -226,8 +226,9 @@ namespace {
   if (!helper)
     throw std::runtime_error("the renderer " SYNERGY_RENDER_HELPER " is not installed (looked in " + candidates[0] +
                              " and " + candidates[1] + ")");
-  // The helper finds the resources this program found (its own place is elsewhere).
-  ::setenv("SYNERGY_RESOURCES_DIR", resource_dir().c_str(), 0);
+  // The helper uses the resources this program found (its own place is elsewhere; a
+  // SYNERGY_RESOURCES_DIR without the bundled model was already passed over here).
+  ::setenv("SYNERGY_RESOURCES_DIR", resource_dir().c_str(), 1);
   argv.insert(argv.begin(), SYNERGY_RENDER_HELPER);
   std::vector<char*> c_argv;
   for (std::string& a : argv) c_argv.push_back(a.data());
