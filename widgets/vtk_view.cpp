@@ -48,6 +48,7 @@ QSurfaceFormat VtkView::defaultFormat() {
 }
 
 VtkView::~VtkView() {
+  disconnect(context_destroyed_);
   makeCurrent();
   releaseGL();
   doneCurrent();
@@ -91,7 +92,8 @@ void VtkView::initializeGL() {
     qInfo("VtkView: OpenGL %d.%d profile %d, max hardware line width %.1f", f.majorVersion(), f.minorVersion(),
           static_cast<int>(f.profile()), static_cast<double>(window_->GetMaximumHardwareLineWidth()));
   }
-  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this,
+  disconnect(context_destroyed_);  // initializeGL runs again when the widget gets a new context
+  context_destroyed_ = connect(context(), &QOpenGLContext::aboutToBeDestroyed, this,
           [this] {
             makeCurrent();
             releaseGL();

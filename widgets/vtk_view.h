@@ -65,6 +65,9 @@ class VtkView : public QOpenGLWidget {
   void releaseGL();
   void forwardMouse(QMouseEvent* event, unsigned long vtk_event);
 
+  // The context's aboutToBeDestroyed -> releaseGL connection, cut in the destructor: the base
+  // class destroys the context after ~VtkView has run (UBSan: a member call on a QOpenGLWidget).
+  QMetaObject::Connection context_destroyed_;
   vtkNew<vtkGenericOpenGLRenderWindow> window_;
   vtkNew<vtkRenderer> renderer_;
   vtkNew<vtkGenericRenderWindowInteractor> interactor_;
