@@ -71,11 +71,9 @@ int LiveRecorder::stop() {
   // rename(2) replaces an older file at once: there is always the old or the new one.
   std::error_code ec;
   std::filesystem::rename(temp_.toStdString(), path_.toStdString(), ec);
-  if (ec) {
+  if (ec)
     Q_EMIT failed(QStringLiteral("%1: cannot move the recording into place (kept as %2): %3")
                       .arg(path_, temp_, QString::fromStdString(ec.message())));
-    return written;
-  }
   return written;
 }
 

@@ -111,12 +111,11 @@ ModelData load_model_data(const std::string& path) {
 
 // VTK aborts the process when it cannot reach an X server: check first and say what to do.
 void require_display() {
+  const std::string hint = "; on a machine without one run it as xvfb-run -a -s '-screen 0 1280x800x24' synergy ...";
   const char* display = std::getenv("DISPLAY");
-  Display* d = display && *display ? XOpenDisplay(nullptr) : nullptr;
-  if (!d)
-    throw std::runtime_error(std::string(display && *display ? "cannot open the X display " + std::string(display)
-                                                             : std::string("no X display (DISPLAY is not set)")) +
-                             "; on a machine without one run it as xvfb-run -a -s '-screen 0 1280x800x24' synergy ...");
+  if (!display || !*display) throw std::runtime_error("no X display (DISPLAY is not set)" + hint);
+  Display* d = XOpenDisplay(nullptr);
+  if (!d) throw std::runtime_error("cannot open the X display " + std::string(display) + hint);
   XCloseDisplay(d);
 }
 
@@ -212,11 +211,15 @@ int run_bench_video(const std::vector<std::string>& argv) {
 // program built with them, which replaces this process (same PID, so signals reach it).
 namespace {
 
-[[noreturn]] void run_helper(std::vector<std::string> argv) {
+// Runs `synergy-render COMMAND... ARGS...` in place of this process.
+[[noreturn]] void run_helper(const std::vector<std::string>& command, const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {SYNERGY_RENDER_HELPER};
+  argv.insert(argv.end(), command.begin(), command.end());
+  argv.insert(argv.end(), args.begin(), args.end());
   const std::string here = executable_dir();
-  // Beside this program in the build tree; <prefix>/libexec/synergy-studio/ when installed.
+  // Beside this program in the build tree; where CMake installs it (relative to the bindir).
   const std::string candidates[] = {here + "/" SYNERGY_RENDER_HELPER,
-                                    here + "/../libexec/synergy-studio/" SYNERGY_RENDER_HELPER};
+                                    here + "/" SYNERGY_RENDER_HELPER_FROM_BINDIR "/" SYNERGY_RENDER_HELPER};
   const std::string* helper = nullptr;
   for (const std::string& c : candidates)
     if (::access(c.c_str(), X_OK) == 0) {
@@ -229,7 +232,6 @@ namespace {
   // The helper uses the resources this program found (its own place is elsewhere; a
   // SYNERGY_RESOURCES_DIR without the bundled model was already passed over here).
   ::setenv("SYNERGY_RESOURCES_DIR", resource_dir().c_str(), 1);
-  argv.insert(argv.begin(), SYNERGY_RENDER_HELPER);
   std::vector<char*> c_argv;
   for (std::string& a : argv) c_argv.push_back(a.data());
   c_argv.push_back(nullptr);
@@ -240,16 +242,8 @@ namespace {
 
 }  // namespace
 
-int run_render(const std::vector<std::string>& argv) {
-  std::vector<std::string> a = {"render"};
-  a.insert(a.end(), argv.begin(), argv.end());
-  run_helper(std::move(a));
-}
-int run_bench_video(const std::vector<std::string>& argv) {
-  std::vector<std::string> a = {"bench", "video"};
-  a.insert(a.end(), argv.begin(), argv.end());
-  run_helper(std::move(a));
-}
+int run_render(const std::vector<std::string>& argv) { run_helper({"render"}, argv); }
+int run_bench_video(const std::vector<std::string>& argv) { run_helper({"bench", "video"}, argv); }
 
 #else
 
