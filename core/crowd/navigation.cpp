@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "util/fast_math.h"
+
 namespace synergy {
 
 double wrap_angle(double a) { return std::remainder(a, 2 * std::numbers::pi); }
@@ -22,20 +24,6 @@ double h_goal(const Eigen::Vector2d& heading, const Eigen::Vector2d& p, const Ei
 
 namespace {
 
-// atan2(s, c) for c > 0 (|result| < pi/2): the argument reduced to [0, 1] and the polynomial of
-// Abramowitz & Stegun 4.4.49 (error at most 2e-8 rad), about three times as fast as std::atan2.
-// Eq. 12-13 use the angle only in a Gaussian of width pi/6, where 2e-8 rad changes nothing.
-double atan2_right_half(double s, double c) {
-  const double a = std::abs(s);
-  const bool steep = a > c;
-  const double x = steep ? c / a : a / c;
-  const double x2 = x * x;
-  const double p = 1 + x2 * (-0.3333314528 + x2 * (0.1999355085 + x2 * (-0.1420889944 + x2 * (0.1065626393 +
-                   x2 * (-0.0752896400 + x2 * (0.0429096138 + x2 * (-0.0161657367 + x2 * 0.0028662257)))))));
-  const double r = steep ? std::numbers::pi / 2 - x * p : x * p;
-  return s < 0 ? -r : r;
-}
-
 // sin(Delta phi) exp(-Delta phi^2 / 2 sigma_phi^2) exp(-d^2 / 2 sigma_d^2) for a unit heading h
 // and a direction u toward the other of length `norm` (passed in: the callers have it), zero for
 // |Delta phi| >= pi/2 (u behind the heading). With clearance c > 0, |sin(Delta phi)| is raised to
@@ -51,7 +39,7 @@ double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double norm
   const double inv = 1 / norm;
   const double cross = h.y() * u.x() - h.x() * u.y();
   const double s = cross * inv;                      // sin(phi_i - phi_ij); cos is hu / norm > 0
-  const double dphi = atan2_right_half(cross, hu);   // the angle needs only their ratio
+  const double dphi = atan2_right_half(cross, hu);   // needs only their ratio (util/fast_math.h)
   const double sp = n.sigma_phi_rad, sd = n.sigma_d_m;
   double side = s;
   if (clearance > 0) {

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "util/fast_math.h"
+
 namespace synergy {
 
 namespace {
@@ -73,9 +75,11 @@ struct PhaseMaps::Impl {
   int tp = 0, tr = 0;
   std::vector<TableValue> table;
 
-  // Direction of x as a fraction of the turn from -pi, and the cycle's radius there.
+  // Direction of x as a fraction of the turn from -pi, and the cycle's radius there. The
+  // polynomial arctangent (util/fast_math.h, 2e-8 rad: 2e-6 of a direction interval of a
+  // 512-direction table) is three oscillators' worth of std::atan2 cheaper per avatar step.
   double turn_fraction(const Eigen::Vector2d& x) const {
-    return (std::atan2(x.y(), x.x()) + std::numbers::pi) / kTwoPi;
+    return (fast_atan2(x.y(), x.x()) + std::numbers::pi) / kTwoPi;
   }
   double cycle_radius(double fraction) const {
     const double a = (fraction - std::floor(fraction)) * kRadiusTable;  // any fraction, wrapped

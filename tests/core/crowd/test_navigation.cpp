@@ -7,6 +7,7 @@
 #include "crowd/navigation.h"
 #include "crowd/simulation.h"
 #include "synthesis/synthesis.h"
+#include "util/fast_math.h"
 
 using namespace synergy;
 
@@ -19,6 +20,27 @@ class TestNavigation : public QObject {
     QVERIFY(h_goal(0, {0, 0}, {5, -5}) < -0.7);
     QCOMPARE(h_goal(0, {0, 0}, {5, 0}), 0.0);
     QVERIFY(std::abs(h_goal(0.3, {1, 1}, {1 + std::cos(0.8), 1 + std::sin(0.8)}) - std::sin(0.5)) < 1e-12);
+  }
+
+  void fastArctangentAgreesWithTheLibrary() {
+    // The whole circle (the axes and the diagonals included) at several radii, against
+    // std::atan2: within 2e-8 rad (A&S 4.4.49), and in [-pi, pi].
+    double worst = 0;
+    for (int k = -4000; k <= 4000; ++k) {
+      const double a = k * std::numbers::pi / 4000;
+      for (double r : {1e-9, 0.37, 1.0, 250.0}) {
+        const double y = r * std::sin(a), x = r * std::cos(a);
+        const double f = fast_atan2(y, x);
+        QVERIFY(f >= -std::numbers::pi && f <= std::numbers::pi);
+        worst = std::max(worst, std::abs(wrap_angle(f - std::atan2(y, x))));
+        if (x > 0) QVERIFY(std::abs(atan2_right_half(y, x) - std::atan2(y, x)) < 2e-8);
+      }
+    }
+    QVERIFY2(worst < 2e-8, qPrintable(QString::number(worst)));
+    QCOMPARE(fast_atan2(0, 0), 0.0);
+    QCOMPARE(fast_atan2(0, -1), std::numbers::pi);
+    QCOMPARE(fast_atan2(1, 0), std::numbers::pi / 2);
+    QCOMPARE(fast_atan2(-1, 0), -std::numbers::pi / 2);
   }
 
   void avoidanceTermMatchesEq12AndItsCutOffs() {
