@@ -33,7 +33,8 @@ const char* const kBenchHelp =
     "                               [--perturb EPS] [--json] FILE...\n"
     "       synergy bench maps [--model MODEL] [--style NAME] [--table-phases P] [--table-radii R] [--json]\n"
     "       synergy bench runtime [--avatars 1,100,1000,10000] [--threads T] [--seconds S] [--json]\n"
-    "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S] [--json]\n"
+    "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S]\n"
+    "                                [--sensing-hz HZ] [--json]\n"
     "       synergy bench video [--avatars 50] [--size 1280x720] [--frames 150] [--codec avc1] [--json]\n"
     "       synergy bench soak [--avatars 1000] [--simulated-seconds 3600] [--threads T] [--json]\n"
     "\n"
@@ -69,7 +70,9 @@ const char* const kBenchHelp =
     "              25 m2 walking between random goals: milliseconds per step of the neighbour\n"
     "              grid plus navigation (eq. 11-13, emotion, follower, coupling forces), of the\n"
     "              whole step (synthesis included), and whole steps per second, for each avatar\n"
-    "              count with T threads.\n"
+    "              count with T threads. Each avatar senses the others (neighbour search,\n"
+    "              avoidance, predicted collisions, speed rule) at HZ (default 30, the\n"
+    "              simulation's; 0: every step), staggered over the crowd.\n"
     "  video       Frames per second of the offline video export (simulation, VTK off-screen\n"
     "              render, read-back, encoding) for the plaza scenario with N avatars; needs an\n"
     "              X display (xvfb-run on a headless machine).\n"
@@ -92,6 +95,7 @@ const char* const kBenchHelp =
     "  --avatars L     Comma-separated avatar counts (runtime, navigation); one count (video)\n"
     "  --threads T     Worker threads (runtime, navigation; default: the machine's cores)\n"
     "  --seconds S     Seconds measured per count (runtime default 1, navigation default 2)\n"
+    "  --sensing-hz HZ How often each avatar senses the others (navigation; default 30)\n"
     "  --simulated-seconds S  Simulated time of the soak (1..1,000,000, default 3,600)\n"
     "  --size WxH      Frame size (video; default 1280x720)\n"
     "  --frames N      Frames rendered (video; default 150)\n"
@@ -423,6 +427,8 @@ int bench_navigation(const Args& args) {
   const double seconds = args.number("--seconds", 2.0, 0.05, 600);
   const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, neutral_style(m)));
   const std::vector<int> counts = avatar_counts(args, "5000,10000");
+  SimulationOptions options;
+  options.navigation.sensing_hz = args.number("--sensing-hz", options.navigation.sensing_hz, 0, 1e6);
   nlohmann::json results = nlohmann::json::array();
   for (int n : counts) {
     Scenario s;
@@ -434,7 +440,7 @@ int bench_navigation(const Args& args) {
     g.styles = {"normal", "happy", "sad"};
     s.avatars = generate_avatars(g, 1);
     s.generator = g;
-    Simulation sim(m, s, maps);
+    Simulation sim(m, s, maps, options);
     sim.step(threads);  // warm-up
     const SimulationTiming before = sim.timing();
     const auto t0 = std::chrono::steady_clock::now();
@@ -447,11 +453,12 @@ int bench_navigation(const Args& args) {
     const SimulationTiming& t = sim.timing();
     const double nav_ms = 1e3 * (t.grid_s - before.grid_s + t.navigation_s - before.navigation_s) / steps;
     const double step_ms = 1e3 * wall / steps;
-    results.push_back({{"avatars", n}, {"threads", threads}, {"navigation_ms_per_step", nav_ms},
-                       {"step_ms", step_ms}, {"steps_per_s", steps / wall}});
+    results.push_back({{"avatars", n}, {"threads", threads}, {"sensing_hz", sim.sensing_hz()},
+                       {"navigation_ms_per_step", nav_ms}, {"step_ms", step_ms}, {"steps_per_s", steps / wall}});
     if (!args.flag("--json"))
-      std::printf("%6d avatars, %d thread(s): grid + navigation %.3f ms/step; whole step %.2f ms = %.1f steps/s\n", n,
-                  threads, nav_ms, step_ms, steps / wall);
+      std::printf("%6d avatars, %d thread(s), sensing at %.0f Hz: grid + navigation %.3f ms/step; whole step %.2f ms ="
+                  " %.1f steps/s\n",
+                  n, threads, sim.sensing_hz(), nav_ms, step_ms, steps / wall);
   }
   if (args.flag("--json")) std::cout << nlohmann::json{{"bench", "navigation"}, {"results", results}}.dump(2) << "\n";
   return 0;
@@ -789,7 +796,7 @@ int run_bench(const std::vector<std::string>& argv) {
   Args args(argv, {"--json"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds",
                                       "--table-phases", "--table-radii", "--sources", "--iterations",
                                       "--refine", "--seed", "--starts", "--restarts", "--seeds",
-                                      "--perturb", "--simulated-seconds"});
+                                      "--perturb", "--simulated-seconds", "--sensing-hz"});
   const char* const kList = "(io, learn, starts, stability, maps, runtime, navigation, soak, video)";
   if (args.positional().empty()) throw UsageError(std::string("which benchmark? ") + kList);
   if (args.positional()[0] == "io") return bench_io(args);

@@ -16,7 +16,7 @@ namespace synergy::cli {
 
 const char* const kSimulateHelp =
     "Usage: synergy simulate SCENARIO [--model MODEL] [--avatars N] [--duration S] [--out DIR]\n"
-    "                        [--threads T] [--fps HZ] [--json]\n"
+    "                        [--threads T] [--fps HZ] [--sensing-hz HZ] [--json]\n"
     "\n"
     "Runs a crowd scenario (JSON, see docs/scenarios.md): avatars driven by coupled oscillators\n"
     "and the synergy model, navigating to their goals, avoiding each other and the obstacles,\n"
@@ -37,6 +37,9 @@ const char* const kSimulateHelp =
     "  --out DIR       Write avatar_<i>.bvh per avatar and paths.csv of the root paths to DIR\n"
     "  --fps HZ        Frame rate of the exported animation (default 30)\n"
     "  --threads T     Worker threads (default: the machine's cores)\n"
+    "  --sensing-hz HZ How often each avatar senses the others (neighbour search, avoidance,\n"
+    "                  predicted collisions, speed rule, nearest distance and contacts, so also\n"
+    "                  the collision count), staggered over the crowd (default 30; 0: every step)\n"
     "  --json          One JSON object: {\"scenario\", \"model\", \"avatars\", \"steps\", \"collisions\",\n"
     "                  \"min_distance_m\", \"goals_reached\", \"goals_total\", \"sync_cycles\",\n"
     "                  \"follow_distance_error\", \"oscillator_resets\",\n"
@@ -56,7 +59,7 @@ std::string text(const std::optional<double>& v, const char* format) {
 }  // namespace
 
 int run_simulate(const std::vector<std::string>& argv) {
-  Args args(argv, {"--json"}, {"--model", "--avatars", "--duration", "--out", "--threads", "--fps"});
+  Args args(argv, {"--json"}, {"--model", "--avatars", "--duration", "--out", "--threads", "--fps", "--sensing-hz"});
   if (args.positional().size() != 1) throw UsageError("expected one scenario file");
   const std::string path = args.positional()[0];
   Scenario scenario = load_scenario(path);
@@ -66,7 +69,9 @@ int run_simulate(const std::vector<std::string>& argv) {
   const Model model = load_crowd_model(model_path);
   const int reference = neutral_style(model);
   const std::vector<PhaseMaps> maps = train_maps(model, style_mix(model, reference));
-  Simulation sim(model, scenario, maps);
+  SimulationOptions options;
+  options.navigation.sensing_hz = args.number("--sensing-hz", options.navigation.sensing_hz, 0, 1e6);
+  Simulation sim(model, scenario, maps, options);
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = args.integer("--threads", hw, 1, 256);
   const long long steps = std::llround(scenario.duration_s / scenario.dt_s);

@@ -40,6 +40,16 @@ struct NavigationParams {
   // Neighbours are searched within this radius of the avatar's CURRENT position (grid cell size);
   // the predicted-collision term of a farther avatar is not evaluated.
   double neighbour_radius_m = 8;
+  // How often each avatar senses the others (our addition; the paper evaluates eq. 11 at every
+  // step): its neighbour search, the avoidance and predicted-collision terms over other avatars,
+  // the speed rule, its nearest distances (emotion, metrics) and its contacts (the collision
+  // count) are refreshed at this rate and held in between; the goal term, the heading, its
+  // controller and everything else run at every step. The crowd is staggered by avatar index (at
+  // 120 Hz steps, a quarter of it senses each step), so the cost is spread evenly. 33 ms is far
+  // below the time constants the terms act through (the heading's low-pass of one gait cycle,
+  // eq. 13's velocities low-passed over half a cycle) and a walker's reaction time (about
+  // 200 ms). 0, or at least the step rate: every avatar senses at every step.
+  double sensing_hz = 30;
   // Heading controller (section 4.3, closed loop; see heading_control).
   double max_turn_rate_rad_s = 0.5;  // commanded rate that gives the full curved walk (turn = +-1)
   double heading_gain = 1.0;         // 1/s: commanded rate per radian of heading error

@@ -161,6 +161,14 @@ void Simulation::build_avatars() {
   pos_next_.resize(n);
   vel_.assign(n, Eigen::Vector2d::Zero());
   nearest_m_.assign(n, 1e300);
+  sensed_rate_.assign(n, 0);
+  sensed_speed_.assign(n, 1);
+  sensed_emotion_m_.assign(n, 1e300);
+  {
+    const double hz = options_.navigation.sensing_hz;
+    const double every = hz > 0 ? std::round(1 / (hz * dt_)) : 1;
+    sensing_every_ = static_cast<int>(std::clamp(every, 1.0, 1000.0));
+  }
   follow_error_.assign(n, -1);
   new_collisions_.assign(n, 0);
   contacts_.assign(n, {-1, -1, -1, -1});
@@ -298,40 +306,53 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
       }
     }
     const int rule = rule_[i];
-    const bool other_groups = rule >= 0 && scenario_.emotions[idx(rule)].other_groups_only;
-    double nearest = 1e300, nearest_for_emotion = 1e300;
     // Speed modulation looks along the avatar's actual motion (the desired heading while it
     // hardly moves).
     const Eigen::Vector2d vi = vel_[i];
     const double vn = vi.norm();
-    const Eigen::Vector2d walk = vn > 0.05 ? Eigen::Vector2d(vi / vn) : hv;
-    double speed = 1;
-    int new_hits = 0;
-    std::array<int, 4> contacts = {-1, -1, -1, -1};
-    int n_contacts = 0;
-    double strongest_pcoll = 0;
-    grid_.for_each_neighbour_sorted(a, radius, [&](int j, int k) {
-      const Eigen::Vector2d& pj = grid_.sorted_position(k);
-      const Eigen::Vector2d& vj = sorted_vel_[idx(k)];
-      const Eigen::Vector2d d = pj - p;
-      const double dist = d.norm();
-      nearest = std::min(nearest, dist);
-      if (!other_groups || group_[idx(j)] != group_[i]) nearest_for_emotion = std::min(nearest_for_emotion, dist);
-      rate += nav.avoid_gain * h_avoid(hv, d, dist, dist, nav, nav.avoid_clearance_m);
-      const double hp = h_pcoll(hv, p, vi, pj, vj, nav, nav.avoid_clearance_m);
-      if (!nav.strongest_pcoll_only) {
-        rate += nav.pcoll_gain * hp;
-      } else if (std::abs(hp) > std::abs(strongest_pcoll)) {
-        strongest_pcoll = hp;
-      }
-      if (nav.speed_control) speed = std::min(speed, speed_for_obstacle_ahead(walk, d, vj - vi, nav));
-      if (j > a && dist < options_.collision_m) {
-        const auto& old = contacts_[i];
-        if (std::find(old.begin(), old.end(), j) == old.end()) ++new_hits;
-        if (n_contacts < 4) contacts[idx(n_contacts++)] = j;
-      }
-    });
-    rate += nav.pcoll_gain * strongest_pcoll;
+    // The others, sensed on this avatar's turn (staggered by index; every avatar on the first
+    // step) and held in between (NavigationParams::sensing_hz).
+    if (steps_ == 0 || (steps_ + a) % sensing_every_ == 0) {
+      const bool other_groups = rule >= 0 && scenario_.emotions[idx(rule)].other_groups_only;
+      double nearest = 1e300, nearest_for_emotion = 1e300;
+      const Eigen::Vector2d walk = vn > 0.05 ? Eigen::Vector2d(vi / vn) : hv;
+      double sensed = 0, speed = 1;
+      int new_hits = 0;
+      std::array<int, 4> contacts = {-1, -1, -1, -1};
+      int n_contacts = 0;
+      double strongest_pcoll = 0;
+      grid_.for_each_neighbour_sorted(a, radius, [&](int j, int k) {
+        const Eigen::Vector2d& pj = grid_.sorted_position(k);
+        const Eigen::Vector2d& vj = sorted_vel_[idx(k)];
+        const Eigen::Vector2d d = pj - p;
+        const double dist = d.norm();
+        nearest = std::min(nearest, dist);
+        if (!other_groups || group_[idx(j)] != group_[i]) nearest_for_emotion = std::min(nearest_for_emotion, dist);
+        sensed += nav.avoid_gain * h_avoid(hv, d, dist, dist, nav, nav.avoid_clearance_m);
+        const double hp = h_pcoll(hv, p, vi, pj, vj, nav, nav.avoid_clearance_m);
+        if (!nav.strongest_pcoll_only) {
+          sensed += nav.pcoll_gain * hp;
+        } else if (std::abs(hp) > std::abs(strongest_pcoll)) {
+          strongest_pcoll = hp;
+        }
+        if (nav.speed_control) speed = std::min(speed, speed_for_obstacle_ahead(walk, d, vj - vi, nav));
+        if (j > a && dist < options_.collision_m) {
+          const auto& old = contacts_[i];
+          if (std::find(old.begin(), old.end(), j) == old.end()) ++new_hits;
+          if (n_contacts < 4) contacts[idx(n_contacts++)] = j;
+        }
+      });
+      sensed_rate_[i] = sensed + nav.pcoll_gain * strongest_pcoll;
+      sensed_speed_[i] = speed;
+      sensed_emotion_m_[i] = nearest_for_emotion;
+      nearest_m_[i] = nearest;
+      new_collisions_[i] = new_hits;
+      contacts_[i] = contacts;
+    } else {
+      new_collisions_[i] = 0;
+    }
+    rate += sensed_rate_[i];
+    const double speed = sensed_speed_[i];
     for (const Obstacle& o : scenario_.obstacles) {
       const Eigen::Vector2d d = o.center_m - p;
       const double surface = std::max(0.0, d.norm() - o.radius_m);
@@ -341,9 +362,6 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
       const double tau = (speed < speed_scale_[i] ? nav.slow_down_cycles : nav.speed_up_cycles) * cycle_[i];
       speed_scale_[i] += (speed - speed_scale_[i]) * std::min(1.0, dt_ / std::max(tau, dt_));
     }
-    nearest_m_[i] = nearest;
-    new_collisions_[i] = new_hits;
-    contacts_[i] = contacts;
     // The heading the legs produce: the direction the avatar actually moves in (its velocity over
     // about half a cycle), the pelvis's yaw while it hardly moves. The yaw swings with every step
     // and differs from the direction of travel by a degree or so; fed back, that offset walks a
@@ -357,7 +375,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     // Emotion mu = g(d), latched if the rule says so, low-passed over about one cycle.
     if (rule >= 0) {
       const EmotionRule& r = scenario_.emotions[idx(rule)];
-      const double g = emotion_of_distance(nearest_for_emotion, r.threshold_m, r.ramp_m);
+      const double g = emotion_of_distance(sensed_emotion_m_[i], r.threshold_m, r.ramp_m);
       mu_target_[i] = r.latch ? std::max(mu_target_[i], g) : g;
     }
     const double target = std::isnan(mu_override_[i]) ? mu_target_[i] : mu_override_[i];

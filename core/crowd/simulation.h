@@ -87,6 +87,8 @@ class Simulation {
   void step(int threads = 1);
 
   double time_s() const { return time_s_; }
+  // How often each avatar senses the others (NavigationParams::sensing_hz rounded to whole steps).
+  double sensing_hz() const { return 1 / (sensing_every_ * dt_); }
   double dt_s() const { return dt_; }
   int size() const { return n_; }
 
@@ -191,6 +193,11 @@ class Simulation {
   std::vector<HeadingState> heading_;
   std::vector<Eigen::Vector2d> pos_, pos_next_, vel_;
   std::vector<double> nearest_m_, follow_error_;
+  // What an avatar sensed of the others when it last did (NavigationParams::sensing_hz): the
+  // avoidance and predicted-collision part of eq. 11's rate, the speed rule's scale and the
+  // nearest distance that drives the emotion (nearest_m_ and contacts_ are held likewise).
+  std::vector<double> sensed_rate_, sensed_speed_, sensed_emotion_m_;
+  int sensing_every_ = 1;  // steps between two senses of one avatar
   std::vector<int> new_collisions_;
   std::vector<std::array<int, 4>> contacts_;  // partners j > a closer than collision_m
 

@@ -122,6 +122,31 @@ class TestSimulation : public QObject {
     }
   }
 
+  void sensingAtThirtyHertzPassesLikeEveryStep() {
+    // Each avatar senses the others at 30 Hz by default (a quarter of the crowd each 120 Hz
+    // step) and holds what it sensed in between. A head-on pair 0.3 m apart passes as it does
+    // sensing at every step: both deviate by about as much and come about as close.
+    auto pass = [&](double hz) {
+      Scenario s;
+      s.avatars = {walker({0, 0}, 0, {{18, 0}}, 0), walker({18, 0.3}, std::numbers::pi, {{0, 0.3}}, 1)};
+      SimulationOptions o;
+      o.navigation.sensing_hz = hz;
+      Simulation sim(*model_, s, *maps_, o);
+      double dev = 0;
+      run(sim, 12, [&] { dev = std::max({dev, std::abs(sim.root_m(0).y()), std::abs(sim.root_m(1).y() - 0.3)}); });
+      return std::tuple{sim.sensing_hz(), dev, *sim.metrics().min_distance_m, sim.metrics().collisions};
+    };
+    const auto [hz30, dev30, min30, coll30] = pass(30);
+    const auto [hz0, dev0, min0, coll0] = pass(0);
+    qInfo("30 Hz: largest deviation %.2f m, closest %.2f m; every step: %.2f m, %.2f m", dev30, min30, dev0, min0);
+    QCOMPARE(hz30, 30.0);
+    QCOMPARE(hz0, 120.0);
+    QCOMPARE(coll30, 0LL);
+    QCOMPARE(coll0, 0LL);
+    QVERIFY(std::abs(dev30 - dev0) < 0.15);
+    QVERIFY(std::abs(min30 - min0) < 0.15);
+  }
+
   void fasterWalkerSlowsBehindASlowerOne() {
     // Same lane, the one behind three times as fast: heading avoidance alone swerves late and
     // passes 0.87 m from the other's root; with the speed modulation it slows while the other is
