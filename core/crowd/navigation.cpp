@@ -7,7 +7,12 @@
 
 namespace synergy {
 
-double wrap_angle(double a) { return std::remainder(a, 2 * std::numbers::pi); }
+double wrap_angle(double a) {
+  // Most angles wrapped are differences of nearby headings, already in range: those are returned
+  // as they are, which is what std::remainder gives them too (bit for bit, +-pi included).
+  if (a >= -std::numbers::pi && a <= std::numbers::pi) return a;
+  return std::remainder(a, 2 * std::numbers::pi);
+}
 
 double h_goal(double phi, const Eigen::Vector2d& p, const Eigen::Vector2d& goal) {
   return h_goal(Eigen::Vector2d(std::cos(phi), std::sin(phi)), p, goal);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "util/fast_math.h"
 #include "util/file_io.h"
 #include "util/random.h"
 
@@ -367,7 +368,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     // and differs from the direction of travel by a degree or so; fed back, that offset walks a
     // "straight" avatar sideways.
     double actual = props_[i].heading_rad;
-    if (nav.heading_from_velocity && vn > 0.3) actual += wrap_angle(std::atan2(vi.y(), vi.x()) - actual);
+    if (nav.heading_from_velocity && vn > 0.3) actual += wrap_angle(fast_atan2(vi.y(), vi.x()) - actual);
     const HeadingStep h = heading_control(heading_[i], rate, actual, cycle_[i], dt_, nav);
     heading_[i] = h.state;
     turn_[i] = h.turn;
