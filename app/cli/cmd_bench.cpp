@@ -456,7 +456,7 @@ int bench_navigation(const Args& args) {
     results.push_back({{"avatars", n}, {"threads", threads}, {"sensing_hz", sim.sensing_hz()},
                        {"navigation_ms_per_step", nav_ms}, {"step_ms", step_ms}, {"steps_per_s", steps / wall}});
     if (!args.flag("--json"))
-      std::printf("%6d avatars, %d thread(s), sensing at %.0f Hz: grid + navigation %.3f ms/step; whole step %.2f ms ="
+      std::printf("%6d avatars, %d thread(s), sensing at %.3g Hz: grid + navigation %.3f ms/step; whole step %.2f ms ="
                   " %.1f steps/s\n",
                   n, threads, sim.sensing_hz(), nav_ms, step_ms, steps / wall);
   }

@@ -43,7 +43,7 @@ const char* const kSimulateHelp =
     "  --json          One JSON object: {\"scenario\", \"model\", \"avatars\", \"steps\", \"collisions\",\n"
     "                  \"min_distance_m\", \"goals_reached\", \"goals_total\", \"sync_cycles\",\n"
     "                  \"follow_distance_error\", \"oscillator_resets\",\n"
-    "                  \"substepped_steps\", \"seconds\", \"wall_seconds\"}\n";
+    "                  \"substepped_steps\", \"sensing_hz\", \"seconds\", \"wall_seconds\"}\n";
 
 namespace {
 
@@ -102,6 +102,7 @@ int run_simulate(const std::vector<std::string>& argv) {
                                 {"follow_distance_error", optional_number(m.follow_distance_error)},
                                 {"oscillator_resets", m.guard.resets()},
                                 {"substepped_steps", m.guard.substepped_steps},
+                                {"sensing_hz", sim.sensing_hz()},
                                 {"seconds", m.seconds},
                                 {"wall_seconds", wall}}
                      .dump()
@@ -112,7 +113,8 @@ int run_simulate(const std::vector<std::string>& argv) {
   std::printf("model                  %s\n", model_path.c_str());
   std::printf("avatars                %d\n", m.avatars);
   std::printf("steps                  %lld (%.1f s simulated in %.1f s, %d thread(s))\n", m.steps, m.seconds, wall, threads);
-  std::printf("collisions             %lld (roots closer than 0.5 m)\n", m.collisions);
+  std::printf("collisions             %lld (roots closer than 0.5 m, seen when an avatar senses: %.3g Hz)\n",
+              m.collisions, sim.sensing_hz());
   std::printf("min_distance_m         %s\n", text(m.min_distance_m, "%.3f").c_str());
   std::printf("goals_reached          %d of %d\n", m.goals_reached, m.goals_total);
   std::printf("sync_cycles            %s\n", text(m.sync_cycles, "%.2f").c_str());

@@ -304,6 +304,10 @@ class TestCli : public QObject {
     QCOMPARE(o["avatars"].toInt(), 4);
     QCOMPARE(o["steps"].toInt(), 360);
     QVERIFY(o["sync_cycles"].isNull());
+    QCOMPARE(o["sensing_hz"].toDouble(), 30.0);  // the default, a quarter of the 120 Hz steps
+    Run every = run_synergy({"simulate", scenario, "--duration", "1", "--json", "--sensing-hz", "0"});
+    QCOMPARE(every.code, 0);
+    QCOMPARE(QJsonDocument::fromJson(every.out.toUtf8()).object()["sensing_hz"].toDouble(), 120.0);
     QVERIFY(QFile::exists(dir.path() + "/out/avatar_3.bvh"));
     QVERIFY(QFile::exists(dir.path() + "/out/paths.csv"));
     Run info = run_synergy({"info", dir.path() + "/out/avatar_0.bvh"});
