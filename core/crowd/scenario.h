@@ -112,7 +112,8 @@ std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::ui
 
 // The circle-swap scenario for N avatars, with circle_swap_duration_s.
 Scenario circle_swap_scenario(int avatars, double spacing_m = 1.5);
-// Time to cross the circle's diameter at 1 m/s with a third more for the detours, plus 10 s.
+// Time to cross the circle's diameter at 1 m/s with half as much again for the detours, plus
+// 30 s for the jam in the middle.
 double circle_swap_duration_s(int avatars, double spacing_m);
 
 // A generated scenario again with another avatar count (everything else kept; a circle-swap

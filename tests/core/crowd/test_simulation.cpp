@@ -237,6 +237,41 @@ class TestSimulation : public QObject {
     QVERIFY(!velocity_only.metrics().sync_cycles || *velocity_only.metrics().sync_cycles > 3);
   }
 
+  void bundledMeetingAndCrossingMeetTheirTargets() {
+    // Figures 6 and 7 as bundled, whole: no collision, every goal reached, and every avatar with
+    // an emotion rule has switched by the end (meeting-emotions latches sad -> happy on meeting
+    // another group; in crossing-groups happy and sad swap while the groups pass, and switch back
+    // once apart, so there the switch is looked for during the run).
+    for (const char* name : {"meeting-emotions", "crossing-groups"}) {
+      const Scenario s = load_scenario(std::string(SYNERGY_RESOURCES_DIR "/scenarios/") + name + ".json");
+      Simulation sim(*model_, s, *maps_);
+      std::vector<double> most(static_cast<size_t>(sim.size()), 0);
+      run(sim, s.duration_s, [&] {
+        for (int a = 0; a < sim.size(); ++a) most[static_cast<size_t>(a)] = std::max(most[static_cast<size_t>(a)], sim.emotion(a));
+      });
+      const SimulationMetrics m = sim.metrics();
+      qInfo("%s: %lld collisions, closest %.2f m, %d of %d goals", name, m.collisions, m.min_distance_m.value_or(-1),
+            m.goals_reached, m.goals_total);
+      QCOMPARE(m.collisions, 0LL);
+      QCOMPARE(m.goals_reached, m.goals_total);
+      QCOMPARE(m.goals_total, sim.size());
+      for (int a = 0; a < sim.size(); ++a) QVERIFY2(most[static_cast<size_t>(a)] > 0.9, qPrintable(QString::number(a)));
+    }
+  }
+
+  void circleSwapOfAHundredArrives() {
+    // The bundled circle-swap with 100 avatars (synergy simulate circle-swap.json --avatars 100:
+    // 1.5 m apart on the circle, the generated duration): at least 95 % reach the opposite
+    // point, as the issue asks of 1,000 (docs/scenarios.md: 1000/1000).
+    const std::string file = SYNERGY_RESOURCES_DIR "/scenarios/circle-swap.json";
+    const Scenario s = with_avatar_count(load_scenario(file), 100, file);
+    Simulation sim(*model_, s, *maps_);
+    run(sim, s.duration_s);
+    const SimulationMetrics m = sim.metrics();
+    qInfo("%d of 100 in %.0f s, %lld collision events", m.goals_reached, s.duration_s, m.collisions);
+    QVERIFY(m.goals_reached >= 95);
+  }
+
   void emotionSwitchesOnMeetingAndCanBeOverridden() {
     Scenario s;
     s.avatars = {walker({0, 0}, 0, {{14, 0}}, 0), walker({14, 1.5}, std::numbers::pi, {{0, 1.5}}, 1)};
