@@ -58,6 +58,12 @@ struct NavigationParams {
   // pelvis's yaw (false; off by a degree or so from the direction of travel).
   bool heading_from_velocity = true;
   double goal_radius_m = 1.0;        // a goal counts as reached within this distance
+  // Orbit breaking (our addition): a goal inside the circle the legs walk at the full turn
+  // (radius about 1.7 m left, 2.3 m right for the bundled model) cannot be reached by turning
+  // toward it. An avatar that has turned a full revolution at the full turn within orbit_m of
+  // its goal walks straight on for orbit_straight_cycles gait cycles, then steers to it again.
+  double orbit_m = 4;
+  double orbit_straight_cycles = 3;
   // Speed modulation (our addition; the paper's model steers only): an avatar slows down, via
   // its eigenfrequency, for another one ahead in its path (see speed_for_obstacle_ahead).
   bool speed_control = true;

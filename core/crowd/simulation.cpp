@@ -156,6 +156,9 @@ void Simulation::build_avatars() {
   goal_now_.resize(n);
   goal_count_.assign(n, 0);
   reached_.assign(n, 0);
+  orbit_rad_.assign(n, 0);
+  straight_until_s_.assign(n, -1);
+  last_heading_rad_.assign(n, 0);
   caught_up_.assign(n, 0);
   heading_.resize(n);
   pos_.resize(n);
@@ -194,6 +197,7 @@ void Simulation::build_avatars() {
     // The figure walks unscaled in its own floor coordinates; world = scale x those.
     props_[i].ground = s.start_m * upm / s.scale;
     props_[i].heading_rad = heading;
+    last_heading_rad_[i] = heading;
     pos_[i] = s.start_m;
     const StyleMix& mix = styles_[idx(style_a_[i])];
     omega_[i] = mix.omega0 * s.speed;
@@ -302,10 +306,30 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
         } else {
           goal_now_[i] = goals_[i][idx(goal_index_[i])];
         }
+      } else if (time_s_ < straight_until_s_[i]) {
+        // Breaking an orbit (below): the desired heading goes back to the direction of travel.
+        const Eigen::Vector2d v = vel_[i];
+        const double vn = v.norm();
+        if (vn > 0.3) rate += nav.goal_gain * (hv.x() * v.y() - hv.y() * v.x()) / vn;  // sin(travel - desired)
       } else {
         rate += nav.goal_gain * h_goal(hv, p, g);
+        // A goal inside the circle the legs walk at the full turn is circled for ever (slowing
+        // does not help: omega0 scales stride and turn alike). Once an avatar near its goal has
+        // turned a full revolution at the full turn, it walks straight on for a few cycles and
+        // comes back from farther out (NavigationParams::orbit_m).
+        const double turned = std::abs(props_[i].heading_rad - last_heading_rad_[i]);
+        if ((g - p).norm() < nav.orbit_m && std::abs(turn_[i]) > 0.99) {
+          orbit_rad_[i] += turned;
+          if (orbit_rad_[i] > 2 * kPi) {
+            straight_until_s_[i] = time_s_ + nav.orbit_straight_cycles * cycle_[i];
+            orbit_rad_[i] = 0;
+          }
+        } else {
+          orbit_rad_[i] = 0;
+        }
       }
     }
+    last_heading_rad_[i] = props_[i].heading_rad;
     const int rule = rule_[i];
     // Speed modulation looks along the avatar's actual motion (the desired heading while it
     // hardly moves).

@@ -190,6 +190,9 @@ class Simulation {
   std::vector<Eigen::Vector2d> goal_now_;  // goals_[a][goal_index_[a]], flat (one cache miss less)
   std::vector<int> goal_count_;            // goals_[a].size()
   std::vector<char> reached_, caught_up_;
+  // Orbit breaking (navigate_range): full-turn heading change near the goal, until when to walk
+  // straight on, and the legs' heading of the step before.
+  std::vector<double> orbit_rad_, straight_until_s_, last_heading_rad_;
   std::vector<HeadingState> heading_;
   std::vector<Eigen::Vector2d> pos_, pos_next_, vel_;
   std::vector<double> nearest_m_, follow_error_;

@@ -57,6 +57,22 @@ class TestSimulation : public QObject {
     QCOMPARE(sim.metrics().goals_reached, 1);
   }
 
+  void goalInsideTheTurningCircleIsReached() {
+    // Heading east with the goal 1.5 m to its left: inside the circle the legs walk at the full
+    // left turn (radius about 1.7 m), so turning toward it only circles it. After a full
+    // revolution near it the avatar walks straight on and comes back from farther out.
+    Scenario s;
+    s.avatars = {walker({0, 0}, 0, {{0, 1.5}}, 0)};
+    Simulation sim(*model_, s, *maps_);
+    double closest = 1e9, reached_at = -1;
+    run(sim, 60, [&] {
+      closest = std::min(closest, (sim.root_m(0) - Eigen::Vector2d(0, 1.5)).norm());
+      if (reached_at < 0 && sim.goal_reached(0)) reached_at = sim.time_s();
+    });
+    qInfo("reached after %.1f s (closest %.2f m)", reached_at, closest);
+    QVERIFY(sim.goal_reached(0));
+  }
+
   void staticObstacleIsPassedOnTheFavouredSide() {
     // Straight at a pillar slightly right of the line: passed on the left; slightly left: on the
     // right.
