@@ -317,10 +317,10 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
         // does not help: omega0 scales stride and turn alike). Once an avatar near its goal has
         // turned a full revolution at the full turn, it walks straight on for a few cycles and
         // comes back from farther out (NavigationParams::orbit_m).
-        const double turned = std::abs(props_[i].heading_rad - last_heading_rad_[i]);
+        // Signed: the heading's swing within each step cancels out.
         if ((g - p).norm() < nav.orbit_m && std::abs(turn_[i]) > 0.99) {
-          orbit_rad_[i] += turned;
-          if (orbit_rad_[i] > 2 * kPi) {
+          orbit_rad_[i] += props_[i].heading_rad - last_heading_rad_[i];
+          if (std::abs(orbit_rad_[i]) > 2 * kPi) {
             straight_until_s_[i] = time_s_ + nav.orbit_straight_cycles * cycle_[i];
             orbit_rad_[i] = 0;
           }
