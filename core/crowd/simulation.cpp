@@ -293,6 +293,10 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     const Eigen::Vector2d p = pos_[i];
     const double phi = heading_[i].desired_rad;
     const Eigen::Vector2d hv(std::cos(phi), std::sin(phi));  // once, not per neighbour
+    // The avatar's actual motion (low-passed velocity): orbit breaking, speed modulation and the
+    // heading the legs produce look along it.
+    const Eigen::Vector2d vi = vel_[i];
+    const double vn = vi.norm();
     // Goal (a follower's goal is its leader), then neighbours and obstacles.
     double rate = 0;
     const int leader = follow_[i];
@@ -308,9 +312,7 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
         }
       } else if (time_s_ < straight_until_s_[i]) {
         // Breaking an orbit (below): the desired heading goes back to the direction of travel.
-        const Eigen::Vector2d v = vel_[i];
-        const double vn = v.norm();
-        if (vn > 0.3) rate += nav.goal_gain * (hv.x() * v.y() - hv.y() * v.x()) / vn;  // sin(travel - desired)
+        if (vn > 0.3) rate += nav.goal_gain * (hv.x() * vi.y() - hv.y() * vi.x()) / vn;  // sin(travel - desired)
       } else {
         rate += nav.goal_gain * h_goal(hv, p, g);
         // A goal inside the circle the legs walk at the full turn is circled for ever (slowing
@@ -331,15 +333,12 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
     }
     last_heading_rad_[i] = props_[i].heading_rad;
     const int rule = rule_[i];
-    // Speed modulation looks along the avatar's actual motion (the desired heading while it
-    // hardly moves).
-    const Eigen::Vector2d vi = vel_[i];
-    const double vn = vi.norm();
     // The others, sensed on this avatar's turn (staggered by index; every avatar on the first
     // step) and held in between (NavigationParams::sensing_hz).
     if (steps_ == 0 || (steps_ + a) % sensing_every_ == 0) {
       const bool other_groups = rule >= 0 && scenario_.emotions[idx(rule)].other_groups_only;
       double nearest = 1e300, nearest_for_emotion = 1e300;
+      // Speed modulation looks along the motion (the desired heading while it hardly moves).
       const Eigen::Vector2d walk = vn > 0.05 ? Eigen::Vector2d(vi / vn) : hv;
       double sensed = 0, speed = 1;
       int new_hits = 0;
