@@ -1,6 +1,7 @@
 // synergy bench: speed measurements that print their figures.
 //   synergy bench io [--mb SIZE] [--repeat N] [--json] [FILE.bvh...]
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <numbers>
@@ -37,6 +38,9 @@ const char* const kBenchHelp =
     "                                [--sensing-hz HZ] [--json]\n"
     "       synergy bench video [--avatars 50] [--size 1280x720] [--frames 150] [--codec avc1] [--json]\n"
     "       synergy bench soak [--avatars 1000] [--simulated-seconds 3600] [--threads T] [--json]\n"
+    "       synergy bench avoidance SCENARIO [--runs 20] [--jitter 0.3] [--avatars N] [--duration S]\n"
+    "                               [--threads T] [--sensing-hz HZ] [--no-give-way]\n"
+    "                               [--no-reciprocal-sides] [--json]\n"
     "\n"
     "Benchmarks:\n"
     "  io          BVH parse throughput in MB/s (best of N runs). Without files it parses a\n"
@@ -86,17 +90,28 @@ const char* const kBenchHelp =
     "              resets, the resident and peak memory (RSS) and the wall time; then whether\n"
     "              phase lock held (spread below 0.1 rad at every check after it first locked)\n"
     "              and the peak RSS at the start (after the first simulated second) and end.\n"
+    "  avoidance   How robust a scenario's collision avoidance is: runs it (synergy simulate's\n"
+    "              simulation) N times (default 20), run 0 as in the file, run r with the seed\n"
+    "              plus r (new random start phases) and every start moved by up to M metres\n"
+    "              along x and y (default 0.3); per run collisions, min_distance_m and goals\n"
+    "              reached, then the runs with a collision, the worst closest approach and the\n"
+    "              runs that missed a goal. Runs go in parallel on T threads. --no-give-way and\n"
+    "              --no-reciprocal-sides switch off those two rules (docs/scenarios.md) to compare.\n"
     "\n"
     "Options:\n"
     "  --mb SIZE       Size of the generated BVH in MB (1..2000, default 50)\n"
     "  --repeat N      Runs per input, the best is reported (1..100, default 3)\n"
     "  --model MODEL   Model file (maps, runtime, navigation, video; default: the bundled one)\n"
     "  --style NAME    Style whose maps are trained (maps; default normal)\n"
-    "  --avatars L     Comma-separated avatar counts (runtime, navigation); one count (video)\n"
-    "  --threads T     Worker threads (runtime, navigation; default: the machine's cores)\n"
+    "  --avatars L     Comma-separated avatar counts (runtime, navigation); one count (video,\n"
+    "                  soak, and avoidance of a generated scenario)\n"
+    "  --threads T     Worker threads (runtime, navigation, soak, avoidance; default: the cores)\n"
     "  --seconds S     Seconds measured per count (runtime default 1, navigation default 2)\n"
-    "  --sensing-hz HZ How often each avatar senses the others (navigation; default 30)\n"
+    "  --sensing-hz HZ How often each avatar senses the others (navigation, avoidance; default 30)\n"
     "  --simulated-seconds S  Simulated time of the soak (1..1,000,000, default 3,600)\n"
+    "  --runs N        Runs of the scenario (avoidance; 1..10,000, default 20)\n"
+    "  --jitter M      Largest start displacement in metres (avoidance; 0..100, default 0.3)\n"
+    "  --duration S    Simulated seconds per run (avoidance; default: the scenario's)\n"
     "  --size WxH      Frame size (video; default 1280x720)\n"
     "  --frames N      Frames rendered (video; default 150)\n"
     "  --codec C       Video codec FOURCC (video; default avc1)\n"
@@ -463,6 +478,92 @@ int bench_navigation(const Args& args) {
   if (args.flag("--json")) std::cout << nlohmann::json{{"bench", "navigation"}, {"results", results}}.dump(2) << "\n";
   return 0;
 }
+// One scenario run many times from slightly different starts (perturbed_scenario): how robust
+// its collision avoidance is.
+int bench_avoidance(const Args& args) {
+  if (args.positional().size() != 2) throw UsageError("bench avoidance: expected one scenario file");
+  const std::string path = args.positional()[1];
+  Scenario base = load_scenario(path);
+  if (args.has("--avatars")) base = with_avatar_count(base, args.integer("--avatars", 0, 1, 1000000), path);
+  if (args.has("--duration")) base.duration_s = args.number("--duration", 0, 0.01, 1e6);
+  const int runs = args.integer("--runs", 20, 1, 10000);
+  const double jitter = args.number("--jitter", 0.3, 0, 100);
+  const Model model = load_crowd_model(args.value("--model", default_model_path()));
+  const std::vector<PhaseMaps> maps = train_maps(model, style_mix(model, neutral_style(model)));
+  SimulationOptions options;
+  options.navigation.sensing_hz = args.number("--sensing-hz", options.navigation.sensing_hz, 0, 1e6);
+  options.navigation.give_way = !args.flag("--no-give-way");
+  options.navigation.reciprocal_sides = !args.flag("--no-reciprocal-sides");
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = std::min(args.integer("--threads", hw, 1, 256), runs);
+  std::vector<SimulationMetrics> metrics(static_cast<size_t>(runs));
+  std::vector<std::uint64_t> seeds(static_cast<size_t>(runs));
+  double sensing_hz = 0;
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int r = next++; r < runs; r = next++) {
+      const Scenario s = perturbed_scenario(base, r, jitter);
+      Simulation sim(model, s, maps, options);
+      const long long steps = std::llround(s.duration_s / s.dt_s);
+      for (long long k = 0; k < steps; ++k) sim.step(1);
+      metrics[static_cast<size_t>(r)] = sim.metrics();
+      seeds[static_cast<size_t>(r)] = s.seed;
+      if (r == 0) sensing_hz = sim.sensing_hz();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  nlohmann::json results = nlohmann::json::array();
+  int with_collisions = 0, missing = 0, worst_run = -1;
+  long long collisions = 0;
+  double worst = 1e300;
+  for (int r = 0; r < runs; ++r) {
+    const SimulationMetrics& m = metrics[static_cast<size_t>(r)];
+    with_collisions += m.collisions > 0;
+    collisions += m.collisions;
+    missing += m.goals_reached < m.goals_total;
+    if (m.min_distance_m && *m.min_distance_m < worst) {
+      worst = *m.min_distance_m;
+      worst_run = r;
+    }
+    results.push_back({{"run", r}, {"seed", seeds[static_cast<size_t>(r)]}, {"collisions", m.collisions},
+                       {"min_distance_m", m.min_distance_m ? nlohmann::json(*m.min_distance_m) : nlohmann::json()},
+                       {"goals_reached", m.goals_reached}, {"goals_total", m.goals_total}});
+  }
+  const nlohmann::json worst_json = worst_run >= 0 ? nlohmann::json(worst) : nlohmann::json();
+  if (args.flag("--json")) {
+    std::cout << nlohmann::json{{"bench", "avoidance"}, {"scenario", base.name}, {"avatars", base.avatars.size()},
+                                {"runs", runs}, {"jitter_m", jitter}, {"sensing_hz", sensing_hz},
+                                {"give_way", options.navigation.give_way},
+                                {"reciprocal_sides", options.navigation.reciprocal_sides},
+                                {"results", results}, {"runs_with_collisions", with_collisions},
+                                {"collisions", collisions}, {"worst_min_distance_m", worst_json},
+                                {"runs_missing_goals", missing}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  auto metres = [](const nlohmann::json& v) {
+    char b[32] = "null";
+    if (!v.is_null()) std::snprintf(b, sizeof b, "%.3f", v.get<double>());
+    return std::string(b);
+  };
+  std::printf("avoidance: %s, %zu avatars, %d runs (run 0 as in the file; run r: seed + r, starts moved by up to"
+              " %.2f m), sensing at %.3g Hz; give-way %s, reciprocal sides %s\n",
+              base.name.c_str(), base.avatars.size(), runs, jitter, sensing_hz, options.navigation.give_way ? "on" : "off",
+              options.navigation.reciprocal_sides ? "on" : "off");
+  for (const auto& r : results)
+    std::printf("run %4d  seed %llu  collisions %lld  closest %s m  goals %d of %d\n", r["run"].get<int>(),
+                static_cast<unsigned long long>(r["seed"].get<std::uint64_t>()), r["collisions"].get<long long>(),
+                metres(r["min_distance_m"]).c_str(), r["goals_reached"].get<int>(), r["goals_total"].get<int>());
+  std::printf("runs with collisions: %d of %d (%lld collisions in all); worst closest approach %s m (run %d);"
+              " runs missing a goal: %d\n",
+              with_collisions, runs, collisions, metres(worst_json).c_str(), worst_run, missing);
+  return 0;
+}
+
 // Correlation of two sources (mean-free; the model's conventions fix their shift, sign and order).
 double source_correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const Eigen::VectorXd x = a.array() - a.mean(), y = b.array() - b.mean();
@@ -793,11 +894,12 @@ int bench_soak(const Args& args) {
 
 int run_bench(const std::vector<std::string>& argv) {
   if (!argv.empty() && argv[0] == "video") return run_bench_video({argv.begin() + 1, argv.end()});
-  Args args(argv, {"--json"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds",
+  Args args(argv, {"--json", "--no-give-way", "--no-reciprocal-sides"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds",
                                       "--table-phases", "--table-radii", "--sources", "--iterations",
                                       "--refine", "--seed", "--starts", "--restarts", "--seeds",
-                                      "--perturb", "--simulated-seconds", "--sensing-hz"});
-  const char* const kList = "(io, learn, starts, stability, maps, runtime, navigation, soak, video)";
+                                      "--perturb", "--simulated-seconds", "--sensing-hz", "--runs", "--jitter",
+                                      "--duration"});
+  const char* const kList = "(io, learn, starts, stability, maps, runtime, navigation, soak, video, avoidance)";
   if (args.positional().empty()) throw UsageError(std::string("which benchmark? ") + kList);
   if (args.positional()[0] == "io") return bench_io(args);
   if (args.positional()[0] == "learn") return bench_learn(args);
@@ -807,6 +909,7 @@ int run_bench(const std::vector<std::string>& argv) {
   if (args.positional()[0] == "runtime") return bench_runtime(args);
   if (args.positional()[0] == "navigation") return bench_navigation(args);
   if (args.positional()[0] == "soak") return bench_soak(args);
+  if (args.positional()[0] == "avoidance") return bench_avoidance(args);
   throw UsageError("unknown benchmark '" + args.positional()[0] + "' " + kList);
 }
 

@@ -34,10 +34,12 @@ namespace {
 // |Delta phi| >= pi/2 (u behind the heading). With clearance c > 0, |sin(Delta phi)| is raised to
 // at least min(1, c / norm), the sine of the angle at which a body c off the other's centre is
 // seen: the repeller treats the other as wide as the room needed to pass it, so it still pushes
-// when the other is dead ahead (eq. 12's sin(Delta phi) vanishes there). Exactly ahead it pushes
-// to the right: two avatars head-on both keep right.
+// when the other is dead ahead (eq. 12's sin(Delta phi) vanishes there). That raised push goes to
+// the pair's side if the other's offset and relative velocity are given (passing_side), else away from the other's side and exactly ahead to
+// the right: two avatars head-on both keep right.
 double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double norm, double d, double clearance,
-                 const NavigationParams& n) {
+                 const NavigationParams& n, const Eigen::Vector2d* pair_offset = nullptr,
+                 const Eigen::Vector2d* pair_vrel = nullptr) {
   const double hu = h.dot(u);
   if (!(hu > 0)) return 0;  // |Delta phi| >= pi/2 (tested before the square root: same result)
   if (norm < 1e-12) return 0;
@@ -49,7 +51,11 @@ double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double norm
   double side = s;
   if (clearance > 0) {
     const double floor = std::min(1.0, clearance * inv);
-    if (std::abs(s) < floor) side = s > 0 ? floor : -floor;
+    if (std::abs(s) < floor) {
+      // Only here (the other nearly dead ahead) is the pair's side needed: computed on demand.
+      const int pair_side = pair_vrel ? passing_side(h, *pair_offset, *pair_vrel, n) : 0;
+      side = pair_side != 0 ? pair_side * floor : (s > 0 ? floor : -floor);
+    }
   }
   return side * std::exp(-dphi * dphi / (2 * sp * sp) - d * d / (2 * sd * sd));
 }
@@ -68,9 +74,9 @@ double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction,
 }
 
 double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double direction_norm, double d_m,
-               const NavigationParams& n, double clearance_m) {
+               const NavigationParams& n, double clearance_m, const Eigen::Vector2d* vrel) {
   if (d_m > n.avoid_range_m) return 0;
-  return repulsion(heading, direction, direction_norm, d_m, clearance_m, n);
+  return repulsion(heading, direction, direction_norm, d_m, clearance_m, n, vrel ? &direction : nullptr, vrel);
 }
 
 double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
@@ -79,7 +85,8 @@ double h_pcoll(double phi, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
 }
 
 double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
-               const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n, double clearance_m) {
+               const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n, double clearance_m,
+               bool reciprocal) {
   const Eigen::Vector2d vij = vj - vi, dij = pj - pi;
   const double approach = vij.dot(dij);
   const double vv = vij.squaredNorm();
@@ -89,11 +96,32 @@ double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const 
   if (!(heading.dot(u) > 0)) return 0;  // behind: repulsion would give 0 (skip the square root)
   const double d = u.norm();
   if (d > n.pcoll_range_m) return 0;
-  return repulsion(heading, u, d, d, clearance_m, n);
+  return reciprocal ? repulsion(heading, u, d, d, clearance_m, n, &dij, &vij) : repulsion(heading, u, d, d, clearance_m, n);
+}
+
+int passing_side(const Eigen::Vector2d& h, const Eigen::Vector2d& offset, const Eigen::Vector2d& vrel,
+                 const NavigationParams& n) {
+  const double vv = vrel.squaredNorm();
+  if (vv < 1e-12) return 0;
+  // The pair's sense of rotation: L > 0 when the other will pass on the left (counter-clockwise
+  // about i), the same for both of the pair (offset and vrel both change sign). L / |vrel| is
+  // the signed miss distance; a miss up to `tie` on the right still counts as passing left.
+  // (Compared squared: no square root per neighbour.)
+  const double L = offset.x() * vrel.y() - offset.y() * vrel.x();
+  double sense = 1;
+  if (L < 0) {
+    const double tau = std::max(0.0, -offset.dot(vrel) / vv);
+    const double tie = n.pass_tie_m * std::min(1.0, tau / n.horizon_s);
+    if (L * L >= tie * tie * vv) sense = -1;
+  }
+  // The other's offset at the closest approach points along sense * (vrel.y, -vrel.x); swerve
+  // away from it: right if it lies to the left of the heading.
+  const double mx = sense * vrel.y(), my = -sense * vrel.x();
+  return h.x() * my - h.y() * mx > 0 ? -1 : 1;
 }
 
 double speed_for_obstacle_ahead(const Eigen::Vector2d& h, const Eigen::Vector2d& offset, const Eigen::Vector2d& vrel,
-                                const NavigationParams& n) {
+                                const NavigationParams& n, bool other_first_on_tie) {
   const double along = h.dot(offset);
   if (!(along > 0)) return 1;  // beside or behind: not in the way
   auto ramp = [&](double x, double at_min, double at_one) {
@@ -105,8 +133,15 @@ double speed_for_obstacle_ahead(const Eigen::Vector2d& h, const Eigen::Vector2d&
   const double approach = vrel.dot(offset), vv = vrel.squaredNorm();
   if (approach < 0 && vv > 1e-12) {
     const double tau = -approach / vv;
-    if (tau < n.horizon_s && (offset + tau * vrel).squaredNorm() < n.clearance_m * n.clearance_m)
-      s = std::min(s, ramp(tau, n.stop_time_s, n.horizon_s));
+    const Eigen::Vector2d closest = offset + tau * vrel;
+    if (tau < n.horizon_s && closest.squaredNorm() < n.clearance_m * n.clearance_m) {
+      bool yield = true;
+      if (n.give_way) {
+        const double ahead = h.dot(closest);
+        yield = ahead > n.give_way_tie_m || (ahead > -n.give_way_tie_m && other_first_on_tie);
+      }
+      if (yield) s = std::min(s, ramp(tau, n.stop_time_s, n.horizon_s));
+    }
   }
   return s;
 }

@@ -75,6 +75,18 @@ struct NavigationParams {
   double stop_time_s = 0.3;     // predicted collision this soon: the slowest scale
   double min_speed = 0.3;       // slowest omega0 scale (the gait stays a walk)
   double slow_down_cycles = 0.25, speed_up_cycles = 1.0;  // time constants of the scale
+  // Giving way (our addition): of two avatars on a predicted collision, only the one the other
+  // will pass in front of slows; the other walks on (see speed_for_obstacle_ahead). Without it
+  // both slow alike, and a symmetric encounter (four walkers meeting at right angles) stays
+  // symmetric until rounding decides.
+  bool give_way = true;
+  double give_way_tie_m = 0.1;  // closer to a tie than this, the avatar with the lower index walks on
+  // Reciprocal sides (our addition): where eq. 12-13 push with the clearance floor (the other
+  // nearly dead ahead), the two avatars of a pair agree on which side they pass each other on
+  // (see passing_side) instead of each going by where the other appears to it; two walkers
+  // whose headings differ by a few degrees otherwise both swerve to the same side and block.
+  bool reciprocal_sides = true;
+  double pass_tie_m = 0.6;  // a predicted miss this far on the wrong side is still passed keeping right
 };
 
 // Speed scale for one other avatar at `offset` (p_j - p_i) with relative velocity `vrel`
@@ -85,9 +97,24 @@ struct NavigationParams {
 //     from 1 at a gap (along the heading) of free_gap_m to min_speed at stop_gap_m;
 //   - the predicted-collision rule (eq. 13's tau): approaching, closest approach
 //     |offset + tau vrel| below clearance_m within horizon_s, the scale falls linearly from 1 at
-//     tau = horizon_s to min_speed at tau = stop_time_s.
+//     tau = horizon_s to min_speed at tau = stop_time_s. With give_way, only if the walker
+//     gives way: the other's offset at the closest approach lies ahead along the heading by more
+//     than give_way_tie_m (the other passes in front), or within that tie band and
+//     `other_first_on_tie` (the simulation: the other has the lower index).
 double speed_for_obstacle_ahead(const Eigen::Vector2d& heading, const Eigen::Vector2d& offset,
-                                const Eigen::Vector2d& vrel, const NavigationParams& n);
+                                const Eigen::Vector2d& vrel, const NavigationParams& n, bool other_first_on_tie = true);
+
+// Which way an avatar heading along the unit vector `heading` swerves for another at `offset`
+// (p_j - p_i) with relative velocity `vrel` (v_j - v_i) when the other is nearly dead ahead:
+// +1 left, -1 right, 0 when they hardly move relative to each other (then: away from where the
+// other appears, as eq. 12 has it). Both of a pair decide alike: the other's offset at the
+// closest approach, m (the part of `offset` across `vrel`), says on which side they will pass,
+// and each swerves away from it (i along -m, j along +m). Ties go to keeping right (passing
+// left shoulder to left shoulder): a predicted miss up to pass_tie_m on the other side, times
+// min(1, tau / horizon_s) with tau the time to the closest approach, is still passed that way
+// (early on there is time to swap sides; close by, the pair passes as it comes).
+int passing_side(const Eigen::Vector2d& heading, const Eigen::Vector2d& offset, const Eigen::Vector2d& vrel,
+                 const NavigationParams& n);
 
 // The goal term of eq. 11: sin(phi_goal - phi).
 double h_goal(double phi, const Eigen::Vector2d& p, const Eigen::Vector2d& goal);
@@ -102,6 +129,8 @@ double h_goal(const Eigen::Vector2d& heading, const Eigen::Vector2d& p, const Ei
 // phi)| is raised to at least min(1, clearance_m / |direction|): the other is repelled as if it
 // were that wide, so an obstacle or avatar straight ahead (sin(Delta phi) = 0, eq. 12 zero) is
 // still avoided, to the right when exactly ahead (two avatars head-on both keep right).
+// Without a side given, that raised push goes away from the side the other appears on; see the
+// overloads below for another avatar's side (passing_side).
 double h_avoid(double phi, const Eigen::Vector2d& direction, double d_m, const NavigationParams& n,
                double clearance_m = 0);
 
@@ -118,10 +147,12 @@ double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction,
                double clearance_m = 0);
 double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const Eigen::Vector2d& vi,
                const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const NavigationParams& n,
-               double clearance_m = 0);
+               double clearance_m = 0, bool reciprocal_sides = false);
 // h_avoid with |direction| given too (the simulation has it from the neighbour search); identical.
+// For another avatar, `direction` its offset p_j - p_i and `vrel` (v_j - v_i) given, the raised
+// push goes to passing_side's side; h_pcoll does the same with reciprocal_sides.
 double h_avoid(const Eigen::Vector2d& heading, const Eigen::Vector2d& direction, double direction_norm, double d_m,
-               const NavigationParams& n, double clearance_m = 0);
+               const NavigationParams& n, double clearance_m = 0, const Eigen::Vector2d* vrel = nullptr);
 
 // The heading controller's state (all angles unwrapped, radians).
 struct HeadingState {

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <random>
+#include <stdexcept>
 
 #include "mocap/error.h"
 #include "util/file_io.h"
@@ -329,6 +331,22 @@ Scenario with_avatar_count(const Scenario& s, int avatars, const std::string& fi
   out.couplings.erase(std::remove_if(out.couplings.begin(), out.couplings.end(),
                                      [&](const Coupling& c) { return c.leader >= avatars; }),
                       out.couplings.end());
+  return out;
+}
+
+Scenario perturbed_scenario(const Scenario& s, int run, double jitter_m) {
+  if (run < 0) throw std::invalid_argument("perturbed_scenario: run must be >= 0");
+  if (!(jitter_m >= 0) || !std::isfinite(jitter_m)) throw std::invalid_argument("perturbed_scenario: jitter must be >= 0");
+  Scenario out = s;
+  if (run == 0) return out;
+  out.seed = s.seed + static_cast<std::uint64_t>(run);
+  std::mt19937_64 rng(out.seed);
+  // Uniform in [-1, 1) from 53 random bits (the same on every standard library).
+  auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1p-52 - 1; };
+  for (ScenarioAvatar& a : out.avatars) {
+    a.start_m.x() += jitter_m * uniform();
+    a.start_m.y() += jitter_m * uniform();
+  }
   return out;
 }
 

@@ -121,4 +121,11 @@ double circle_swap_duration_s(int avatars, double spacing_m);
 // ScenarioError(file, "generator", ...) if the scenario is not generated.
 Scenario with_avatar_count(const Scenario& s, int avatars, const std::string& file);
 
+// The scenario started slightly differently, to see how robust its outcome is (synergy bench
+// avoidance): run 0 is `s` unchanged; run r > 0 has the seed s.seed + r (start phases the file
+// does not give are drawn anew from it) and every start moved by up to jitter_m along x and
+// along y (uniform, drawn from that seed). Goals, headings, styles and the rest are kept.
+// Throws std::invalid_argument for a negative run or jitter.
+Scenario perturbed_scenario(const Scenario& s, int run, double jitter_m);
+
 }  // namespace synergy

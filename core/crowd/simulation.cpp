@@ -352,14 +352,16 @@ void Simulation::navigate_range(int begin, int end, Scratch&) {
         const double dist = d.norm();
         nearest = std::min(nearest, dist);
         if (!other_groups || group_[idx(j)] != group_[i]) nearest_for_emotion = std::min(nearest_for_emotion, dist);
-        sensed += nav.avoid_gain * h_avoid(hv, d, dist, dist, nav, nav.avoid_clearance_m);
-        const double hp = h_pcoll(hv, p, vi, pj, vj, nav, nav.avoid_clearance_m);
+        const Eigen::Vector2d vr = vj - vi;
+        sensed += nav.avoid_gain *
+                  h_avoid(hv, d, dist, dist, nav, nav.avoid_clearance_m, nav.reciprocal_sides ? &vr : nullptr);
+        const double hp = h_pcoll(hv, p, vi, pj, vj, nav, nav.avoid_clearance_m, nav.reciprocal_sides);
         if (!nav.strongest_pcoll_only) {
           sensed += nav.pcoll_gain * hp;
         } else if (std::abs(hp) > std::abs(strongest_pcoll)) {
           strongest_pcoll = hp;
         }
-        if (nav.speed_control) speed = std::min(speed, speed_for_obstacle_ahead(walk, d, vj - vi, nav));
+        if (nav.speed_control) speed = std::min(speed, speed_for_obstacle_ahead(walk, d, vr, nav, j < a));
         if (j > a && dist < options_.collision_m) {
           const auto& old = contacts_[i];
           if (std::find(old.begin(), old.end(), j) == old.end()) ++new_hits;

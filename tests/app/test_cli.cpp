@@ -292,6 +292,48 @@ class TestCli : public QObject {
     QVERIFY(o["mb_per_s"].toDouble() > 0);
   }
 
+  void benchAvoidanceSummarisesPerturbedRuns() {
+    // Three whole runs of meeting-emotions: run 0 as bundled (the same closest approach that
+    // synergy simulate reports), runs 1 and 2 with the seed + 1, + 2 and moved starts.
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    Run r = run_synergy({"bench", "avoidance", scenario, "--runs", "3", "--json"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject o = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(o["bench"].toString(), QString("avoidance"));
+    QCOMPARE(o["runs"].toInt(), 3);
+    QCOMPARE(o["jitter_m"].toDouble(), 0.3);
+    const QJsonArray runs = o["results"].toArray();
+    QCOMPARE(runs.size(), 3);
+    for (int k = 0; k < 3; ++k) {
+      QCOMPARE(runs[k].toObject()["run"].toInt(), k);
+      QCOMPARE(runs[k].toObject()["seed"].toInt(), 3 + k);  // the file's seed is 3
+      QCOMPARE(runs[k].toObject()["goals_reached"].toInt(), 4);
+    }
+    QCOMPARE(o["runs_with_collisions"].toInt(), 0);
+    QCOMPARE(o["runs_missing_goals"].toInt(), 0);
+    double worst = 1e9;
+    for (const auto& v : runs) worst = std::min(worst, v.toObject()["min_distance_m"].toDouble());
+    QCOMPARE(o["worst_min_distance_m"].toDouble(), worst);
+    Run sim = run_synergy({"simulate", scenario, "--json"});
+    QCOMPARE(sim.code, 0);
+    const double simulated = QJsonDocument::fromJson(sim.out.toUtf8()).object()["min_distance_m"].toDouble();
+    QCOMPARE(runs[0].toObject()["min_distance_m"].toDouble(), simulated);
+    // Without the two pairing rules the bundled run passes closer (0.72 m against 0.89 m).
+    Run off = run_synergy({"bench", "avoidance", scenario, "--runs", "1", "--no-give-way", "--no-reciprocal-sides", "--json"});
+    QCOMPARE(off.code, 0);
+    const QJsonObject f = QJsonDocument::fromJson(off.out.toUtf8()).object();
+    QCOMPARE(f["give_way"].toBool(), false);
+    QCOMPARE(f["reciprocal_sides"].toBool(), false);
+    QVERIFY(f["worst_min_distance_m"].toDouble() < simulated - 0.05);
+    // Bad input: no scenario, a negative jitter.
+    Run none = run_synergy({"bench", "avoidance"});
+    QCOMPARE(none.code, 2);
+    QVERIFY2(none.err.contains("expected one scenario file"), qPrintable(none.err));
+    Run neg = run_synergy({"bench", "avoidance", scenario, "--jitter", "-1"});
+    QCOMPARE(neg.code, 2);
+    QVERIFY2(neg.err.contains("--jitter: -1 is outside 0..100"), qPrintable(neg.err));
+  }
+
   void simulatePrintsMetricsAndExports() {
     const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
     QTemporaryDir dir;

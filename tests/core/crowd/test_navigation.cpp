@@ -118,6 +118,63 @@ class TestNavigation : public QObject {
     QCOMPARE(speed_for_obstacle_ahead(east, {-0.3, 0.9}, {0, -0.5}, n), 1.0);
   }
 
+  void onlyTheOnePassedInFrontOfGivesWay() {
+    NavigationParams n;
+    const Eigen::Vector2d east(1, 0), north(0, 1);
+    // Crossing at right angles: i walks east from the origin at 1 m/s, j north from (2, -2.4):
+    // i reaches the crossing 0.4 s before j, so j (the one i passes in front of) slows, i not.
+    const Eigen::Vector2d offset(2, -2.4), vrel = north - east;
+    QCOMPARE(speed_for_obstacle_ahead(east, offset, vrel, n), 1.0);
+    QVERIFY(speed_for_obstacle_ahead(north, -offset, -vrel, n) < 0.95);
+    // Both at once: a tie, the avatar with the lower index (other_first_on_tie false) walks on.
+    const Eigen::Vector2d tie(2, -2);
+    QVERIFY(speed_for_obstacle_ahead(east, tie, vrel, n, true) < 0.9);
+    QCOMPARE(speed_for_obstacle_ahead(east, tie, vrel, n, false), 1.0);
+    // Without giving way both slow.
+    n.give_way = false;
+    QVERIFY(speed_for_obstacle_ahead(east, offset, vrel, n) < 0.95);
+    QVERIFY(speed_for_obstacle_ahead(north, -offset, -vrel, n) < 0.95);
+  }
+
+  void bothOfAPairPassOnTheSameSides() {
+    NavigationParams n;
+    const Eigen::Vector2d east(1, 0), west(-1, 0);
+    // Head-on, exactly: both keep right.
+    QCOMPARE(passing_side(east, {6, 0}, {-2, 0}, n), -1);
+    QCOMPARE(passing_side(west, {-6, 0}, {2, 0}, n), -1);
+    // The other 0.3 m to the right, 3 s away: still both keep right (time to swap sides) ...
+    QCOMPARE(passing_side(east, {6, -0.3}, {-2, 0}, n), -1);
+    QCOMPARE(passing_side(west, {-6, 0.3}, {2, 0}, n), -1);
+    // ... but 0.5 s away they pass as they come: both swerve left.
+    QCOMPARE(passing_side(east, {1, -0.3}, {-2, 0}, n), 1);
+    QCOMPARE(passing_side(west, {-1, 0.3}, {2, 0}, n), 1);
+    // Overtaking in one lane: the one behind swerves right, the one ahead left (not both right,
+    // which would take them the same way).
+    QCOMPARE(passing_side(east, {3, 0}, {-1, 0}, n), -1);
+    QCOMPARE(passing_side(east, {-3, 0}, {1, 0}, n), 1);
+    // No relative motion: no side.
+    QCOMPARE(passing_side(east, {3, 0}, {0, 0}, n), 0);
+    // Any pair clearly off a tie: each swerves away from where the other will be at the closest
+    // approach (m, i's offset to j then), i along -m and j along +m.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int checked = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const double a = 3.2 * u(rng), b = 3.2 * u(rng);
+      const Eigen::Vector2d hi(std::cos(a), std::sin(a)), hj(std::cos(b), std::sin(b));
+      const Eigen::Vector2d offset(6 * u(rng), 6 * u(rng)), vrel = hj - hi;
+      if (vrel.norm() < 0.1) continue;
+      const Eigen::Vector2d m = offset - offset.dot(vrel) / vrel.squaredNorm() * vrel;
+      if (m.norm() < n.pass_tie_m + 0.05) continue;
+      const Eigen::Vector2d left_i(-hi.y(), hi.x()), left_j(-hj.y(), hj.x());
+      if (std::abs(left_i.dot(m)) < 1e-6 || std::abs(left_j.dot(m)) < 1e-6) continue;
+      QVERIFY(passing_side(hi, offset, vrel, n) * left_i.dot(m) < 0);
+      QVERIFY(passing_side(hj, -offset, -vrel, n) * left_j.dot(m) > 0);
+      ++checked;
+    }
+    QVERIFY(checked > 500);
+  }
+
   void headingControlLowPassAndFeedback() {
     NavigationParams n;
     // A constant desired rate: the filtered heading lags by about rate x cycle, the command turns

@@ -254,14 +254,11 @@ class TestSimulation : public QObject {
   }
 
   void bundledMeetingAndCrossingMeetTheirTargets() {
-    // Figures 6 and 7 as bundled, whole: every goal reached, and every avatar with an emotion
-    // rule has switched by the end (meeting-emotions latches sad -> happy on meeting another
-    // group; in crossing-groups happy and sad swap while the groups pass, and switch back once
-    // apart, so there the switch is looked for during the run). No collision in crossing-groups
-    // (closest 0.86 m here, 0.90 m in the -O1 sanitizer build). meeting-emotions, four walkers
-    // meeting at right angles in the centre, is sensitive to the last bits: closest 0.72 m in
-    // the release build (0 collisions), 0.48 m in the sanitizer build (1 collision); so there
-    // only a deep collision fails the test (docs/scenarios.md).
+    // Figures 6 and 7 as bundled, whole: no collision, every goal reached, and every avatar with
+    // an emotion rule has switched by the end (meeting-emotions latches sad -> happy on meeting
+    // another group; in crossing-groups happy and sad swap while the groups pass, and switch back
+    // once apart, so there the switch is looked for during the run). Closest 0.89 and 0.80 m;
+    // perturbedStartsStillAvoid checks that this is not luck of the last bits.
     for (const char* name : {"meeting-emotions", "crossing-groups"}) {
       const Scenario s = load_scenario(std::string(SYNERGY_RESOURCES_DIR "/scenarios/") + name + ".json");
       Simulation sim(*model_, s, *maps_);
@@ -272,12 +269,47 @@ class TestSimulation : public QObject {
       const SimulationMetrics m = sim.metrics();
       qInfo("%s: %lld collisions, closest %.2f m, %d of %d goals", name, m.collisions, m.min_distance_m.value_or(-1),
             m.goals_reached, m.goals_total);
-      if (std::string(name) == "crossing-groups") QCOMPARE(m.collisions, 0LL);
-      QVERIFY(m.min_distance_m && *m.min_distance_m > 0.4);
+      QCOMPARE(m.collisions, 0LL);
       QCOMPARE(m.goals_reached, m.goals_total);
       QCOMPARE(m.goals_total, sim.size());
       for (int a = 0; a < sim.size(); ++a) QVERIFY2(most[static_cast<size_t>(a)] > 0.9, qPrintable(QString::number(a)));
     }
+  }
+
+  void perturbedStartsStillAvoid() {
+    // The same two scenarios started slightly differently (synergy bench avoidance: new random
+    // start phases, every start moved by up to 0.3 m along x and y): still no collision and
+    // every goal. Before the give-way and reciprocal-side rules, 13 and 10 of 60 such runs
+    // collided (docs/scenarios.md); a rounding difference between builds was enough to make
+    // meeting-emotions collide.
+    for (const char* name : {"meeting-emotions", "crossing-groups"}) {
+      const Scenario base = load_scenario(std::string(SYNERGY_RESOURCES_DIR "/scenarios/") + name + ".json");
+      double worst = 1e9;
+      for (int r = 1; r <= 8; ++r) {
+        const Scenario s = perturbed_scenario(base, r, 0.3);
+        QCOMPARE(s.seed, base.seed + static_cast<std::uint64_t>(r));
+        Simulation sim(*model_, s, *maps_);
+        run(sim, s.duration_s);
+        const SimulationMetrics m = sim.metrics();
+        worst = std::min(worst, m.min_distance_m.value_or(-1));
+        QVERIFY2(m.collisions == 0, qPrintable(QString("%1 run %2: %3 collisions").arg(name).arg(r).arg(m.collisions)));
+        QCOMPARE(m.goals_reached, m.goals_total);
+      }
+      qInfo("%s, 8 perturbed runs: closest %.2f m", name, worst);
+    }
+    // Run 0 is the scenario itself; the perturbation moves every start by at most the jitter.
+    const Scenario base = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    const Scenario same = perturbed_scenario(base, 0, 0.3), moved = perturbed_scenario(base, 5, 0.3);
+    QCOMPARE(same.seed, base.seed);
+    double largest = 0;
+    for (size_t a = 0; a < base.avatars.size(); ++a) {
+      QCOMPARE(same.avatars[a].start_m, base.avatars[a].start_m);
+      const Eigen::Vector2d d = moved.avatars[a].start_m - base.avatars[a].start_m;
+      QVERIFY(d.cwiseAbs().maxCoeff() <= 0.3);
+      largest = std::max(largest, d.cwiseAbs().maxCoeff());
+    }
+    QVERIFY(largest > 0.01);
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, perturbed_scenario(base, 1, -0.1));
   }
 
   void circleSwapOfAHundredArrives() {
