@@ -35,7 +35,7 @@ const char* const kBenchHelp =
     "       synergy bench maps [--model MODEL] [--style NAME] [--table-phases P] [--table-radii R] [--json]\n"
     "       synergy bench runtime [--avatars 1,100,1000,10000] [--threads T] [--seconds S] [--json]\n"
     "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S]\n"
-    "                                [--sensing-hz HZ] [--json]\n"
+    "                                [--sensing-hz HZ] [--no-give-way] [--no-reciprocal-sides] [--json]\n"
     "       synergy bench video [--avatars 50] [--size 1280x720] [--frames 150] [--codec avc1] [--json]\n"
     "       synergy bench soak [--avatars 1000] [--simulated-seconds 3600] [--threads T] [--json]\n"
     "       synergy bench avoidance SCENARIO [--runs 20] [--jitter 0.3] [--avatars N] [--duration S]\n"
@@ -76,7 +76,8 @@ const char* const kBenchHelp =
     "              whole step (synthesis included), and whole steps per second, for each avatar\n"
     "              count with T threads. Each avatar senses the others (neighbour search,\n"
     "              avoidance, predicted collisions, speed rule) at HZ (default 30, the\n"
-    "              simulation's; 0: every step), staggered over the crowd.\n"
+    "              simulation's; 0: every step), staggered over the crowd. --no-give-way and\n"
+    "              --no-reciprocal-sides as for avoidance.\n"
     "  video       Frames per second of the offline video export (simulation, VTK off-screen\n"
     "              render, read-back, encoding) for the plaza scenario with N avatars; needs an\n"
     "              X display (xvfb-run on a headless machine).\n"
@@ -444,6 +445,8 @@ int bench_navigation(const Args& args) {
   const std::vector<int> counts = avatar_counts(args, "5000,10000");
   SimulationOptions options;
   options.navigation.sensing_hz = args.number("--sensing-hz", options.navigation.sensing_hz, 0, 1e6);
+  options.navigation.give_way = !args.flag("--no-give-way");
+  options.navigation.reciprocal_sides = !args.flag("--no-reciprocal-sides");
   nlohmann::json results = nlohmann::json::array();
   for (int n : counts) {
     Scenario s;
