@@ -215,6 +215,8 @@ Scenario scenario_from_json(const std::string& text, const std::string& file) {
   if (root["alpha"].present()) s.alpha = root["alpha"].number(0, 100);
   if (root["speed_control"].present()) s.speed_control = root["speed_control"].boolean(true);
   if (root["speed_min"].present()) s.speed_min = root["speed_min"].number(0.1, 1);
+  if (root["give_way"].present()) s.give_way = root["give_way"].boolean(true);
+  if (root["reciprocal_sides"].present()) s.reciprocal_sides = root["reciprocal_sides"].boolean(true);
   if (root["generator"].present()) {
     if (root["avatars"].present()) root["avatars"].fail("give either avatars or a generator, not both");
     ScenarioGenerator g;

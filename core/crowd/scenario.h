@@ -92,6 +92,8 @@ struct Scenario {
   std::optional<double> alpha;  // intra-avatar coupling of eq. 8 (default: SimulationOptions)
   std::optional<bool> speed_control;  // speed modulation on/off (default: NavigationParams)
   std::optional<double> speed_min;    // its slowest omega0 scale (default: NavigationParams)
+  std::optional<bool> give_way;          // giving way on/off (default: NavigationParams)
+  std::optional<bool> reciprocal_sides;  // reciprocal passing sides on/off (default: NavigationParams)
   std::vector<ScenarioAvatar> avatars;
   std::vector<Obstacle> obstacles;
   std::vector<Coupling> couplings;

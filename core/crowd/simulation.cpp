@@ -55,6 +55,8 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
   dt_ = scenario_.dt_s;
   if (scenario_.speed_control) options_.navigation.speed_control = *scenario_.speed_control;
   if (scenario_.speed_min) options_.navigation.min_speed = *scenario_.speed_min;
+  if (scenario_.give_way) options_.navigation.give_way = *scenario_.give_way;
+  if (scenario_.reciprocal_sides) options_.navigation.reciprocal_sides = *scenario_.reciprocal_sides;
   build_styles();
   build_avatars();
   scratch_.resize(1);

@@ -32,12 +32,15 @@ class TestScenario : public QObject {
 
   void couplingPhaseGainAndSpeedFields() {
     const std::string ok = R"({"format": "synergy-scenario", "version": 1, "avatars": [{"start": [0, 0]}],
-      "speed_control": false, "speed_min": 0.5,
+      "speed_control": false, "speed_min": 0.5, "give_way": false, "reciprocal_sides": false,
       "couplings": [{"group": 0, "strength": 1.0, "phase_gain": 0.4}]})";
     const Scenario s = scenario_from_json(ok, "s.json");
     QCOMPARE(s.couplings.at(0).phase_gain, 0.4);
     QCOMPARE(s.speed_control.value_or(true), false);
     QCOMPARE(s.speed_min.value_or(0), 0.5);
+    QCOMPARE(s.give_way.value_or(true), false);
+    QCOMPARE(s.reciprocal_sides.value_or(true), false);
+    QVERIFY(!load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json").give_way);  // unset: the default
     QCOMPARE(load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/lockstep-crowd.json").couplings.at(0).phase_gain, 0.4);
     std::string bad_gain = ok;
     bad_gain.replace(bad_gain.find("0.4"), 3, "0.9");

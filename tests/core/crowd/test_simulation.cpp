@@ -279,7 +279,7 @@ class TestSimulation : public QObject {
   void perturbedStartsStillAvoid() {
     // The same two scenarios started slightly differently (synergy bench avoidance: new random
     // start phases, every start moved by up to 0.3 m along x and y): still no collision and
-    // every goal. Before the give-way and reciprocal-side rules, 13 and 10 of 60 such runs
+    // every goal. Without the give-way and reciprocal-side rules, 13 and 7 of 60 such runs
     // collided (docs/scenarios.md); a rounding difference between builds was enough to make
     // meeting-emotions collide.
     for (const char* name : {"meeting-emotions", "crossing-groups"}) {
@@ -310,6 +310,29 @@ class TestSimulation : public QObject {
     }
     QVERIFY(largest > 0.01);
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, perturbed_scenario(base, 1, -0.1));
+  }
+
+  void pairingRulesCanBeSwitchedOff() {
+    // "give_way": false and "reciprocal_sides": false in the scenario file do what the
+    // NavigationParams flags do: the navigation without the two rules (bundled meeting-emotions:
+    // closest 0.72 m without them, 0.89 m with).
+    Scenario file = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    const Scenario with_rules = file;
+    file.give_way = false;
+    file.reciprocal_sides = false;
+    SimulationOptions off;
+    off.navigation.give_way = false;
+    off.navigation.reciprocal_sides = false;
+    Simulation by_file(*model_, file, *maps_), by_options(*model_, with_rules, *maps_, off),
+        on(*model_, with_rules, *maps_);
+    run(by_file, file.duration_s);
+    run(by_options, file.duration_s);
+    run(on, file.duration_s);
+    const double a = *by_file.metrics().min_distance_m, b = *by_options.metrics().min_distance_m;
+    qInfo("closest %.3f m without the rules (file), %.3f m (options), %.3f m with them", a, b,
+          *on.metrics().min_distance_m);
+    QCOMPARE(a, b);
+    QVERIFY(std::abs(a - *on.metrics().min_distance_m) > 0.05);
   }
 
   void circleSwapOfAHundredArrives() {
