@@ -2,6 +2,8 @@
 //   synergy bench io [--mb SIZE] [--repeat N] [--json] [FILE.bvh...]
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
 #include <charconv>
 #include <chrono>
 #include <numbers>
@@ -102,7 +104,8 @@ const char* const kBenchHelp =
     "Options:\n"
     "  --mb SIZE       Size of the generated BVH in MB (1..2000, default 50)\n"
     "  --repeat N      Runs per input, the best is reported (1..100, default 3)\n"
-    "  --model MODEL   Model file (maps, runtime, navigation, video; default: the bundled one)\n"
+    "  --model MODEL   Model file (maps, runtime, navigation, video, avoidance; default: the\n"
+    "                  bundled one)\n"
     "  --style NAME    Style whose maps are trained (maps; default normal)\n"
     "  --avatars L     Comma-separated avatar counts (runtime, navigation); one count (video,\n"
     "                  soak, and avoidance of a generated scenario)\n"
@@ -481,6 +484,7 @@ int bench_navigation(const Args& args) {
   if (args.flag("--json")) std::cout << nlohmann::json{{"bench", "navigation"}, {"results", results}}.dump(2) << "\n";
   return 0;
 }
+
 // One scenario run many times from slightly different starts (perturbed_scenario): how robust
 // its collision avoidance is.
 int bench_avoidance(const Args& args) {
@@ -501,23 +505,32 @@ int bench_avoidance(const Args& args) {
   const int threads = std::min(args.integer("--threads", hw, 1, 256), runs);
   std::vector<SimulationMetrics> metrics(static_cast<size_t>(runs));
   std::vector<std::uint64_t> seeds(static_cast<size_t>(runs));
-  double sensing_hz = 0;
+  // The scenario's own problems (a style the model lacks, ...) are reported before any run starts.
+  const double sensing_hz = Simulation(model, base, maps, options).sensing_hz();
   std::atomic<int> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;  // the first run that threw; the others stop taking runs
   auto work = [&] {
-    for (int r = next++; r < runs; r = next++) {
-      const Scenario s = perturbed_scenario(base, r, jitter);
-      Simulation sim(model, s, maps, options);
-      const long long steps = std::llround(s.duration_s / s.dt_s);
-      for (long long k = 0; k < steps; ++k) sim.step(1);
-      metrics[static_cast<size_t>(r)] = sim.metrics();
-      seeds[static_cast<size_t>(r)] = s.seed;
-      if (r == 0) sensing_hz = sim.sensing_hz();
+    try {
+      for (int r = next++; r < runs; r = next++) {
+        const Scenario s = perturbed_scenario(base, r, jitter);
+        Simulation sim(model, s, maps, options);
+        const long long steps = std::llround(s.duration_s / s.dt_s);
+        for (long long k = 0; k < steps; ++k) sim.step(1);
+        metrics[static_cast<size_t>(r)] = sim.metrics();
+        seeds[static_cast<size_t>(r)] = s.seed;
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = runs;
     }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   nlohmann::json results = nlohmann::json::array();
   int with_collisions = 0, missing = 0, worst_run = -1;
   long long collisions = 0;
@@ -897,11 +910,10 @@ int bench_soak(const Args& args) {
 
 int run_bench(const std::vector<std::string>& argv) {
   if (!argv.empty() && argv[0] == "video") return run_bench_video({argv.begin() + 1, argv.end()});
-  Args args(argv, {"--json", "--no-give-way", "--no-reciprocal-sides"}, {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds",
-                                      "--table-phases", "--table-radii", "--sources", "--iterations",
-                                      "--refine", "--seed", "--starts", "--restarts", "--seeds",
-                                      "--perturb", "--simulated-seconds", "--sensing-hz", "--runs", "--jitter",
-                                      "--duration"});
+  Args args(argv, {"--json", "--no-give-way", "--no-reciprocal-sides"},
+            {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds", "--table-phases",
+             "--table-radii", "--sources", "--iterations", "--refine", "--seed", "--starts", "--restarts", "--seeds",
+             "--perturb", "--simulated-seconds", "--sensing-hz", "--runs", "--jitter", "--duration"});
   const char* const kList = "(io, learn, starts, stability, maps, runtime, navigation, soak, video, avoidance)";
   if (args.positional().empty()) throw UsageError(std::string("which benchmark? ") + kList);
   if (args.positional()[0] == "io") return bench_io(args);

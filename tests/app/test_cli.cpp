@@ -332,6 +332,15 @@ class TestCli : public QObject {
     Run neg = run_synergy({"bench", "avoidance", scenario, "--jitter", "-1"});
     QCOMPARE(neg.code, 2);
     QVERIFY2(neg.err.contains("--jitter: -1 is outside 0..100"), qPrintable(neg.err));
+    // A scenario the model cannot run fails before any run starts, with the reason.
+    QTemporaryDir dir;
+    QFile moon_file(dir.path() + "/moon.json");
+    QVERIFY(moon_file.open(QIODevice::WriteOnly));
+    moon_file.write(R"({"format": "synergy-scenario", "version": 1, "avatars": [{"start": [0, 0], "style": "moonwalk"}]})");
+    moon_file.close();
+    Run moon = run_synergy({"bench", "avoidance", moon_file.fileName(), "--runs", "4"});
+    QCOMPARE(moon.code, 1);
+    QVERIFY2(moon.err.contains("moonwalk"), qPrintable(moon.err));
   }
 
   void simulatePrintsMetricsAndExports() {
