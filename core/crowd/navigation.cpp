@@ -35,8 +35,8 @@ namespace {
 // at least min(1, c / norm), the sine of the angle at which a body c off the other's centre is
 // seen: the repeller treats the other as wide as the room needed to pass it, so it still pushes
 // when the other is dead ahead (eq. 12's sin(Delta phi) vanishes there). That raised push goes to
-// the pair's side if the other's offset and relative velocity are given (passing_side), else away from the other's side and exactly ahead to
-// the right: two avatars head-on both keep right.
+// the pair's side if the other's offset and relative velocity are given (passing_side), else
+// away from the other's side, and exactly ahead to the right: two avatars head-on keep right.
 double repulsion(const Eigen::Vector2d& h, const Eigen::Vector2d& u, double norm, double d, double clearance,
                  const NavigationParams& n, const Eigen::Vector2d* pair_offset = nullptr,
                  const Eigen::Vector2d* pair_vrel = nullptr) {
@@ -96,7 +96,7 @@ double h_pcoll(const Eigen::Vector2d& heading, const Eigen::Vector2d& pi, const 
   if (!(heading.dot(u) > 0)) return 0;  // behind: repulsion would give 0 (skip the square root)
   const double d = u.norm();
   if (d > n.pcoll_range_m) return 0;
-  return reciprocal ? repulsion(heading, u, d, d, clearance_m, n, &dij, &vij) : repulsion(heading, u, d, d, clearance_m, n);
+  return repulsion(heading, u, d, d, clearance_m, n, reciprocal ? &dij : nullptr, reciprocal ? &vij : nullptr);
 }
 
 int passing_side(const Eigen::Vector2d& h, const Eigen::Vector2d& offset, const Eigen::Vector2d& vrel,
@@ -105,8 +105,8 @@ int passing_side(const Eigen::Vector2d& h, const Eigen::Vector2d& offset, const 
   if (vv < 1e-12) return 0;
   // The pair's sense of rotation: L > 0 when the other will pass on the left (counter-clockwise
   // about i), the same for both of the pair (offset and vrel both change sign). L / |vrel| is
-  // the signed miss distance; a miss up to `tie` on the right still counts as passing left.
-  // (Compared squared: no square root per neighbour.)
+  // the signed miss distance; a miss up to `tie` on the right still counts as passing left
+  // (compared squared, without a square root).
   const double L = offset.x() * vrel.y() - offset.y() * vrel.x();
   double sense = 1;
   if (L < 0) {
