@@ -35,7 +35,8 @@ const char* const kBenchHelp =
     "       synergy bench stability [--sources J] [--restarts R] [--iterations M] [--refine STEPS] [--seeds K]\n"
     "                               [--perturb EPS] [--json] FILE...\n"
     "       synergy bench maps [--model MODEL] [--style NAME] [--table-phases P] [--table-radii R] [--json]\n"
-    "       synergy bench runtime [--avatars 1,100,1000,10000] [--threads T] [--seconds S] [--json]\n"
+    "       synergy bench runtime [--avatars 1,100,1000,10000] [--threads T] [--seconds S] [--no-foot-lock]\n"
+    "                             [--json]\n"
     "       synergy bench navigation [--avatars 5000,10000] [--threads T] [--seconds S]\n"
     "                                [--sensing-hz HZ] [--no-give-way] [--no-reciprocal-sides] [--json]\n"
     "       synergy bench video [--avatars 50] [--size 1280x720] [--frames 150] [--codec avc1] [--json]\n"
@@ -71,7 +72,8 @@ const char* const kBenchHelp =
     "  runtime     Full crowd steps per second (oscillators + maps + synthesis + kinematics +\n"
     "              propagation) of the bundled model for each avatar count, with 1 and T threads\n"
     "              (default: the machine's cores), each measured for S seconds (default 1), and\n"
-    "              the bytes of state per avatar.\n"
+    "              the bytes of state per avatar. --no-foot-lock leaves out the legs' IK that\n"
+    "              keeps the feet on the floor from sliding in double support.\n"
     "  navigation  Crowd simulation steps (synergy simulate's) of a plaza with one avatar per\n"
     "              25 m2 walking between random goals: milliseconds per step of the neighbour\n"
     "              grid plus navigation (eq. 11-13, emotion, follower, coupling forces), of the\n"
@@ -406,9 +408,12 @@ int bench_runtime(const Args& args) {
   std::size_t bytes = 0;
   std::vector<int> thread_counts = {1};
   if (threads > 1) thread_counts.push_back(threads);
+  CrowdOptions options;
+  options.lock_feet = !args.flag("--no-foot-lock");
+  if (!args.flag("--json")) std::printf("foot locking: %s\n", options.lock_feet ? "on" : "off (--no-foot-lock)");
   for (int n : counts)
     for (int t : thread_counts) {
-      Crowd crowd(m, mixes, maps, n, 1, 2 * m.hip_height);
+      Crowd crowd(m, mixes, maps, n, 1, 2 * m.hip_height, options);
       bytes = crowd.bytes_per_avatar();
       crowd.step(t);  // warm-up
       long steps = 0;
@@ -428,7 +433,8 @@ int bench_runtime(const Args& args) {
   if (args.flag("--json")) {
     std::cout << nlohmann::json{{"results", results}, {"bytes_per_avatar", bytes},
                                 {"fast_vs_libsvm_speedup", speedup},
-                                {"table_vs_libsvm_speedup", timing.table_speedup()}, {"dt_s", CrowdOptions{}.dt}}
+                                {"table_vs_libsvm_speedup", timing.table_speedup()}, {"dt_s", options.dt},
+                                {"foot_lock", options.lock_feet}}
                      .dump(2)
               << "\n";
   } else {
@@ -910,7 +916,7 @@ int bench_soak(const Args& args) {
 
 int run_bench(const std::vector<std::string>& argv) {
   if (!argv.empty() && argv[0] == "video") return run_bench_video({argv.begin() + 1, argv.end()});
-  Args args(argv, {"--json", "--no-give-way", "--no-reciprocal-sides"},
+  Args args(argv, {"--json", "--no-give-way", "--no-reciprocal-sides", "--no-foot-lock"},
             {"--mb", "--repeat", "--model", "--style", "--avatars", "--threads", "--seconds", "--table-phases",
              "--table-radii", "--sources", "--iterations", "--refine", "--seed", "--starts", "--restarts", "--seeds",
              "--perturb", "--simulated-seconds", "--sensing-hz", "--runs", "--jitter", "--duration"});

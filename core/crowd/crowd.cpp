@@ -13,6 +13,7 @@ Crowd::Crowd(const Model& model, std::vector<StyleMix> mixes, const std::vector<
     : model_(model), feet_(foot_contacts(model)), mixes_(std::move(mixes)), maps_(maps), options_(options) {
   if (mixes_.empty() || maps_.size() != 3 || avatars < 0)
     throw std::invalid_argument("Crowd: needs at least one style mix and the 3 sources' maps");
+  feet_.lock = feet_.lock && options_.lock_feet;
   const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(avatars)))));
   oscillators_.resize(static_cast<size_t>(avatars));
   mix_.resize(static_cast<size_t>(avatars));

@@ -27,6 +27,7 @@ struct CrowdOptions {
   double dt = 1.0 / 120;  // simulation step, seconds
   double alpha = 0.5;     // velocity coupling of an avatar's three oscillators (eq. 8)
   DriveParameters drive;
+  bool lock_feet = true;  // the legs' IK keeps feet on the floor from sliding (FootContacts::lock)
 };
 
 class Crowd {

@@ -47,6 +47,70 @@ double foot_heading(const FootContacts& fc, const Pose& pose, int side, int up) 
   return heading_of(world(pose, pts[static_cast<size_t>(fc.toe[static_cast<size_t>(side)])]) - world(pose, pts[0]), up);
 }
 
+constexpr double kSoftReach = 0.01;  // of the leg's length: where its reach is softened
+
+// Moves foot `side` by `shift` (world), keeping its world orientation: two-bone IK on its leg.
+// The knee's angle comes from the law of cosines for the new hip-to-ankle distance (clamped to
+// what the leg can reach), then the hip swings the leg onto the target. `bend` is the knee's
+// bending axis for a straight leg (its forward-bent sense). The joints below the foot follow
+// it; the hip, knee and foot rotations are written to the clip. Returns how far the foot rose
+// (where the leg could not reach).
+double shift_foot(const Skeleton& sk, const FootContacts& fc, int side, const Eigen::Vector3d& shift,
+                  const Eigen::Vector3d& bend, int up, Clip& clip, int frame, Pose& pose) {
+  const size_t f = static_cast<size_t>(side);
+  const int foot = fc.foot[f], knee = fc.knee[f], hip = fc.hip[f];
+  const Eigen::Vector3d H = pose.positions[static_cast<size_t>(hip)];
+  const Eigen::Vector3d K = pose.positions[static_cast<size_t>(knee)];
+  const Eigen::Vector3d A = pose.positions[static_cast<size_t>(foot)];
+  const Eigen::Vector3d u = H - K, v = A - K;
+  const double l1 = u.norm(), l2 = v.norm();
+  Eigen::Vector3d target = A + shift - H;
+  const double reach = target.norm();
+  if (reach < 1e-12 || l1 < 1e-12 || l2 < 1e-12) return 0;
+  // Near full extension the knee's angle changes ever faster with the distance; there the
+  // distance is softened (the foot gives a little instead of the knee snapping), relative to
+  // the leg as posed so that no offset changes nothing.
+  const double full = l1 + l2, soft = kSoftReach * full, start = full - soft;
+  auto soften = [&](double x) { return x <= start ? x : start + soft * (1 - std::exp(-(x - start) / soft)); };
+  const double d0 = (A - H).norm();
+  const double d = std::clamp(d0 + soften(reach) - soften(d0), std::abs(l1 - l2) + 1e-9 * full, (1 - 1e-9) * full);
+  target *= d / reach;
+  // The knee's angle theta0 (between thigh and shank, seen from the knee) in its forward-
+  // bending sense: beyond 180 degrees for a knee bent backward; theta, the angle the law of
+  // cosines gives for d. Its axis is the leg's own where the knee is bent, turning to `bend`
+  // as the leg straightens. The knee turns by theta - theta0, from cosines and sines only.
+  Eigen::Vector3d n = u.cross(v) / (l1 * l2);
+  const double c0 = u.dot(v) / (l1 * l2);
+  double s0 = n.norm();
+  if (n.dot(bend) < 0) {
+    n = -n;
+    s0 = -s0;
+  }
+  constexpr double kStraight = 0.1;  // sine of the knee's bend below which `bend` takes over
+  if (const double sn = n.norm(); sn < kStraight) n += (kStraight - sn) / kStraight * bend;
+  n.normalize();
+  const double c = std::clamp((l1 * l1 + l2 * l2 - d * d) / (2 * l1 * l2), -1.0, 1.0), s = std::sqrt(1 - c * c);
+  const double cos_turn = std::clamp(c * c0 + s * s0, -1.0, 1.0), sin_turn = s * c0 - c * s0;
+  // Rotating the shank about n by a positive angle opens the knee (moves it away from the thigh).
+  const double half_sin = std::copysign(std::sqrt((1 - cos_turn) / 2), sin_turn);
+  const Eigen::Quaterniond knee_turn(std::sqrt((1 + cos_turn) / 2), half_sin * n.x(), half_sin * n.y(), half_sin * n.z());
+  const Eigen::Vector3d ankle = K + knee_turn * v;
+  const Eigen::Quaterniond swing = Eigen::Quaterniond::FromTwoVectors(ankle - H, target);
+  const int parent = sk.joints[static_cast<size_t>(hip)].parent;
+  const Eigen::Quaterniond foot_world = pose.orientations[static_cast<size_t>(foot)];
+  Eigen::Quaterniond& thigh = pose.orientations[static_cast<size_t>(hip)];
+  Eigen::Quaterniond& shank = pose.orientations[static_cast<size_t>(knee)];
+  thigh = swing * thigh;
+  shank = swing * knee_turn * shank;
+  pose.positions[static_cast<size_t>(knee)] = H + swing * (K - H);
+  const Eigen::Vector3d moved = H + target - A;
+  for (int j : fc.below_foot[f]) pose.positions[static_cast<size_t>(j)] += moved;
+  clip.rotation(frame, hip) = (parent >= 0 ? pose.orientations[static_cast<size_t>(parent)].conjugate() * thigh : thigh).normalized();
+  clip.rotation(frame, knee) = (thigh.conjugate() * shank).normalized();
+  clip.rotation(frame, foot) = (shank.conjugate() * foot_world).normalized();
+  return moved(up);
+}
+
 }  // namespace
 
 Eigen::Vector3d contact_position(const FootContacts& fc, const Pose& pose, int side, int k) {
@@ -110,7 +174,27 @@ FootContacts foot_contacts(const Model& m) {
     }
     fc.points[static_cast<size_t>(side)] = std::move(pts);
     fc.toe[static_cast<size_t>(side)] = toe;
+    // The leg: the foot's parent is the knee, the knee's the hip, below the pelvis.
+    const auto& joints = m.skeleton.joints;
+    const int knee = foot >= 0 ? joints[static_cast<size_t>(foot)].parent : -1;
+    const int hip = knee >= 0 ? joints[static_cast<size_t>(knee)].parent : -1;
+    if (hip >= 0 && hip != m.pelvis && knee != m.pelvis) {
+      fc.knee[static_cast<size_t>(side)] = knee;
+      fc.hip[static_cast<size_t>(side)] = hip;
+    }
+    std::vector<char> below(joints.size(), 0);
+    for (size_t j = 0; j < joints.size(); ++j) {
+      const int p = joints[j].parent;
+      below[j] = static_cast<int>(j) == foot || (p >= 0 && below[static_cast<size_t>(p)]);
+      if (below[j]) fc.below_foot[static_cast<size_t>(side)].push_back(static_cast<int>(j));
+    }
   }
+  // In hip heights: a foot locks from 4 % above the floor (3.6 cm for a 90 cm hip), lets go
+  // when it rises above 2 % (1.8 cm) lifting off, and is never put more than 10 % away.
+  fc.lock_height = 0.04 * m.hip_height;
+  fc.release_height = 0.02 * m.hip_height;
+  fc.max_offset = 0.1 * m.hip_height;
+  fc.lock = fc.lock_height > 0 && fc.hip[0] >= 0 && fc.hip[1] >= 0;
   return fc;
 }
 
@@ -135,6 +219,8 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
     below = heap_mask.data();
   }
   mark_below(sk, m.pelvis, below);
+  const int held = s.side;  // the foot held by this frame's correction
+  const Eigen::Vector2d ground_before = s.ground;
   if (s.side >= 0) {
     // Hold the contact of the frame before: turn about the vertical through that point so the
     // stance foot keeps its heading, and move the point back to its anchor; applied to the
@@ -198,10 +284,16 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
   const bool any_planted = planted[0] || planted[1];
   int side = 0, point = 0;
   double low_foot = 1e300, low_candidate = 1e300;
+  std::array<double, 2> low_of{1e300, 1e300};  // each foot's lowest point
+  std::array<int, 2> lowest{0, 0};
   for (int f = 0; f < 2; ++f)
     for (size_t k = 0; k < fc.points[static_cast<size_t>(f)].size(); ++k) {
       const double h = point_at(f, k)(up);
       low_foot = std::min(low_foot, h);
+      if (h < low_of[static_cast<size_t>(f)]) {
+        low_of[static_cast<size_t>(f)] = h;
+        lowest[static_cast<size_t>(f)] = static_cast<int>(k);
+      }
       if ((planted[static_cast<size_t>(f)] || !any_planted) && h < low_candidate) {
         low_candidate = h;
         side = f;
@@ -218,9 +310,61 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
     s.point = point;
     s.anchor = ground_of(point_at(side, static_cast<size_t>(point)), up);
   }
-  // Lowest point (joints, End Sites and heels) on the floor (height 0).
+  // Foot locking: each foot's offset cancels the share w of its lowest point's motion since
+  // the frame before (the same point followed) and fades by the share 1 - w. w moves toward
+  // 1 while the foot is locked and toward 0 while it is not, at a limited rate.
+  if (fc.lock) {
+    const double pelvis_step = (s.ground - ground_before).norm();
+    const double dt = clip.frame_time_s;
+    const double fade = dt > 0 && fc.fade_s > 0 ? std::min(1.0, dt / fc.fade_s) : 1;
+    const double ramp = dt > 0 && fc.ramp_s > 0 ? dt / fc.ramp_s : 1;
+    for (int f = 0; f < 2; ++f) {
+      const size_t i = static_cast<size_t>(f);
+      Eigen::Vector2d step = Eigen::Vector2d::Zero();
+      if (s.track_point[i] >= 0) step = ground_of(point_at(f, static_cast<size_t>(s.track_point[i])), up) - s.track_at[i];
+      const double lift = low_of[i] - low_foot;
+      bool& locked = s.locked[i];
+      if (f == held)
+        locked = true;
+      else if (locked)  // until it swings, rises, or is lifting off
+        locked = planted[i] && lift <= fc.lock_height && !(lift > fc.release_height && lift > s.last_lift[i]);
+      else  // touching down
+        locked = planted[i] && lift <= fc.lock_height && step.norm() <= fc.lock_fast * pelvis_step;
+      double& w = s.lock_weight[i];
+      w = locked ? std::min(1.0, w + ramp) : std::max(0.0, w - ramp);
+      Eigen::Vector2d o = s.foot_offset[i] * (1 - (1 - w) * fade) - w * step;
+      if (const double len = o.norm(); len > fc.max_offset) o *= fc.max_offset / len;
+      s.foot_offset[i] = o;
+      s.last_lift[i] = lift;
+      s.track_point[i] = lowest[i];
+      s.track_at[i] = ground_of(point_at(f, static_cast<size_t>(lowest[i])), up);
+    }
+  }
   double low = low_foot;
+  if (fc.lock) {
+    // The legs' IK, before the height is set (a leg that cannot reach lifts its foot). A
+    // straight knee bends forward: about heading x up.
+    Eigen::Vector3d forward3 = Eigen::Vector3d::Zero(), up3 = Eigen::Vector3d::Zero();
+    forward3(a0) = ahead.x();
+    forward3(a1) = ahead.y();
+    up3(up) = 1;
+    const Eigen::Vector3d bend = forward3.cross(up3);
+    const double tiny = 1e-9 * m.hip_height;
+    for (int f = 0; f < 2; ++f) {
+      const Eigen::Vector2d& o = s.foot_offset[static_cast<size_t>(f)];
+      if (o.squaredNorm() <= tiny * tiny) continue;
+      Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+      shift(a0) = o.x();
+      shift(a1) = o.y();
+      low_of[static_cast<size_t>(f)] += shift_foot(sk, fc, f, shift, bend, up, clip, frame, pose);
+    }
+    low = std::min(low_of[0], low_of[1]);
+  }
+  // Lowest point (joints, End Sites and heels) on the floor (height 0). Only the figure, the
+  // pelvis and below, counts: joints above it stay at rest where the skeleton puts them (a
+  // BVH ROOT at the origin above the hips would otherwise hold a figure up in the air).
   for (int j = 0; j < n; ++j) {
+    if (!below[j]) continue;
     low = std::min(low, pose.positions[static_cast<size_t>(j)](up));
     if (const auto& site = sk.joints[static_cast<size_t>(j)].end_site)
       low = std::min(low, (pose.positions[static_cast<size_t>(j)] + pose.orientations[static_cast<size_t>(j)] * (*site))(up));

@@ -13,6 +13,18 @@
 // point becomes the contact (anchored where it is); a switch from heel to toe, or from one foot
 // to the other, therefore loses no motion. So the legs, not a painted rotation, move and turn
 // the figure. The height is set so the lowest point of the figure touches the floor.
+//
+// That holds one foot. The other slides in double support wherever the synthesized legs do
+// not keep the captured distance between the feet. So each foot also gets an offset from
+// where the pelvis's motion puts it, applied by two-bone IK on its leg (the knee's angle from
+// the law of cosines, bending forward; the hip's swing; the foot's world orientation kept;
+// the hip, knee and foot rotations written back to the clip). Every frame the offset cancels
+// a weight w of the motion of the foot's lowest point: w = 1 for the held foot; for the other
+// w falls smoothly from 1 for a point on the floor that moves slowly to 0 for one a few
+// centimetres up or moving at half the pelvis's speed, and the offset fades while w < 1.
+// So a foot that touches down is caught as it slows, stays put through double support,
+// keeps its offset while it is held (nothing jumps when the held foot changes), and lets the
+// offset go as it lifts off. The pelvis's motion is not changed by any of this.
 #pragma once
 
 #include <Eigen/Core>
@@ -39,6 +51,20 @@ struct FootContacts {
   std::array<int, 2> foot{-1, -1};  // the model's foot joints
   std::array<std::vector<ContactPoint>, 2> points;
   std::array<int, 2> toe{0, 0};
+  // Foot locking (see propagate_frame): the leg of each foot, the foot's joint and the joints
+  // below it. A foot that is not swinging locks when its lowest point is within `lock_height`
+  // (units) of the feet's lowest and moves at most `lock_fast` times the pelvis's speed. It
+  // stays locked until it swings, rises above `lock_height`, or rises above `release_height`
+  // going up (lifting off). The lock's weight follows in `ramp_s`; an unlocked foot's offset
+  // fades with the time constant `fade_s` and is never longer than `max_offset` (units).
+  // `lock` false, or a leg that is not hip-knee-foot below the pelvis, turns locking off.
+  bool lock = true;
+  std::array<int, 2> knee{-1, -1}, hip{-1, -1};
+  std::array<std::vector<int>, 2> below_foot;
+  double lock_height = 0, release_height = 0, max_offset = 0;
+  double lock_fast = 0.5;
+  double ramp_s = 0.025;
+  double fade_s = 0.2;
 };
 
 // The feet of `model` as contact points. Capture skeletons put the ankle well above the floor
@@ -62,6 +88,16 @@ struct PropagationState {
   // Each foot's centre relative to the pelvis, along the heading, in the frame before (units);
   // NaN before the first frame.
   std::array<double, 2> forward{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  // Foot locking, per foot: where the legs' IK puts the foot relative to where the pelvis's
+  // motion puts it (floor coordinates, units); the foot's lowest point in the frame before
+  // (-1 before the first frame), where the pelvis's motion had put it and its height above
+  // the feet's lowest; whether the foot is locked, and the lock's weight.
+  std::array<Eigen::Vector2d, 2> foot_offset{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  std::array<int, 2> track_point{-1, -1};
+  std::array<Eigen::Vector2d, 2> track_at{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  std::array<double, 2> last_lift{0, 0};
+  std::array<bool, 2> locked{false, false};
+  std::array<double, 2> lock_weight{0, 0};
 };
 
 // Poses frame `frame` of `clip` from `signals` and advances the state. `pose` receives the

@@ -292,6 +292,21 @@ class TestCli : public QObject {
     QVERIFY(o["mb_per_s"].toDouble() > 0);
   }
 
+  void benchRuntimeReportsFootLocking() {
+    // The crowd's steps with the legs' foot locking (the default) and without it.
+    for (bool off : {false, true}) {
+      QStringList a{"bench", "runtime", "--avatars", "20", "--threads", "1", "--seconds", "0.05", "--json"};
+      if (off) a << "--no-foot-lock";
+      Run r = run_synergy(a);
+      QCOMPARE(r.code, 0);
+      const QJsonObject o = QJsonDocument::fromJson(r.out.toUtf8()).object();
+      QCOMPARE(o["foot_lock"].toBool(), !off);
+      const QJsonArray results = o["results"].toArray();
+      QCOMPARE(results.size(), 1);
+      QVERIFY(results[0].toObject()["avatar_steps_per_s"].toDouble() > 0);
+    }
+  }
+
   void benchAvoidanceSummarisesPerturbedRuns() {
     // Three whole runs of meeting-emotions: run 0 as bundled (the same closest approach that
     // synergy simulate reports), runs 1 and 2 with the seed + 1, + 2 and moved starts.

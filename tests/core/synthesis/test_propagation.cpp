@@ -3,6 +3,7 @@
 #include <QtTest>
 #include <numbers>
 
+#include "mocap/analysis.h"
 #include "mocap/signals.h"
 #include "synthesis/propagation.h"
 #include "synthesis/synthesis.h"
@@ -20,10 +21,18 @@ struct Walk {
   double speed = 0;              // units/s after the first cycle
   double turn_deg_per_cycle = 0;
   double worst_slide = 0;        // largest step of the held contact point while it is held
-  double worst_floor = 0;        // largest |lowest point height|
+  double worst_floor = 0;        // largest |height of the figure's lowest point|
+  // Each foot's lowest point followed while the foot stands (within 1 % of the hip height of
+  // the feet's lowest in this frame and the one before, slower than half the walking speed):
+  // mean horizontal speed, units/s.
+  double floor_slide = 0;
+  int floor_frames = 0;
+  // Largest change of the hip, knee and foot rotations (clip, local) from one frame to the
+  // next, degrees, after the first cycle.
+  double worst_leg_step_deg = 0;
 };
 
-Walk walk_mix(const StyleMix& mix, double cycles) {
+Walk walk_mix(const StyleMix& mix, double cycles, bool lock = true) {
   const Model& m = bundled();
   const std::vector<PhaseMaps> maps = train_maps(m, mix);
   std::vector<OscState> st;
@@ -36,13 +45,23 @@ Walk walk_mix(const StyleMix& mix, double cycles) {
   clip.up_axis = m.up_axis;
   clip.frame_time_s = dt;
   clip.resize(frames);
-  const FootContacts fc = foot_contacts(m);
+  FootContacts fc = foot_contacts(m);
+  fc.lock = lock;
   PropagationState ps;
   Pose pose;
   Eigen::VectorXd x(m.signal_count());
   Eigen::MatrixXd scratch;
   Walk w;
   Eigen::Vector2d start(0, 0), last_foot(0, 0);
+  std::array<Eigen::Vector2d, 2> last_low{};
+  std::array<int, 2> last_low_point{-1, -1};
+  std::vector<double> floor_steps;  // per frame and foot on the floor: the lowest point's step
+  std::vector<char> figure(static_cast<size_t>(clip.joint_count()), 0);  // the pelvis and below
+  for (int j = 0; j < clip.joint_count(); ++j) {
+    const int p = m.skeleton.joints[static_cast<size_t>(j)].parent;
+    figure[static_cast<size_t>(j)] = j == m.pelvis || (p >= 0 && figure[static_cast<size_t>(p)]);
+  }
+  const double on_floor = 0.01 * m.hip_height;
   double start_heading = 0;
   int last_side = -1, last_point = -1;
   for (int f = 0; f < frames; ++f) {
@@ -61,22 +80,52 @@ Walk walk_mix(const StyleMix& mix, double cycles) {
     last_point = ps.point;
     double low = 1e300;
     for (int j = 0; j < clip.joint_count(); ++j)
-      low = std::min({low, pose.positions[static_cast<size_t>(j)](m.up_axis), end_site_position(clip, pose, j)(m.up_axis)});
+      if (figure[static_cast<size_t>(j)])
+        low = std::min({low, pose.positions[static_cast<size_t>(j)](m.up_axis), end_site_position(clip, pose, j)(m.up_axis)});
+    std::array<double, 2> foot_low{1e300, 1e300};
+    std::array<int, 2> foot_point{0, 0};
     for (int side = 0; side < 2; ++side)
-      for (size_t k = 0; k < fc.points[static_cast<size_t>(side)].size(); ++k)
-        low = std::min(low, contact_position(fc, pose, side, static_cast<int>(k))(m.up_axis));
+      for (size_t k = 0; k < fc.points[static_cast<size_t>(side)].size(); ++k) {
+        const double h = contact_position(fc, pose, side, static_cast<int>(k))(m.up_axis);
+        low = std::min(low, h);
+        if (h < foot_low[static_cast<size_t>(side)]) {
+          foot_low[static_cast<size_t>(side)] = h;
+          foot_point[static_cast<size_t>(side)] = static_cast<int>(k);
+        }
+      }
     w.worst_floor = std::max(w.worst_floor, std::abs(low));
+    // The feet on the floor: how fast their lowest points move.
+    for (int side = 0; side < 2; ++side) {
+      const size_t i = static_cast<size_t>(side);
+      const bool down = foot_low[i] - low <= on_floor;
+      if (f > settle && down && last_low_point[i] >= 0) {
+        const Eigen::Vector2d now = ground_of(contact_position(fc, pose, side, last_low_point[i]), m.up_axis);
+        floor_steps.push_back((now - last_low[i]).norm() / dt);
+      }
+      last_low_point[i] = down ? foot_point[i] : -1;
+      last_low[i] = ground_of(contact_position(fc, pose, side, foot_point[i]), m.up_axis);
+    }
+    if (f > settle)
+      for (int side = 0; side < 2; ++side)
+        for (int j : {fc.hip[static_cast<size_t>(side)], fc.knee[static_cast<size_t>(side)], fc.foot[static_cast<size_t>(side)]})
+          w.worst_leg_step_deg = std::max(w.worst_leg_step_deg, clip.rotation(f, j).angularDistance(clip.rotation(f - 1, j)) * 180 / std::numbers::pi);
     for (auto& o : st) o = step_vdp(o, osc, dt);
   }
   const double secs = (frames - settle) * dt;
   w.speed = (ps.ground - start).norm() / secs;
+  for (double v : floor_steps)
+    if (v < 0.5 * w.speed) {
+      w.floor_slide += v;
+      ++w.floor_frames;
+    }
+  if (w.floor_frames) w.floor_slide /= w.floor_frames;
   w.turn_deg_per_cycle = (ps.heading_rad - start_heading) * 180 / std::numbers::pi / (secs / period);
   return w;
 }
 
-Walk walk(const char* style, double cycles) {
+Walk walk(const char* style, double cycles, bool lock = true) {
   const Model& m = bundled();
-  return walk_mix(style_mix(m, m.find_style(style)), cycles);
+  return walk_mix(style_mix(m, m.find_style(style)), cycles, lock);
 }
 
 }  // namespace
@@ -85,14 +134,44 @@ class TestPropagation : public QObject {
   Q_OBJECT
  private Q_SLOTS:
   void stanceFootHoldsAndFigureStandsOnTheFloor() {
+    // The held contact does not move: exactly so without foot locking (the pelvis holds it);
+    // with it, the held foot keeps a constant IK offset and moves only where its leg cannot
+    // reach (here at most a fraction of a millimetre in a frame).
+    const Walk plain = walk("sad", 4, false);
+    QVERIFY2(plain.worst_slide < 1e-6, qPrintable(QString::number(plain.worst_slide)));
     const Walk w = walk("sad", 4);
-    QVERIFY2(w.worst_slide < 1e-6, qPrintable(QString::number(w.worst_slide)));
+    QVERIFY2(w.worst_slide < 0.05, qPrintable(QString::number(w.worst_slide)));
+    // The figure's lowest point is on the floor. The bundled skeleton has a ROOT at the origin
+    // above the hips; it is not part of the figure and used to hold it up (7 cm for giant).
+    QVERIFY2(plain.worst_floor < 1e-6, qPrintable(QString::number(plain.worst_floor)));
     QVERIFY2(w.worst_floor < 1e-6, qPrintable(QString::number(w.worst_floor)));
+    QVERIFY2(walk("giant", 3).worst_floor < 1e-6, "giant floats");
     // Sad walking: the captured speed is reproduced.
     const Model& m = bundled();
     const double captured = m.styles[m.find_style("sad")].speed;
     qInfo("sad: %.1f units/s (captured %.1f), turning %.1f deg/cycle", w.speed, captured, w.turn_deg_per_cycle);
     QVERIFY(std::abs(w.speed / captured - 1) < 0.15);
+  }
+
+  void lockedFeetDoNotSlide() {
+    // Issue 4's foot skate: in double support the foot that is not held slid wherever the
+    // 3-source legs do not keep the captured distance between the feet. Locked by IK, the
+    // feet on the floor stay put, and the legs move no faster than without the lock.
+    for (const char* style : {"sad", "old", "normal"}) {
+      const Walk plain = walk(style, 4, false), locked = walk(style, 4);
+      const double cm = 100 * guess_metres_per_unit(bundled().hip_height);
+      qInfo("%s: feet on the floor slide %.2f cm/s (%d frames) without the lock, %.2f cm/s (%d) with it; "
+            "largest leg rotation step %.2f / %.2f deg",
+            style, plain.floor_slide * cm, plain.floor_frames, locked.floor_slide * cm, locked.floor_frames,
+            plain.worst_leg_step_deg, locked.worst_leg_step_deg);
+      QVERIFY(locked.floor_frames > 0);
+      QVERIFY2(locked.floor_slide * cm < 0.5, style);
+      QVERIFY2(locked.floor_slide < 0.5 * plain.floor_slide, style);
+      QVERIFY2(locked.worst_leg_step_deg < 1.1 * plain.worst_leg_step_deg + 0.05, style);
+      // The pelvis's path is the propagation's, not the lock's.
+      QCOMPARE(locked.speed, plain.speed);
+      QCOMPARE(locked.turn_deg_per_cycle, plain.turn_deg_per_cycle);
+    }
   }
 
   void shufflingGaitWalksForward() {
