@@ -14,11 +14,11 @@ namespace {
 
 double wrap(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
-// Marks the pelvis and the joints below it (parents precede children: one pass).
-void mark_below(const Skeleton& s, int pelvis, char* below) {
+// Marks `root` and the joints below it (parents precede children: one pass).
+void mark_below(const Skeleton& s, int root, char* below) {
   for (size_t j = 0; j < s.joints.size(); ++j) {
     const int p = s.joints[j].parent;
-    below[j] = static_cast<int>(j) == pelvis || (p >= 0 && below[static_cast<size_t>(p)]);
+    below[j] = static_cast<int>(j) == root || (p >= 0 && below[static_cast<size_t>(p)]);
   }
 }
 
@@ -183,11 +183,9 @@ FootContacts foot_contacts(const Model& m) {
       fc.hip[static_cast<size_t>(side)] = hip;
     }
     std::vector<char> below(joints.size(), 0);
-    for (size_t j = 0; j < joints.size(); ++j) {
-      const int p = joints[j].parent;
-      below[j] = static_cast<int>(j) == foot || (p >= 0 && below[static_cast<size_t>(p)]);
+    mark_below(m.skeleton, foot, below.data());
+    for (size_t j = 0; j < joints.size(); ++j)
       if (below[j]) fc.below_foot[static_cast<size_t>(side)].push_back(static_cast<int>(j));
-    }
   }
   // In hip heights: a foot locks from 4 % above the floor (3.6 cm for a 90 cm hip), lets go
   // when it rises above 2 % (1.8 cm) lifting off, and is never put more than 10 % away.
