@@ -281,6 +281,28 @@ void PhaseMaps::predict(const Eigen::Vector2d& input, Eigen::Ref<Eigen::VectorXd
   }
 }
 
+namespace {
+
+// Signals i0 .. i0 + W - 1 of predict_table: the weighted sum over the radius nodes of both
+// direction nodes' values (a, b) and derivatives (a + I, b + I). W is fixed so that the
+// compiler keeps the sums in vector registers.
+template <int W>
+[[gnu::always_inline]] inline void table_block(const TableValue* a0, const TableValue* b0, size_t stride, int I,
+                                               int np, const float* wa, const float* wb, const float* wda,
+                                               const float* wdb, int i0, double* out) {
+  float acc[W] = {};
+  for (int l = 0; l < np; ++l) {
+    const TableValue* a = a0 + static_cast<size_t>(l) * stride + static_cast<size_t>(i0);
+    const TableValue* b = b0 + static_cast<size_t>(l) * stride + static_cast<size_t>(i0);
+    const float ka = wa[l], kb = wb[l], kda = wda[l], kdb = wdb[l];
+    for (int v = 0; v < W; ++v) acc[v] += ka * a[v] + kb * b[v] + kda * a[I + v] + kdb * b[I + v];
+  }
+  // Eigen's fixed-size packets: the compiler's -O2 vectoriser leaves this conversion scalar.
+  Eigen::Map<Eigen::Matrix<double, W, 1>>(out + i0) = Eigen::Map<const Eigen::Matrix<float, W, 1>>(acc).template cast<double>();
+}
+
+}  // namespace
+
 // Compiled twice: for x86-64-v3 (AVX2) where the processor has it, and the baseline.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
@@ -306,11 +328,19 @@ void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
   const double sr = (c - d.r_min) / (d.r_max - d.r_min) * (d.tr - 1);  // in node units
   const int l0 = std::clamp(static_cast<int>(std::floor(sr)) - (np - 2) / 2, 0, d.tr - np);
   double lag[4];
-  for (int l = 0; l < np; ++l) {
-    double v = 1;
-    for (int q = 0; q < np; ++q)
-      if (q != l) v *= (sr - l0 - q) / (l - q);
-    lag[l] = v;
+  if (const double s = sr - l0; np == 4) {  // the basis through nodes 0..3, written out
+    const double s1 = s - 1, s2 = s - 2, s3 = s - 3;
+    lag[0] = -(s1 * s2 * s3) * (1.0 / 6);
+    lag[1] = s * s2 * s3 * 0.5;
+    lag[2] = -(s * s1 * s3) * 0.5;
+    lag[3] = s * s1 * s2 * (1.0 / 6);
+  } else {
+    for (int l = 0; l < np; ++l) {
+      double v = 1;
+      for (int q = 0; q < np; ++q)
+        if (q != l) v *= (s - q) / (l - q);
+      lag[l] = v;
+    }
   }
   // Cubic Hermite basis in t.
   const double t2 = t * t, t3 = t2 * t;
@@ -319,8 +349,8 @@ void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
   const TableValue* a0 = &d.table[(static_cast<size_t>(k0) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) * stride];
   const TableValue* b0 = &d.table[(static_cast<size_t>(k1) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) * stride];
   // Single precision like the table (its rounding, ~1e-7 of a unit source, is far below the
-  // interpolation error); blocks of 8 signals with all terms in one pass so the compiler
-  // vectorises them.
+  // interpolation error); blocks of 32 and then 8 signals with all terms in one pass so the
+  // compiler vectorises them.
   float wa[4], wb[4], wda[4], wdb[4];
   for (int l = 0; l < np; ++l) {
     wa[l] = static_cast<float>(lag[l] * h00);
@@ -329,15 +359,8 @@ void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
     wdb[l] = static_cast<float>(lag[l] * h11);
   }
   int i0 = 0;
-  for (; i0 + 8 <= I; i0 += 8) {
-    float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    for (int l = 0; l < np; ++l) {
-      const TableValue* a = a0 + static_cast<size_t>(l) * stride + i0;
-      const TableValue* b = b0 + static_cast<size_t>(l) * stride + i0;
-      for (int v = 0; v < 8; ++v) acc[v] += wa[l] * a[v] + wb[l] * b[v] + wda[l] * a[I + v] + wdb[l] * b[I + v];
-    }
-    for (int v = 0; v < 8; ++v) out[i0 + v] = acc[v];
-  }
+  for (; i0 + 32 <= I; i0 += 32) table_block<32>(a0, b0, stride, I, np, wa, wb, wda, wdb, i0, out);
+  for (; i0 + 8 <= I; i0 += 8) table_block<8>(a0, b0, stride, I, np, wa, wb, wda, wdb, i0, out);
   for (; i0 < I; ++i0) {
     float acc = 0;
     for (int l = 0; l < np; ++l) {

@@ -1,21 +1,27 @@
 #include "mocap/kinematics.h"
 
+#include "mocap/rotation.h"
+
 namespace synergy {
 
 void forward_kinematics(const Clip& clip, int frame, Pose& out) {
   const int n = clip.joint_count();
   out.positions.resize(static_cast<size_t>(n));
   out.orientations.resize(static_cast<size_t>(n));
+  if (n == 0) return;
+  const Joint* joints = clip.skeleton.joints.data();
+  const Eigen::Vector3d* t = &clip.translation(frame, 0);
+  const Eigen::Quaterniond* r = &clip.rotation(frame, 0);
+  Eigen::Vector3d* P = out.positions.data();
+  Eigen::Quaterniond* Q = out.orientations.data();
   for (int j = 0; j < n; ++j) {
-    const int p = clip.skeleton.joints[static_cast<size_t>(j)].parent;
-    const Eigen::Vector3d& t = clip.translation(frame, j);
-    const Eigen::Quaterniond& r = clip.rotation(frame, j);
+    const int p = joints[j].parent;
     if (p < 0) {
-      out.positions[j] = t;
-      out.orientations[j] = r;
+      P[j] = t[j];
+      Q[j] = r[j];
     } else {
-      out.positions[j] = out.positions[p] + out.orientations[p] * t;
-      out.orientations[j] = out.orientations[p] * r;
+      P[j] = P[p] + rotate(Q[p], t[j]);
+      Q[j] = Q[p] * r[j];
     }
   }
 }

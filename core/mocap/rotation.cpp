@@ -80,12 +80,13 @@ Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v) {
   // 13 % of a step through sin/cos); tests/core/mocap/test_rotation.cpp compares it with
   // Eigen's AngleAxis.
   static constexpr auto taylor = [] {
-    std::array<std::array<double, 12>, 2> k{};  // k[0][n] = (-1)^n / (2n)!, k[1][n] = (-1)^n / (2n+1)!
+    // taylor[n] = {(-1)^n / (2n)!, (-1)^n / (2n+1)!}: both series side by side, so that one
+    // two-lane operation advances both (the same operations per lane as one at a time).
+    std::array<std::array<double, 2>, 12> k{};
     double f = 1;
     for (int n = 0; n < 12; ++n) {
       if (n > 0) f *= -static_cast<double>(2 * n - 1) * static_cast<double>(2 * n);
-      k[0][static_cast<size_t>(n)] = 1 / f;
-      k[1][static_cast<size_t>(n)] = 1 / (f * static_cast<double>(2 * n + 1));
+      k[static_cast<size_t>(n)] = {1 / f, 1 / (f * static_cast<double>(2 * n + 1))};
     }
     return k;
   }();
@@ -94,12 +95,11 @@ Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v) {
     // Estrin's scheme (pairs, then pairs of pairs), not Horner's: a short chain of dependent
     // operations, so the joints of a pose overlap.
     const double x2 = 0.25 * t2, x4 = x2 * x2, x8 = x4 * x4;
-    auto series = [&](const std::array<double, 12>& k) {
-      const double p0 = k[0] + k[1] * x2, p1 = k[2] + k[3] * x2, p2 = k[4] + k[5] * x2;
-      const double p3 = k[6] + k[7] * x2, p4 = k[8] + k[9] * x2, p5 = k[10] + k[11] * x2;
-      return (p0 + p1 * x4) + x8 * ((p2 + p3 * x4) + x8 * (p4 + p5 * x4));
-    };
-    const double c = series(taylor[0]), s = series(taylor[1]);
+    auto k = [](int n) { return Eigen::Map<const Eigen::Array2d>(taylor[static_cast<size_t>(n)].data()); };
+    const Eigen::Array2d p0 = k(0) + k(1) * x2, p1 = k(2) + k(3) * x2, p2 = k(4) + k(5) * x2;
+    const Eigen::Array2d p3 = k(6) + k(7) * x2, p4 = k(8) + k(9) * x2, p5 = k(10) + k(11) * x2;
+    const Eigen::Array2d series = (p0 + p1 * x4) + x8 * ((p2 + p3 * x4) + x8 * (p4 + p5 * x4));
+    const double c = series[0], s = series[1];
     const double h = 0.5 * s;  // sin(angle / 2) / angle
     return Eigen::Quaterniond(c, h * v.x(), h * v.y(), h * v.z());
   }

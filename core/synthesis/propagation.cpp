@@ -38,13 +38,33 @@ std::vector<ContactPoint> foot_points(const Skeleton& s, int foot) {
 }
 
 Eigen::Vector3d world(const Pose& pose, const ContactPoint& c) {
-  return pose.positions[static_cast<size_t>(c.joint)] + pose.orientations[static_cast<size_t>(c.joint)] * c.local;
+  return pose.positions[static_cast<size_t>(c.joint)] + rotate(pose.orientations[static_cast<size_t>(c.joint)], c.local);
 }
 
 // Heading of the foot: from its heel to its toe, on the floor.
 double foot_heading(const FootContacts& fc, const Pose& pose, int side, int up) {
   const auto& pts = fc.points[static_cast<size_t>(side)];
   return heading_of(world(pose, pts[static_cast<size_t>(fc.toe[static_cast<size_t>(side)])]) - world(pose, pts[0]), up);
+}
+
+// turn * q for a rotation `turn` about the world axis `up` (turn.vec() has only its up
+// component): the Hamilton product without its zero terms, which leaves every sum the same.
+template <int Up>
+[[gnu::always_inline]] inline Eigen::Quaterniond turned_about(double c, double s, const Eigen::Quaterniond& q) {
+  constexpr int a = (Up + 1) % 3, b = (Up + 2) % 3;
+  const double* v = q.coeffs().data();  // x, y, z, w
+  Eigen::Quaterniond r;
+  double* o = r.coeffs().data();
+  o[3] = c * v[3] - s * v[Up];
+  o[Up] = c * v[Up] + s * v[3];
+  o[a] = c * v[a] - s * v[b];
+  o[b] = c * v[b] + s * v[a];
+  return r;
+}
+
+[[gnu::always_inline]] inline Eigen::Quaterniond turned(const Eigen::Quaterniond& turn, int up, const Eigen::Quaterniond& q) {
+  const double c = turn.w(), s = turn.coeffs()[up];
+  return up == 0 ? turned_about<0>(c, s, q) : up == 1 ? turned_about<1>(c, s, q) : turned_about<2>(c, s, q);
 }
 
 constexpr double kSoftReach = 0.01;  // of the leg's length: where its reach is softened
@@ -94,7 +114,7 @@ double shift_foot(const Skeleton& sk, const FootContacts& fc, int side, const Ei
   // Rotating the shank about n by a positive angle opens the knee (moves it away from the thigh).
   const double half_sin = std::copysign(std::sqrt((1 - cos_turn) / 2), sin_turn);
   const Eigen::Quaterniond knee_turn(std::sqrt((1 + cos_turn) / 2), half_sin * n.x(), half_sin * n.y(), half_sin * n.z());
-  const Eigen::Vector3d ankle = K + knee_turn * v;
+  const Eigen::Vector3d ankle = K + rotate(knee_turn, v);
   const Eigen::Quaterniond swing = Eigen::Quaterniond::FromTwoVectors(ankle - H, target);
   const int parent = sk.joints[static_cast<size_t>(hip)].parent;
   const Eigen::Quaterniond foot_world = pose.orientations[static_cast<size_t>(foot)];
@@ -102,7 +122,7 @@ double shift_foot(const Skeleton& sk, const FootContacts& fc, int side, const Ei
   Eigen::Quaterniond& shank = pose.orientations[static_cast<size_t>(knee)];
   thigh = swing * thigh;
   shank = swing * knee_turn * shank;
-  pose.positions[static_cast<size_t>(knee)] = H + swing * (K - H);
+  pose.positions[static_cast<size_t>(knee)] = H + rotate(swing, K - H);
   const Eigen::Vector3d moved = H + target - A;
   for (int j : fc.below_foot[f]) pose.positions[static_cast<size_t>(j)] += moved;
   clip.rotation(frame, hip) = (parent >= 0 ? pose.orientations[static_cast<size_t>(parent)].conjugate() * thigh : thigh).normalized();
@@ -193,6 +213,8 @@ FootContacts foot_contacts(const Model& m) {
   fc.release_height = 0.02 * m.hip_height;
   fc.max_offset = 0.1 * m.hip_height;
   fc.lock = fc.lock_height > 0 && fc.hip[0] >= 0 && fc.hip[1] >= 0;
+  fc.figure.assign(m.skeleton.joints.size(), 0);
+  mark_below(m.skeleton, m.pelvis, fc.figure.data());
   return fc;
 }
 
@@ -208,15 +230,14 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
   pose_frame(m, x, s.ground, s.heading_rad, clip, frame);
   forward_kinematics(clip, frame, pose);
   const Skeleton& sk = m.skeleton;
-  constexpr int kStack = 256;
-  char stack_mask[kStack];
-  std::vector<char> heap_mask;
-  char* below = stack_mask;
-  if (n > kStack) {
-    heap_mask.resize(static_cast<size_t>(n));
-    below = heap_mask.data();
+  // The figure: the pelvis and the joints below it (foot_contacts marks them once).
+  std::vector<char> own_mask;
+  const char* below = fc.figure.data();
+  if (fc.figure.size() != static_cast<size_t>(n)) {
+    own_mask.resize(static_cast<size_t>(n));
+    mark_below(sk, m.pelvis, own_mask.data());
+    below = own_mask.data();
   }
-  mark_below(sk, m.pelvis, below);
   const int held = s.side;  // the foot held by this frame's correction
   const Eigen::Vector2d ground_before = s.ground;
   if (s.side >= 0) {
@@ -239,7 +260,7 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
     Eigen::Vector3d moved = pelvis_world;
     moved(a0) += s.ground.x() - tp(a0);
     moved(a1) += s.ground.y() - tp(a1);
-    qp = turn * qp;
+    qp = turned(turn, up, qp);
     tp(a0) = s.ground.x();
     tp(a1) = s.ground.y();
     // ...and the same motion of the world pose: about the vertical through the pelvis, then
@@ -250,7 +271,7 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
       const double d0 = p(a0) - pelvis_world(a0), d1 = p(a1) - pelvis_world(a1);
       p(a0) = moved(a0) + c * d0 - sn * d1;
       p(a1) = moved(a1) + sn * d0 + c * d1;
-      pose.orientations[static_cast<size_t>(j)] = turn * pose.orientations[static_cast<size_t>(j)];
+      pose.orientations[static_cast<size_t>(j)] = turned(turn, up, pose.orientations[static_cast<size_t>(j)]);
     }
   }
   // The new contact: the lowest point of the feet that are not swinging forward. The contact
@@ -264,8 +285,7 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
     heap_points.resize(n_points);
     at = heap_points.data();
   }
-  for (size_t k = 0; k < n_points; ++k)
-    at[k] = k < n0 ? contact_position(fc, pose, 0, static_cast<int>(k)) : contact_position(fc, pose, 1, static_cast<int>(k - n0));
+  for (size_t k = 0; k < n_points; ++k) at[k] = world(pose, k < n0 ? fc.points[0][k] : fc.points[1][k - n0]);
   auto point_at = [&](int f, size_t k) -> const Eigen::Vector3d& { return at[f == 0 ? k : n0 + k]; };
   std::array<double, 2> forward{};
   std::array<bool, 2> planted{};
@@ -365,7 +385,7 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
     if (!below[j]) continue;
     low = std::min(low, pose.positions[static_cast<size_t>(j)](up));
     if (const auto& site = sk.joints[static_cast<size_t>(j)].end_site)
-      low = std::min(low, (pose.positions[static_cast<size_t>(j)] + pose.orientations[static_cast<size_t>(j)] * (*site))(up));
+      low = std::min(low, (pose.positions[static_cast<size_t>(j)] + rotate(pose.orientations[static_cast<size_t>(j)], *site))(up));
   }
   clip.translation(frame, m.pelvis)(up) -= low;
   for (int j = 0; j < n; ++j)

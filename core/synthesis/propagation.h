@@ -65,6 +65,8 @@ struct FootContacts {
   double lock_fast = 0.5;
   double ramp_s = 0.025;
   double fade_s = 0.2;
+  // The figure: 1 for the model's pelvis and the joints below it, 0 for the rest.
+  std::vector<char> figure;
 };
 
 // The feet of `model` as contact points. Capture skeletons put the ankle well above the floor

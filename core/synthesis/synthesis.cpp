@@ -84,7 +84,8 @@ void joint_signals_table(const std::vector<PhaseMaps>& maps, const StyleMix& mix
   if (scratch.rows() != I || scratch.cols() != J) scratch.resize(I, J);
   for (int j = 0; j < J; ++j)
     maps[j].predict_table(maps[j].normalise(states[static_cast<size_t>(j)], mix.omega0), scratch.col(j).data());
-  // Eq. 7 column by column (both matrices are column-major I x J).
+  // Eq. 7 column by column (both matrices are column-major I x J). Here, not in predict_table's
+  // AVX2 build, where the compiler would fuse the multiply-adds and change their rounding.
   out = mix.means;
   for (int j = 0; j < J; ++j) out.array() += mix.weights.col(j).array() * scratch.col(j).array();
 }
@@ -92,22 +93,27 @@ void joint_signals_table(const std::vector<PhaseMaps>& maps, const StyleMix& mix
 void pose_frame(const Model& model, const Eigen::VectorXd& x, const Eigen::Vector2d& ground,
                 double heading, Clip& clip, int frame) {
   const int up = model.up_axis;
-  for (int j = 0; j < clip.joint_count(); ++j) {
-    clip.rotation(frame, j) = Eigen::Quaterniond::Identity();
-    clip.translation(frame, j) = model.skeleton.joints[static_cast<size_t>(j)].offset;
+  const int n = clip.joint_count();
+  if (n == 0) return;
+  Eigen::Quaterniond* R = &clip.rotation(frame, 0);
+  Eigen::Vector3d* T = &clip.translation(frame, 0);
+  const Joint* joints = model.skeleton.joints.data();
+  for (int j = 0; j < n; ++j) {
+    R[j] = Eigen::Quaterniond::Identity();
+    T[j] = joints[j].offset;
   }
+  const double* v = x.data();
   for (size_t k = 0; k < model.joints.size(); ++k) {
     const int j = model.joints[k];
-    const Eigen::Vector3d v = x.segment<3>(static_cast<Eigen::Index>(3 * k));
-    Eigen::Quaterniond q = model.reference_rotations[k] * quat_exp(v);
+    Eigen::Quaterniond q = model.reference_rotations[k] * quat_exp(Eigen::Vector3d(v[3 * k], v[3 * k + 1], v[3 * k + 2]));
     if (j == model.pelvis) q = rotation_about(up, heading) * q;  // joints above it are at rest
-    clip.rotation(frame, j) = q;
+    R[j] = q;
   }
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   p((up + 1) % 3) = ground.x();
   p((up + 2) % 3) = ground.y();
   p(up) = x(x.size() - 1) * model.hip_height;
-  clip.translation(frame, model.pelvis) = p;
+  T[model.pelvis] = p;
 }
 
 }  // namespace synergy
