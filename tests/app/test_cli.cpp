@@ -293,9 +293,10 @@ class TestCli : public QObject {
   }
 
   void benchRuntimeReportsFootLocking() {
-    // The crowd's steps with the legs' foot locking (the default) and without it.
+    // The crowd's steps with the legs' foot locking (the default) and without it; each rate
+    // the best of --repeat runs, with their median.
     for (bool off : {false, true}) {
-      QStringList a{"bench", "runtime", "--avatars", "20", "--threads", "1", "--seconds", "0.05", "--json"};
+      QStringList a{"bench", "runtime", "--avatars", "20", "--threads", "1", "--seconds", "0.05", "--repeat", "2", "--json"};
       if (off) a << "--no-foot-lock";
       Run r = run_synergy(a);
       QCOMPARE(r.code, 0);
@@ -303,8 +304,20 @@ class TestCli : public QObject {
       QCOMPARE(o["foot_lock"].toBool(), !off);
       const QJsonArray results = o["results"].toArray();
       QCOMPARE(results.size(), 1);
-      QVERIFY(results[0].toObject()["avatar_steps_per_s"].toDouble() > 0);
+      const QJsonObject res = results[0].toObject();
+      QCOMPARE(res["repeats"].toInt(), 2);
+      QVERIFY(res["median_avatar_steps_per_s"].toDouble() > 0);
+      QVERIFY(res["avatar_steps_per_s"].toDouble() >= res["median_avatar_steps_per_s"].toDouble());
     }
+    // The text names the 1,000,000 target when 10,000 avatars ran on 2 threads, and only then.
+    Run text = run_synergy({"bench", "runtime", "--avatars", "20", "--threads", "2", "--seconds", "0.05", "--repeat", "1"});
+    QCOMPARE(text.code, 0);
+    QVERIFY2(text.out.contains("median of 1"), qPrintable(text.out));
+    QVERIFY2(!text.out.contains("target:"), qPrintable(text.out));
+    Run crowd = run_synergy({"bench", "runtime", "--avatars", "10000", "--threads", "2", "--seconds", "0.05", "--repeat", "1"});
+    QCOMPARE(crowd.code, 0);
+    QVERIFY2(crowd.out.contains(QRegularExpression("target: >= 1000000 avatar-steps/s with 10000 avatars on 2 threads: (met|not met) \\(best [0-9]+\\)")),
+             qPrintable(crowd.out));
   }
 
   void benchAvoidanceSummarisesPerturbedRuns() {
