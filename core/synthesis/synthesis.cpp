@@ -100,7 +100,9 @@ void pose_frame(const Model& model, const Eigen::VectorXd& x, const Eigen::Vecto
   const Joint* joints = model.skeleton.joints.data();
   for (int j = 0; j < n; ++j) {
     R[j] = Eigen::Quaterniond::Identity();
-    T[j] = joints[j].offset;
+    // A crowd's frames keep their offsets from step to step: not rewriting them leaves their
+    // memory clean (nothing to write back).
+    if (T[j] != joints[j].offset) T[j] = joints[j].offset;
   }
   const double* v = x.data();
   for (size_t k = 0; k < model.joints.size(); ++k) {
