@@ -437,7 +437,8 @@ int bench_runtime(const Args& args) {
       results.push_back({{"avatars", n}, {"threads", t}, {"avatar_steps_per_s", best},
                          {"median_avatar_steps_per_s", median}, {"repeats", repeat}});
       if (!args.flag("--json"))
-        std::printf("%6d avatars, %d thread(s): %10.0f avatar-steps/s (%.1f steps/s of the crowd; median of %d: %.0f)\n",
+        std::printf("%6d avatars, %d thread(s): %10.0f avatar-steps/s (%.1f steps/s of the crowd; "
+                    "median of %d: %.0f)\n",
                     n, t, best, best / n, repeat, median);
       if (n == 10000 && t == 2) target_rate = best;
     }

@@ -287,9 +287,10 @@ namespace {
 // direction nodes' values (a, b) and derivatives (a + I, b + I). W is fixed so that the
 // compiler keeps the sums in vector registers.
 template <int W>
-[[gnu::always_inline]] inline void table_block(const TableValue* a0, const TableValue* b0, size_t stride, int I,
-                                               int np, const float* wa, const float* wb, const float* wda,
-                                               const float* wdb, int i0, double* out) {
+[[gnu::always_inline]] inline void table_block(const TableValue* a0, const TableValue* b0,
+                                               size_t stride, int I, int np, const float* wa,
+                                               const float* wb, const float* wda, const float* wdb,
+                                               int i0, double* out) {
   float acc[W] = {};
   for (int l = 0; l < np; ++l) {
     const TableValue* a = a0 + static_cast<size_t>(l) * stride + static_cast<size_t>(i0);
@@ -298,7 +299,8 @@ template <int W>
     for (int v = 0; v < W; ++v) acc[v] += ka * a[v] + kb * b[v] + kda * a[I + v] + kdb * b[I + v];
   }
   // Eigen's fixed-size packets: the compiler's -O2 vectoriser leaves this conversion scalar.
-  Eigen::Map<Eigen::Matrix<double, W, 1>>(out + i0) = Eigen::Map<const Eigen::Matrix<float, W, 1>>(acc).template cast<double>();
+  Eigen::Map<Eigen::Matrix<double, W, 1>>(out + i0) =
+      Eigen::Map<const Eigen::Matrix<float, W, 1>>(acc).template cast<double>();
 }
 
 }  // namespace

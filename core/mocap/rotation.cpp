@@ -95,7 +95,9 @@ Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v) {
     // Estrin's scheme (pairs, then pairs of pairs), not Horner's: a short chain of dependent
     // operations, so the joints of a pose overlap.
     const double x2 = 0.25 * t2, x4 = x2 * x2, x8 = x4 * x4;
-    auto k = [](int n) { return Eigen::Map<const Eigen::Array2d>(taylor[static_cast<size_t>(n)].data()); };
+    auto k = [](int n) {
+      return Eigen::Map<const Eigen::Array2d>(taylor[static_cast<size_t>(n)].data());
+    };
     const Eigen::Array2d p0 = k(0) + k(1) * x2, p1 = k(2) + k(3) * x2, p2 = k(4) + k(5) * x2;
     const Eigen::Array2d p3 = k(6) + k(7) * x2, p4 = k(8) + k(9) * x2, p5 = k(10) + k(11) * x2;
     const Eigen::Array2d series = (p0 + p1 * x4) + x8 * ((p2 + p3 * x4) + x8 * (p4 + p5 * x4));

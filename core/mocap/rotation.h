@@ -36,7 +36,8 @@ Eigen::Quaterniond rotation_about(int up_axis, double angle_rad);
 // q * v for a unit quaternion: Eigen's own formula (the same operations in the same order, so
 // the same result to the bit), always inlined. Eigen's q * v is a call at -O2, and posing a
 // crowd does this dozens of times per avatar and step.
-[[gnu::always_inline]] inline Eigen::Vector3d rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& v) {
+[[gnu::always_inline]] inline Eigen::Vector3d rotate(const Eigen::Quaterniond& q,
+                                                     const Eigen::Vector3d& v) {
   const double x = q.x(), y = q.y(), z = q.z(), w = q.w();
   double u0 = y * v.z() - z * v.y(), u1 = z * v.x() - x * v.z(), u2 = x * v.y() - y * v.x();
   u0 += u0;

@@ -38,7 +38,8 @@ std::vector<ContactPoint> foot_points(const Skeleton& s, int foot) {
 }
 
 Eigen::Vector3d world(const Pose& pose, const ContactPoint& c) {
-  return pose.positions[static_cast<size_t>(c.joint)] + rotate(pose.orientations[static_cast<size_t>(c.joint)], c.local);
+  return pose.positions[static_cast<size_t>(c.joint)] +
+         rotate(pose.orientations[static_cast<size_t>(c.joint)], c.local);
 }
 
 // Heading of the foot: from its heel to its toe, on the floor.
@@ -50,7 +51,8 @@ double foot_heading(const FootContacts& fc, const Pose& pose, int side, int up) 
 // turn * q for a rotation `turn` about the world axis `up` (turn.vec() has only its up
 // component): the Hamilton product without its zero terms, which leaves every sum the same.
 template <int Up>
-[[gnu::always_inline]] inline Eigen::Quaterniond turned_about(double c, double s, const Eigen::Quaterniond& q) {
+[[gnu::always_inline]] inline Eigen::Quaterniond turned_about(double c, double s,
+                                                              const Eigen::Quaterniond& q) {
   constexpr int a = (Up + 1) % 3, b = (Up + 2) % 3;
   const double* v = q.coeffs().data();  // x, y, z, w
   Eigen::Quaterniond r;
@@ -62,9 +64,12 @@ template <int Up>
   return r;
 }
 
-[[gnu::always_inline]] inline Eigen::Quaterniond turned(const Eigen::Quaterniond& turn, int up, const Eigen::Quaterniond& q) {
+[[gnu::always_inline]] inline Eigen::Quaterniond turned(const Eigen::Quaterniond& turn, int up,
+                                                        const Eigen::Quaterniond& q) {
   const double c = turn.w(), s = turn.coeffs()[up];
-  return up == 0 ? turned_about<0>(c, s, q) : up == 1 ? turned_about<1>(c, s, q) : turned_about<2>(c, s, q);
+  return up == 0   ? turned_about<0>(c, s, q)
+         : up == 1 ? turned_about<1>(c, s, q)
+                   : turned_about<2>(c, s, q);
 }
 
 constexpr double kSoftReach = 0.01;  // of the leg's length: where its reach is softened
@@ -271,7 +276,8 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
       const double d0 = p(a0) - pelvis_world(a0), d1 = p(a1) - pelvis_world(a1);
       p(a0) = moved(a0) + c * d0 - sn * d1;
       p(a1) = moved(a1) + sn * d0 + c * d1;
-      pose.orientations[static_cast<size_t>(j)] = turned(turn, up, pose.orientations[static_cast<size_t>(j)]);
+      pose.orientations[static_cast<size_t>(j)] =
+          turned(turn, up, pose.orientations[static_cast<size_t>(j)]);
     }
   }
   // The new contact: the lowest point of the feet that are not swinging forward. The contact
@@ -285,7 +291,8 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
     heap_points.resize(n_points);
     at = heap_points.data();
   }
-  for (size_t k = 0; k < n_points; ++k) at[k] = world(pose, k < n0 ? fc.points[0][k] : fc.points[1][k - n0]);
+  for (size_t k = 0; k < n_points; ++k)
+    at[k] = world(pose, k < n0 ? fc.points[0][k] : fc.points[1][k - n0]);
   auto point_at = [&](int f, size_t k) -> const Eigen::Vector3d& { return at[f == 0 ? k : n0 + k]; };
   std::array<double, 2> forward{};
   std::array<bool, 2> planted{};
@@ -385,7 +392,8 @@ void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::Vector
     if (!below[j]) continue;
     low = std::min(low, pose.positions[static_cast<size_t>(j)](up));
     if (const auto& site = sk.joints[static_cast<size_t>(j)].end_site)
-      low = std::min(low, (pose.positions[static_cast<size_t>(j)] + rotate(pose.orientations[static_cast<size_t>(j)], *site))(up));
+      low = std::min(low, (pose.positions[static_cast<size_t>(j)] +
+                           rotate(pose.orientations[static_cast<size_t>(j)], *site))(up));
   }
   clip.translation(frame, m.pelvis)(up) -= low;
   for (int j = 0; j < n; ++j)

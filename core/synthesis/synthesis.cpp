@@ -107,7 +107,8 @@ void pose_frame(const Model& model, const Eigen::VectorXd& x, const Eigen::Vecto
   const double* v = x.data();
   for (size_t k = 0; k < model.joints.size(); ++k) {
     const int j = model.joints[k];
-    Eigen::Quaterniond q = model.reference_rotations[k] * quat_exp(Eigen::Vector3d(v[3 * k], v[3 * k + 1], v[3 * k + 2]));
+    Eigen::Quaterniond q = model.reference_rotations[k] *
+                           quat_exp(Eigen::Vector3d(v[3 * k], v[3 * k + 1], v[3 * k + 2]));
     if (j == model.pelvis) q = rotation_about(up, heading) * q;  // joints above it are at rest
     R[j] = q;
   }
