@@ -94,6 +94,8 @@ void pose_frame(const Model& model, const Eigen::VectorXd& x, const Eigen::Vecto
                 double heading, Clip& clip, int frame) {
   const int up = model.up_axis;
   const int n = clip.joint_count();
+  if (x.size() < static_cast<Eigen::Index>(3 * model.joints.size() + 1))
+    throw std::invalid_argument("pose_frame: fewer joint signals than the model's joints need");
   if (n == 0) return;
   Eigen::Quaterniond* R = &clip.rotation(frame, 0);
   Eigen::Vector3d* T = &clip.translation(frame, 0);
