@@ -20,11 +20,11 @@
 // the law of cosines, bending forward; the hip's swing; the foot's world orientation kept;
 // the hip, knee and foot rotations written back to the clip). Every frame the offset cancels
 // a weight w of the motion of the foot's lowest point: w = 1 for the held foot; for the other
-// w falls smoothly from 1 for a point on the floor that moves slowly to 0 for one a few
-// centimetres up or moving at half the pelvis's speed, and the offset fades while w < 1.
-// So a foot that touches down is caught as it slows, stays put through double support,
-// keeps its offset while it is held (nothing jumps when the held foot changes), and lets the
-// offset go as it lifts off. The pelvis's motion is not changed by any of this.
+// w ramps to 1 once the foot touches down (not swinging, near the floor, slow: FootContacts'
+// lock rule) and back to 0 once it swings, rises or lifts off, and the offset fades while
+// w < 1. So a foot that touches down is caught, stays put through double support, keeps its
+// offset while it is held (nothing jumps when the held foot changes), and lets the offset go
+// as it lifts off. The pelvis's motion is not changed by any of this.
 #pragma once
 
 #include <Eigen/Core>
