@@ -41,7 +41,8 @@ int run_compare(const std::vector<std::string>& argv) {
   if (a.flag("--json")) {
     std::cout << nlohmann::json{{"anechoic", t.anechoic}, {"pca", t.pca}, {"ica", t.ica}, {"fourier", t.fourier},
                                 {"styles", set.trials.size()}, {"signals", set.signal_count()},
-                                {"per_cycle", o.parameters.per_cycle}}
+                                {"per_cycle", o.parameters.per_cycle},
+                                {"balance_styles", o.parameters.balance_styles}}
                      .dump(2)
               << "\n";
   } else if (a.flag("--csv")) {
@@ -49,8 +50,9 @@ int run_compare(const std::vector<std::string>& argv) {
     for (int k = 0; k < K; ++k)
       std::printf("%d,%.6f,%.6f,%.6f,%.6f\n", k + 1, t.anechoic[k], t.pca[k], t.ica[k], t.fourier[k]);
   } else {
-    std::printf("%zu styles, %d signals%s\n\n", set.trials.size(), set.signal_count(),
-                o.parameters.per_cycle ? ", every cycle a trial" : "");
+    std::printf("%zu styles, %d signals%s%s\n\n", set.trials.size(), set.signal_count(),
+                o.parameters.per_cycle ? ", every cycle a trial" : "",
+                o.parameters.balance_styles ? ", anechoic fits with every trial counted equally" : "");
     std::printf("%10s %9s %9s %9s %9s\n", "components", "anechoic", "pca", "ica", "fourier");
     for (int k = 0; k < K; ++k)
       std::printf("%10d %9.4f %9.4f %9.4f %9.4f\n", k + 1, t.anechoic[k], t.pca[k], t.ica[k], t.fourier[k]);

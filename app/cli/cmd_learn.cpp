@@ -28,7 +28,7 @@ const char* const kLearnHelp =
 int run_learn(const std::vector<std::string>& argv) {
   std::vector<std::string> options = kLearnOptionNames;
   options.insert(options.end(), {"-o", "--output"});
-  Args a(argv, {"--json", "--per-cycle"}, options);
+  Args a(argv, {"--json", "--per-cycle", "--balance-styles"}, options);
   const std::string out = a.has("-o") ? a.value("-o") : a.value("--output");
   if (out.empty()) throw UsageError("no output file (-o MODEL.synergy.json)");
   if (a.positional().empty()) throw UsageError("no input file");
@@ -55,6 +55,7 @@ int run_learn(const std::vector<std::string>& argv) {
                                 {"styles", styles},
                                 {"vaf_table", {{"anechoic", m.vaf_table.anechoic}, {"pca", m.vaf_table.pca},
                                                {"ica", m.vaf_table.ica}, {"fourier", m.vaf_table.fourier}}},
+                                {"balance_styles", m.parameters.balance_styles},
                                 {"seconds", seconds},
                                 {"output", out}}
                      .dump(2)
@@ -64,7 +65,8 @@ int run_learn(const std::vector<std::string>& argv) {
   std::printf("model      %s\n", out.c_str());
   std::printf("sources    %d, %d signals, %d samples per cycle, %d iterations, %.2f s\n",
               m.source_count(), m.signal_count(), m.sample_count(), m.iterations, seconds);
-  std::printf("VAF        %.4f (anechoic, all styles)\n", m.vaf);
+  std::printf("VAF        %.4f (anechoic, all styles pooled%s)\n", m.vaf,
+              m.parameters.balance_styles ? "; fitted with every style counted equally" : "");
   std::printf("           components:");
   for (size_t k = 0; k < m.vaf_table.pca.size(); ++k) std::printf(" %6zu", k + 1);
   std::printf("\n");

@@ -21,6 +21,7 @@ inline LearnOptions learn_options(const Args& a, const std::vector<std::string>&
   p.restarts = a.integer("--restarts", p.restarts, 1, 100);
   p.max_iterations = a.integer("--iterations", p.max_iterations, 1, 100000);
   p.per_cycle = a.flag("--per-cycle");
+  p.balance_styles = a.flag("--balance-styles");
   o.left_foot = a.value("--left-foot");
   o.right_foot = a.value("--right-foot");
   o.load.amc_frame_rate_hz = a.number("--amc-fps", o.load.amc_frame_rate_hz, 1, 10000);
@@ -50,6 +51,8 @@ inline LearnOptions learn_options(const Args& a, const std::vector<std::string>&
     "  --restarts R        Restarts of the demixing, the best is kept (default 6)\n" \
     "  --iterations M      Iteration cap of the demixing (default 150)\n" \
     "  --per-cycle         Fit sources and delays to every cycle as its own trial\n" \
+    "  --balance-styles    Every trial counts equally in the fit (each scaled to the same\n" \
+    "                      variance): small movements fit as well as large ones\n" \
     "  --label A,B,...     Style label per file (empty: from the file name)\n" \
     "  --left-foot NAME    Left foot joint (default: found by name)\n" \
     "  --right-foot NAME   Right foot joint (default: found by name)\n" \

@@ -47,6 +47,7 @@ class Field {
     return Field(*it, p, file_);
   }
   bool is_null() const { return j_.is_null(); }
+  bool has(const char* key) const { return j_.is_object() && j_.contains(key); }
   Field at(size_t i) const { return Field(j_[i], path_ + "[" + std::to_string(i) + "]", file_); }
   size_t size(size_t expected = SIZE_MAX, const char* what = "entries") const {
     if (!j_.is_array()) fail("expected an array");
@@ -225,7 +226,8 @@ std::string model_to_json(const Model& m) {
         {"parameters",
          {{"sources", p.sources}, {"samples", p.samples}, {"delay_window", p.delay_window},
           {"seed", p.seed}, {"restarts", p.restarts}, {"max_iterations", p.max_iterations},
-          {"tolerance", p.tolerance}, {"per_cycle", p.per_cycle}}}}}};
+          {"tolerance", p.tolerance}, {"per_cycle", p.per_cycle},
+          {"balance_styles", p.balance_styles}}}}}};
   std::string out;
   pretty(doc, 0, out);
   return out + "\n";
@@ -323,6 +325,8 @@ Model model_from_json(const std::string& text, const std::string& file) {
   m.parameters.max_iterations = static_cast<int>(p["max_iterations"].integer(1, 100000000));
   m.parameters.tolerance = p["tolerance"].number(0, 1);
   m.parameters.per_cycle = p["per_cycle"].boolean();
+  // Added after format version 1's first files, which fitted the pooled residual.
+  if (p.has("balance_styles")) m.parameters.balance_styles = p["balance_styles"].boolean();
   if (m.parameters.sources != static_cast<int>(J)) p["sources"].fail("does not match the number of sources");
   return m;
 }

@@ -52,6 +52,10 @@ struct LearnParameters {
   int max_iterations = 150;
   double tolerance = 1e-7;
   bool per_cycle = false;  // sources and delays fitted to every cycle rather than the averages
+  // Every trial of the fit counts equally: each is scaled to the same total variance before
+  // the demixing, which then minimises the sum of the trials' unexplained fractions (1 - their
+  // VAF) instead of the pooled residual, where styles of large movements outweigh the small.
+  bool balance_styles = false;
 };
 
 struct Model {

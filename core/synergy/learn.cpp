@@ -1,5 +1,7 @@
 #include "synergy/learn.h"
 
+#include <cmath>
+
 #include "mocap/error.h"
 #include "synergy/baselines.h"
 #include "synergy/vaf.h"
@@ -26,6 +28,30 @@ AnechoicOptions anechoic_options(const LearnParameters& p, int sources) {
 Progress part(const Progress& whole, double from, double to) {
   if (!whole) return {};
   return [=](double f) { return whole(from + f * (to - from)); };
+}
+
+// The anechoic fit of `data` (one trial per averaged style or per cycle) with `sources`
+// sources. With balance_styles every trial is first scaled to the mean total variance (its
+// signals' means removed), so the demixing minimises the sum of the trials' unexplained
+// fractions; a trial without variance keeps its scale (it adds nothing either way). The
+// weights are then those of the unscaled trials (least squares, as fit_weights) and the VAF the
+// pooled one of the unscaled data, so both mean what they mean without the option.
+AnechoicFit fit_trials(const std::vector<Eigen::MatrixXd>& data, const LearnParameters& p,
+                       int sources, const Progress& progress) {
+  if (!p.balance_styles || data.empty())
+    return fit_anechoic(data, anechoic_options(p, sources), progress);
+  const std::vector<Eigen::MatrixXd> centred = remove_means(data);
+  double mean_ss = 0;
+  for (const auto& c : centred) mean_ss += c.squaredNorm();
+  mean_ss /= static_cast<double>(centred.size());
+  std::vector<Eigen::MatrixXd> scaled = data;
+  for (size_t s = 0; s < data.size(); ++s)
+    if (const double ss = centred[s].squaredNorm(); ss > 0 && mean_ss > 0)
+      scaled[s] *= std::sqrt(mean_ss / ss);
+  AnechoicFit f = fit_anechoic(scaled, anechoic_options(p, sources), progress);
+  f.weights = fit_weights(f, data);
+  f.vaf = vaf(data, reconstruct(f));
+  return f;
 }
 
 }  // namespace
@@ -70,10 +96,11 @@ Model learn_model(const TrialSet& set, const std::vector<InputFile>& inputs, con
   // The smaller models of the VAF table first (cheap), the model itself last.
   VafTable table;
   for (int k = 1; k < J; ++k) {
-    const AnechoicFit f = fit_anechoic(averaged, anechoic_options(p, k), part(progress, 0.1 * (k - 1) / J, 0.1 * k / J));
+    const AnechoicFit f =
+        fit_trials(averaged, p, k, part(progress, 0.1 * (k - 1) / J, 0.1 * k / J));
     table.anechoic.push_back(f.vaf);
   }
-  const AnechoicFit fit = fit_anechoic(fit_data, anechoic_options(p, J), part(progress, 0.1, 0.95));
+  const AnechoicFit fit = fit_trials(fit_data, p, J, part(progress, 0.1, 0.95));
   const std::vector<Eigen::MatrixXd> weights = p.per_cycle ? fit_weights(fit, averaged) : fit.weights;
   AnechoicFit on_averages = fit;
   on_averages.weights = weights;
@@ -129,7 +156,8 @@ VafTable compare_models(const TrialSet& set, int max_components, bool per_cycle,
   for (int k = 1; k <= max_components; ++k) total += k;
   double done = 0;
   for (int k = 1; k <= max_components; ++k) {
-    t.anechoic.push_back(fit_anechoic(data, anechoic_options(p, k), part(progress, done / total, (done + k) / total)).vaf);
+    t.anechoic.push_back(
+        fit_trials(data, p, k, part(progress, done / total, (done + k) / total)).vaf);
     done += k;
   }
   t.pca = pca_vaf(data, max_components);

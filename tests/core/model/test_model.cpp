@@ -1,6 +1,7 @@
 // Model files: round trip, validation messages, atomic saves, and the bundled default model
 // (re-learned from the shared clips when they are present).
 #include <QtTest>
+#include <algorithm>
 #include <filesystem>
 
 #include "model/model.h"
@@ -181,7 +182,11 @@ class TestModel : public QObject {
       QCOMPARE(file_name_of(files[i]), bundled.inputs[i].name);
       QCOMPARE(sha256_hex(read_text_file(files[i])), bundled.inputs[i].sha256);
     }
-    const Model again = learn_model(files, LearnOptions{});
+    // Learnt with the parameters the bundled model records (its provenance), as
+    // resources/models/README.md says it was made.
+    LearnOptions o;
+    o.parameters = bundled.parameters;
+    const Model again = learn_model(files, o);
     // What does not depend on the optimiser matches exactly: styles, their files, frequencies,
     // means, the reference rotations and the baselines.
     QCOMPARE(again.styles.size(), bundled.styles.size());
@@ -200,6 +205,30 @@ class TestModel : public QObject {
       QVERIFY(std::abs(again.vaf_table.pca[k] - bundled.vaf_table.pca[k]) < 1e-9);
     QVERIFY2(std::abs(again.vaf - bundled.vaf) < 0.005,
              qPrintable(QString("VAF %1 vs bundled %2").arg(again.vaf).arg(bundled.vaf)));
+  }
+
+  // --balance-styles (the bundled model's setting, docs/learning.md): with every style counted
+  // equally the worst-fitted style is fitted better, at little cost to the pooled fit.
+  void balancedFitLiftsTheWorstStyle() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    LearnOptions o;
+    const Model pooled = learn_model(default_inputs(), o);
+    o.parameters.balance_styles = true;
+    const Model balanced = learn_model(default_inputs(), o);
+    auto worst = [](const Model& m) {
+      double w = 1;
+      for (const auto& s : m.styles) w = std::min(w, s.vaf);
+      return w;
+    };
+    const QString msg = QString("worst style %1 balanced, %2 pooled; VAF %3 balanced, %4 pooled")
+                            .arg(worst(balanced))
+                            .arg(worst(pooled))
+                            .arg(balanced.vaf)
+                            .arg(pooled.vaf);
+    qInfo("%s", qPrintable(msg));
+    QVERIFY2(worst(balanced) > worst(pooled) + 0.01, qPrintable(msg));
+    QVERIFY2(balanced.vaf > pooled.vaf - 0.01, qPrintable(msg));
+    QVERIFY(balanced.parameters.balance_styles && !pooled.parameters.balance_styles);
   }
 };
 
