@@ -23,8 +23,17 @@ Eigen::MatrixXd maps_cycle(const std::vector<PhaseMaps>& maps, const StyleMix& m
   Eigen::MatrixXd scratch;
   for (int k = 0; k < samples; ++k) {
     for (size_t j = 0; j < maps.size(); ++j) {
+      // Phase k / samples lies between two of the M cycle samples: interpolated between them
+      // (the maps read the phase only). Rounded down to a sample instead, a cycle of more
+      // samples than M repeated states and walked in steps, its heading changing from cycle
+      // to cycle by degrees (straight_beta, fed such cycles, missed the drift it cancels).
       const int m = maps[j].cycle_samples();
-      st[j] = maps[j].cycle_state(static_cast<int>(static_cast<long long>(k) * m / samples) % m, mix.omega0);
+      const long long scaled = static_cast<long long>(k) * m;
+      const int s0 = static_cast<int>(scaled / samples % m);
+      const double f = static_cast<double>(scaled % samples) / samples;
+      const OscState a = maps[j].cycle_state(s0, mix.omega0),
+                     b = maps[j].cycle_state((s0 + 1) % m, mix.omega0);
+      st[j] = {a.y + f * (b.y - a.y), a.v + f * (b.v - a.v)};
     }
     joint_signals_table(maps, mix, st, x, scratch);
     cycle.row(k) = x.transpose();

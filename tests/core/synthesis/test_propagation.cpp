@@ -206,6 +206,42 @@ class TestPropagation : public QObject {
     }
   }
 
+  void mapsCycleWalksLikeTheModelCycle() {
+    // What a runtime plays (the maps along their limit cycles, maps_cycle) walks as the model's
+    // cycle does, and the same every cycle, also for cycles of more samples than the maps' M
+    // (at 120 Hz a cycle has about 130 frames; played at that rate the walk turns 0.3 deg per
+    // cycle more, from where the discrete frames put the change of stance). Rounded down to one of
+    // the M cycle states, a cycle of 100 samples from M = 50 repeated every state and walked in
+    // steps: its turn per cycle varied by several degrees from cycle to cycle and straight_beta,
+    // fed such cycles, left a crowd's straight walkers drifting (the bundled model's normal walker
+    // needed a standing turn command of +0.17 to walk straight, 0.01 now; synergy bench avoidance's
+    // runs).
+    const Model& m = bundled();
+    const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style("normal")));
+    const FootContacts fc = foot_contacts(m);
+    const double deg = 180 / std::numbers::pi;
+    for (const char* style : {"normal", "turn-left"}) {
+      const int s = m.find_style(style);
+      const Eigen::MatrixXd model = model_cycle(m, s);
+      const double model_turn = cycle_turn_rad(m, fc, model) * deg;
+      for (int samples : {m.sample_count(), 130}) {
+        QVERIFY(samples > maps[0].cycle_samples());
+        const Eigen::MatrixXd played = maps_cycle(maps, style_mix(m, s), samples);
+        if (samples == m.sample_count()) {
+          const double diff = (played - model).cwiseAbs().maxCoeff();
+          QVERIFY2(diff < 0.05, qPrintable(QString("%1: %2 rad").arg(style).arg(diff)));
+        }
+        const double one = cycle_turn_rad(m, fc, played, 1) * deg,
+                     four = cycle_turn_rad(m, fc, played, 4) * deg;
+        qInfo("%s, %d samples: %.2f deg/cycle over one cycle, %.2f over four (model cycle %.2f)",
+              style, samples, one, four, model_turn);
+        QVERIFY(std::abs(one - four) < 0.05);
+        const double off = samples == m.sample_count() ? 0.1 : 0.6;  // deg per cycle, plus 1 %
+        QVERIFY(std::abs(four - model_turn) < off + 0.01 * std::abs(model_turn));
+      }
+    }
+  }
+
   void curvedStylesCurve() {
     // The legs turn the figure: curved styles turn to their side (a positive heading change is
     // a left turn, Y up).
