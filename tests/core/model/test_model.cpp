@@ -207,7 +207,7 @@ class TestModel : public QObject {
              qPrintable(QString("VAF %1 vs bundled %2").arg(again.vaf).arg(bundled.vaf)));
   }
 
-  // --balance-styles (the bundled model's setting, docs/learning.md): with every style counted
+  // --balance-styles (docs/learning.md; not yet the bundled model's): with every style counted
   // equally the worst-fitted style is fitted better, at little cost to the pooled fit.
   void balancedFitLiftsTheWorstStyle() {
     SYNERGY_REQUIRE_SHARED_DATA();
