@@ -28,8 +28,11 @@ struct NavigationParams {
   double pcoll_range_m = 8;     // h_pcoll = 0 for d_pc beyond (and for |Delta phi_pc| >= pi/2)
   // Weights of the three terms of eq. 11 (1/s; the paper adds them with weight 1). Eq. 13's is
   // raised: with our straight-walking legs (no drift to break the symmetry) two walkers head-on
-  // swerve too late at 1 (closest 0.65 m exactly head-on; 0.90 m at 1.5).
-  double goal_gain = 1, avoid_gain = 1, pcoll_gain = 1.5;
+  // swerve too late at 1 (closest 0.65 m exactly head-on; 0.90 m at 1.5). 2 since the played
+  // cycle no longer steps (maps_cycle), which took the last drift out of the straight walks:
+  // at 1.5 the four walkers of meeting-emotions then touched in 6 of 60 perturbed starts
+  // (synergy bench avoidance, jitter 0.3 m), at 2 in none (docs/scenarios.md).
+  double goal_gain = 1, avoid_gain = 1, pcoll_gain = 2;
   // Room the repellers of eq. 12-13 keep (our addition, see h_avoid): another avatar is treated
   // as `avoid_clearance_m` wide, a circular obstacle as its radius plus that. 0: the paper's
   // terms exactly as written, which vanish for anything dead ahead.

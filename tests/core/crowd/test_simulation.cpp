@@ -315,7 +315,7 @@ class TestSimulation : public QObject {
   void pairingRulesCanBeSwitchedOff() {
     // "give_way": false and "reciprocal_sides": false in the scenario file do what the
     // NavigationParams flags do: the navigation without the two rules (bundled meeting-emotions:
-    // closest 0.72 m without them, 0.89 m with).
+    // closest 0.81 m without them, 1.00 m with).
     Scenario file = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
     const Scenario with_rules = file;
     file.give_way = false;
