@@ -1,5 +1,6 @@
 #include "data_panel.h"
 
+#include <QCheckBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
@@ -54,6 +55,12 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
   sources_->setValue(3);
   sources_->setToolTip(tr("Number of source signals J of the anechoic mixture (the paper uses 3)"));
   row->addWidget(sources_);
+  balance_ = new QCheckBox(tr("balance styles"), this);
+  balance_->setObjectName(QStringLiteral("balance_styles"));
+  balance_->setToolTip(tr("Every style counts equally in the fit (each scaled to the same variance), so "
+                          "styles of small movements fit as well as large ones (synergy learn "
+                          "--balance-styles)"));
+  row->addWidget(balance_);
   learn_ = new QPushButton(tr("Learn"), this);
   learn_->setObjectName(QStringLiteral("learn"));
   cancel_ = new QPushButton(tr("Cancel"), this);
@@ -178,6 +185,7 @@ void DataPanel::learn() {
   }
   LearnOptions options;
   options.parameters.sources = sources_->value();
+  options.parameters.balance_styles = balance_->isChecked();
   std::vector<std::string> files;
   for (const QString& p : paths) files.push_back(p.toStdString());
   for (const QString& l : labels()) options.labels.push_back(l.toStdString());

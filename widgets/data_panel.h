@@ -11,6 +11,7 @@
 #include "model/model.h"
 #include "synergy/learn.h"
 
+class QCheckBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -67,6 +68,7 @@ class DataPanel : public QWidget {
   QPushButton* learn_;
   QPushButton* cancel_;
   QSpinBox* sources_;
+  QCheckBox* balance_;
   QProgressBar* progress_;
   QLabel* status_;
   ClipPreview* preview_;

@@ -249,6 +249,9 @@ class TestStudio : public QObject {
     w.data()->addFiles(files);
     w.data()->addFiles(files);  // duplicates ignored
     QCOMPARE(w.data()->files().size(), files.size());
+    auto* balance = w.data()->findChild<QCheckBox*>("balance_styles");
+    QVERIFY(balance && !balance->isChecked());
+    balance->setChecked(true);
     w.data()->learn();
     QVERIFY(w.data()->learning());
     // The window stays responsive while learning: the scene keeps stepping.
@@ -260,6 +263,7 @@ class TestStudio : public QObject {
     const Model& m = *w.modelData().model;
     QVERIFY(m.find_style("happy") >= 0 && m.find_style("sad") >= 0);
     QVERIFY(m.vaf > 0.9);
+    QVERIFY(m.parameters.balance_styles);  // the check box reached the fit
     QCOMPARE(w.sources()->chart()->series().size(), 3);
     QCOMPARE(w.delays()->matrix()->values().rows(), m.signal_count());
     QVERIFY(w.svr()->residuals()->values().size() > 0);
@@ -275,6 +279,7 @@ class TestStudio : public QObject {
     qInfo("%s: model VAF on its averaged cycle %.3f", preview->comparison().style.c_str(), preview->comparison().vaf);
     QTest::qWait(300);
     keep_image(preview->view()->grabFramebuffer(), "test_studio_clip_preview.png");
+    keep_image(w.data()->grab().toImage(), "test_studio_data_panel.png");
   }
 
   void cancelledLearningLeavesTheModel() {
