@@ -49,6 +49,10 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
   row->addWidget(add_);
   row->addWidget(remove_);
   row->addStretch(1);
+  layout->addLayout(row);
+  // The learning options on a row of their own: on one row with the file buttons they widened
+  // the panel past what a 1280-pixel window leaves it.
+  row = new QHBoxLayout;
   row->addWidget(new QLabel(tr("sources"), this));
   sources_ = new QSpinBox(this);
   sources_->setRange(1, 8);
@@ -61,6 +65,7 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
                           "styles of small movements fit as well as large ones (synergy learn "
                           "--balance-styles)"));
   row->addWidget(balance_);
+  row->addStretch(1);
   learn_ = new QPushButton(tr("Learn"), this);
   learn_->setObjectName(QStringLiteral("learn"));
   cancel_ = new QPushButton(tr("Cancel"), this);
