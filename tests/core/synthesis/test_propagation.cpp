@@ -214,8 +214,8 @@ class TestPropagation : public QObject {
     // the M cycle states, a cycle of 100 samples from M = 50 repeated every state and walked in
     // steps: its turn per cycle varied by several degrees from cycle to cycle and straight_beta,
     // fed such cycles, left a crowd's straight walkers drifting (the bundled model's normal walker
-    // needed a standing turn command of +0.17 to walk straight, 0.01 now; synergy bench avoidance's
-    // runs).
+    // needed a standing turn command of +0.17 to walk straight, 0.01 now: one walker toward a far
+    // goal in the simulation, its turn morph averaged over 5-20 s).
     const Model& m = bundled();
     const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style("normal")));
     const FootContacts fc = foot_contacts(m);
