@@ -73,6 +73,26 @@ class TestSimulation : public QObject {
     QVERIFY(sim.goal_reached(0));
   }
 
+  void straightWalkerNeedsNoStandingTurn() {
+    // Eq. 14's beta (straight_beta on the cycle the maps play) makes the balanced mix walk
+    // straight, so a walker toward a far goal straight ahead holds a turn morph near 0. While
+    // maps_cycle played a stepped cycle, beta missed the drift and the controller held +0.17
+    // (docs/drive.md).
+    Scenario s;
+    s.avatars = {walker({0, 0}, 0, {{40, 0}}, 0)};
+    Simulation sim(*model_, s, *maps_);
+    double sum = 0;
+    int n = 0;
+    run(sim, 20, [&] {
+      if (sim.time_s() > 5) {
+        sum += sim.turn(0);
+        ++n;
+      }
+    });
+    qInfo("turn morph held over 5-20 s: %.3f (mean)", sum / n);
+    QVERIFY2(std::abs(sum / n) < 0.05, qPrintable(QString::number(sum / n)));
+  }
+
   void staticObstacleIsPassedOnTheFavouredSide() {
     // Straight at a pillar slightly right of the line: passed on the left; slightly left: on the
     // right.
