@@ -56,6 +56,8 @@ struct LearnParameters {
   // the demixing, which then minimises the sum of the trials' unexplained fractions (1 - their
   // VAF) instead of the pooled residual, where styles of large movements outweigh the small.
   bool balance_styles = false;
+
+  bool operator==(const LearnParameters&) const = default;
 };
 
 struct Model {

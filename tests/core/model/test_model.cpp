@@ -2,6 +2,7 @@
 // (re-learned from the shared clips when they are present).
 #include <QtTest>
 #include <algorithm>
+#include <deque>
 #include <filesystem>
 
 #include "model/model.h"
@@ -21,6 +22,17 @@ std::vector<std::string> default_inputs() {
   std::vector<std::string> files = test::bandai_clips("dataset-1_walk_");
   for (const auto& f : test::bandai_clips("dataset-2_walk-turn-")) files.push_back(f);
   return files;
+}
+
+// The default inputs learnt with these parameters, once per test run (learning takes seconds).
+const Model& learnt(const LearnParameters& p) {
+  static std::deque<std::pair<LearnParameters, Model>> done;  // references stay valid
+  for (const auto& [q, m] : done)
+    if (q == p) return m;
+  LearnOptions o;
+  o.parameters = p;
+  done.emplace_back(p, learn_model(default_inputs(), o));
+  return done.back().second;
 }
 
 std::string replace_once(std::string s, const std::string& from, const std::string& to) {
@@ -184,9 +196,7 @@ class TestModel : public QObject {
     }
     // Learnt with the parameters the bundled model records (its provenance), as
     // resources/models/README.md says it was made.
-    LearnOptions o;
-    o.parameters = bundled.parameters;
-    const Model again = learn_model(files, o);
+    const Model& again = learnt(bundled.parameters);
     // What does not depend on the optimiser matches exactly: styles, their files, frequencies,
     // means, the reference rotations and the baselines.
     QCOMPARE(again.styles.size(), bundled.styles.size());
@@ -207,14 +217,14 @@ class TestModel : public QObject {
              qPrintable(QString("VAF %1 vs bundled %2").arg(again.vaf).arg(bundled.vaf)));
   }
 
-  // --balance-styles (docs/learning.md; not yet the bundled model's): with every style counted
+  // --balance-styles (docs/learning.md; the bundled model is learnt so): with every style counted
   // equally the worst-fitted style is fitted better, at little cost to the pooled fit.
   void balancedFitLiftsTheWorstStyle() {
     SYNERGY_REQUIRE_SHARED_DATA();
-    LearnOptions o;
-    const Model pooled = learn_model(default_inputs(), o);
-    o.parameters.balance_styles = true;
-    const Model balanced = learn_model(default_inputs(), o);
+    LearnParameters p;
+    const Model& pooled = learnt(p);
+    p.balance_styles = true;
+    const Model& balanced = learnt(p);
     auto worst = [](const Model& m) {
       double w = 1;
       for (const auto& s : m.styles) w = std::min(w, s.vaf);
