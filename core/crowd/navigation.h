@@ -35,8 +35,9 @@ struct NavigationParams {
   double goal_gain = 1, avoid_gain = 1, pcoll_gain = 2;
   // Room the repellers of eq. 12-13 keep (our addition, see h_avoid): another avatar is treated
   // as `avoid_clearance_m` wide, a circular obstacle as its radius plus that. 0: the paper's
-  // terms exactly as written, which vanish for anything dead ahead.
-  double avoid_clearance_m = 0.8;
+  // terms exactly as written, which vanish for anything dead ahead. (0.8 until session 12:
+  // docs/scenarios.md says why it grew.)
+  double avoid_clearance_m = 1.0;
   // Of all the predicted collisions only the strongest term counts (our addition): eq. 13
   // summed over every avatar of a dense crowd outweighs the goal and keeps walkers from it.
   bool strongest_pcoll_only = true;
@@ -62,10 +63,11 @@ struct NavigationParams {
   bool heading_from_velocity = true;
   double goal_radius_m = 1.0;        // a goal counts as reached within this distance
   // Orbit breaking (our addition): a goal inside the circle the legs walk at the full turn
-  // (radius about 1.7 m left, 2.3 m right for the bundled model) cannot be reached by turning
+  // (radius about 2.1 m left, 2.6 m right for the bundled model) cannot be reached by turning
   // toward it. An avatar that has turned a full revolution at the full turn within orbit_m of
   // its goal walks straight on for orbit_straight_cycles gait cycles, then steers to it again.
-  double orbit_m = 4;
+  // orbit_m is more than the full turn's diameter: a goal inside the circle can be that far.
+  double orbit_m = 6;
   double orbit_straight_cycles = 3;
   // Speed modulation (our addition; the paper's model steers only): an avatar slows down, via
   // its eigenfrequency, for another one ahead in its path (see speed_for_obstacle_ahead).

@@ -156,8 +156,11 @@ class TestPropagation : public QObject {
   void lockedFeetDoNotSlide() {
     // Issue 4's foot skate: in double support the foot that is not held slid wherever the
     // 3-source legs do not keep the captured distance between the feet. Locked by IK, the
-    // feet on the floor stay put, and the legs move no faster than without the lock.
-    for (const char* style : {"sad", "old", "normal"}) {
+    // feet on the floor stay put, and the legs move no faster than without the lock. Some styles
+    // hardly slide without the lock (sad: 0.00 cm/s); the lock must halve the slide of those
+    // that do, and at least two of these do.
+    int sliding = 0;
+    for (const char* style : {"sad", "old", "normal", "not-confident"}) {
       const Walk plain = walk(style, 4, false), locked = walk(style, 4);
       const double cm = 100 * guess_metres_per_unit(bundled().hip_height);
       qInfo("%s: feet on the floor slide %.2f cm/s (%d frames) without the lock, %.2f cm/s (%d) with it; "
@@ -166,12 +169,17 @@ class TestPropagation : public QObject {
             plain.worst_leg_step_deg, locked.worst_leg_step_deg);
       QVERIFY(locked.floor_frames > 0);
       QVERIFY2(locked.floor_slide * cm < 0.5, style);
-      QVERIFY2(locked.floor_slide < 0.5 * plain.floor_slide, style);
+      if (plain.floor_slide * cm > 0.5) {
+        ++sliding;
+        QVERIFY2(locked.floor_slide < 0.5 * plain.floor_slide, style);
+      }
       QVERIFY2(locked.worst_leg_step_deg < 1.1 * plain.worst_leg_step_deg + 0.05, style);
       // The pelvis's path is the propagation's, not the lock's.
       QCOMPARE(locked.speed, plain.speed);
       QCOMPARE(locked.turn_deg_per_cycle, plain.turn_deg_per_cycle);
     }
+    QVERIFY2(sliding >= 2,
+             qPrintable(QString("%1 of 4 styles slide without the lock").arg(sliding)));
   }
 
   void shufflingGaitWalksForward() {
@@ -191,7 +199,7 @@ class TestPropagation : public QObject {
     const Model& m = bundled();
     const FootContacts fc = foot_contacts(m);
     const int n = m.sample_count();
-    for (const char* style : {"feminine", "masculinity"}) {
+    for (const char* style : {"feminine", "normal"}) {
       const Eigen::MatrixXd e = model_cycle(m, m.find_style(style)), l = model_cycle(m, m.find_style("turn-left")),
                             r = model_cycle(m, m.find_style("turn-right"));
       const double beta = straight_beta(m, fc, e, l, r);
