@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 
@@ -15,9 +16,22 @@ namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
 constexpr int kRadiusTable = 256;
-using TableValue = float;  // storage of the tabulated evaluator (float: half the memory traffic)
+// Storage of the tabulated evaluator: 16-bit integers, times a scale per signal (quantisation
+// below 1e-4 of the source's SD; docs/drive.md). A crowd's lookups read 12 KB of float table
+// per avatar step at random phases; this halves it.
+using TableValue = std::int16_t;
+constexpr double kTableSteps = 32767;
 
 void quiet(const char*) {}
+
+// What predict_table reads: the first radius row of both direction nodes, how many radius rows,
+// and the rows' weights (values and derivatives of both nodes).
+struct TableLookup {
+  const TableValue* a0 = nullptr;
+  const TableValue* b0 = nullptr;
+  int np = 0;
+  float wa[4] = {}, wb[4] = {}, wda[4] = {}, wdb[4] = {};
+};
 
 // Value of the periodic signal `x` (N samples over one cycle) at phase u (cycles), through its
 // Fourier series (exact for the band-limited signal).
@@ -74,6 +88,9 @@ struct PhaseMaps::Impl {
   // table[(k * tr + l) * 2 I].
   int tp = 0, tr = 0;
   std::vector<TableValue> table;
+  std::vector<float> table_scale;  // I: a stored value times its signal's scale
+  TableLookup lookup(const Eigen::Vector2d& input) const;
+  void sum(const TableLookup& q, double* out) const;
 
   // Direction of x as a fraction of the turn from -pi, and the cycle's radius there. The
   // polynomial arctangent (util/fast_math.h, 2e-8 rad: 2e-6 of a direction interval of a
@@ -218,7 +235,7 @@ PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delay
   d.tp = o.table_phases;
   d.tr = o.table_radii;
   const size_t I = static_cast<size_t>(d.signals);
-  d.table.assign(static_cast<size_t>(d.tp) * static_cast<size_t>(d.tr) * 2 * I, 0.0);
+  std::vector<double> exact(static_cast<size_t>(d.tp) * static_cast<size_t>(d.tr) * 2 * I, 0.0);
   Eigen::VectorXd v(d.signals), lo(d.signals), hi(d.signals);
   const double delta = 1e-7;
   for (int k = 0; k < d.tp; ++k)
@@ -228,13 +245,29 @@ PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delay
       predict(d.at(f, c), v);
       predict(d.at(f - delta, c), lo);
       predict(d.at(f + delta, c), hi);
-      TableValue* row = &d.table[(static_cast<size_t>(k) * static_cast<size_t>(d.tr) + static_cast<size_t>(l)) * 2 * I];
+      double* row =
+          &exact[(static_cast<size_t>(k) * static_cast<size_t>(d.tr) + static_cast<size_t>(l)) * 2 *
+                 I];
       const double scale = 1.0 / d.tp / (2 * delta);  // d/d(node index)
       for (size_t i = 0; i < I; ++i) {
-        row[i] = static_cast<TableValue>(v(static_cast<Eigen::Index>(i)));
-        row[I + i] = static_cast<TableValue>((hi(static_cast<Eigen::Index>(i)) - lo(static_cast<Eigen::Index>(i))) * scale);
+        row[i] = v(static_cast<Eigen::Index>(i));
+        row[I + i] = (hi(static_cast<Eigen::Index>(i)) - lo(static_cast<Eigen::Index>(i))) * scale;
       }
     }
+  // Quantised: each signal's values and derivatives on one scale, the largest magnitude of
+  // either at full range (a derivative is per node spacing, a few hundredths of the values,
+  // and weighted by the small Hermite h10, h11).
+  std::vector<double> largest(I, 0.0);
+  for (size_t e = 0; e < exact.size(); ++e)
+    largest[e % I] = std::max(largest[e % I], std::abs(exact[e]));
+  d.table_scale.resize(I);
+  for (size_t i = 0; i < I; ++i)
+    d.table_scale[i] = static_cast<float>(largest[i] > 0 ? largest[i] / kTableSteps : 1.0);
+  d.table.resize(exact.size());
+  for (size_t e = 0; e < exact.size(); ++e) {
+    const double q = std::round(exact[e] / static_cast<double>(d.table_scale[e % I]));
+    d.table[e] = static_cast<TableValue>(std::clamp(q, -kTableSteps, kTableSteps));
+  }
 }
 
 PhaseMaps::~PhaseMaps() = default;
@@ -290,14 +323,17 @@ template <int W>
 [[gnu::always_inline]] inline void table_block(const TableValue* a0, const TableValue* b0,
                                                size_t stride, int I, int np, const float* wa,
                                                const float* wb, const float* wda, const float* wdb,
-                                               int i0, double* out) {
+                                               const float* scale, int i0, double* out) {
   float acc[W] = {};
   for (int l = 0; l < np; ++l) {
     const TableValue* a = a0 + static_cast<size_t>(l) * stride + static_cast<size_t>(i0);
     const TableValue* b = b0 + static_cast<size_t>(l) * stride + static_cast<size_t>(i0);
     const float ka = wa[l], kb = wb[l], kda = wda[l], kdb = wdb[l];
-    for (int v = 0; v < W; ++v) acc[v] += ka * a[v] + kb * b[v] + kda * a[I + v] + kdb * b[I + v];
+    for (int v = 0; v < W; ++v)
+      acc[v] += ka * static_cast<float>(a[v]) + kb * static_cast<float>(b[v]) +
+                kda * static_cast<float>(a[I + v]) + kdb * static_cast<float>(b[I + v]);
   }
+  for (int v = 0; v < W; ++v) acc[v] *= scale[i0 + v];
   // Eigen's fixed-size packets: the compiler's -O2 vectoriser leaves this conversion scalar.
   Eigen::Map<Eigen::Matrix<double, W, 1>>(out + i0) =
       Eigen::Map<const Eigen::Matrix<float, W, 1>>(acc).template cast<double>();
@@ -305,12 +341,11 @@ template <int W>
 
 }  // namespace
 
-// Compiled twice: for x86-64-v3 (AVX2) where the processor has it, and the baseline.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
-void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
-  const Impl& d = *impl_;
+// predict_table in two parts: the scalar set-up (direction and radius of the input, the table
+// rows and their weights) and the sums over the rows.
+[[gnu::always_inline]] inline TableLookup PhaseMaps::Impl::lookup(
+    const Eigen::Vector2d& input) const {
+  const Impl& d = *this;
   const int I = d.signals;
   Eigen::Vector2d x = input;
   double r = x.norm();
@@ -324,7 +359,10 @@ void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
   const double u = f * d.tp;
   const double fl = std::floor(u);
   const double t = u - fl;
-  const int k0 = static_cast<int>(fl) % d.tp, k1 = (k0 + 1) % d.tp;
+  // f is in [0, 1], so fl in [0, tp]: the wrap without an integer division.
+  int k0 = static_cast<int>(fl);
+  if (k0 >= d.tp) k0 -= d.tp;
+  const int k1 = k0 + 1 == d.tp ? 0 : k0 + 1;
   // Radius: cubic Lagrange through the 4 nodes around it (2 when the table has fewer than 4).
   const int np = std::min(d.tr, 4);
   const double sr = (c - d.r_min) / (d.r_max - d.r_min) * (d.tr - 1);  // in node units
@@ -348,29 +386,72 @@ void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
   const double t2 = t * t, t3 = t2 * t;
   const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = 3 * t2 - 2 * t3, h11 = t3 - t2;
   const size_t stride = 2 * static_cast<size_t>(I);
-  const TableValue* a0 = &d.table[(static_cast<size_t>(k0) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) * stride];
-  const TableValue* b0 = &d.table[(static_cast<size_t>(k1) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) * stride];
-  // Single precision like the table (its rounding, ~1e-7 of a unit source, is far below the
-  // interpolation error); blocks of 32 and then 8 signals with all terms in one pass so the
-  // compiler vectorises them.
-  float wa[4], wb[4], wda[4], wdb[4];
+  TableLookup q;
+  q.np = np;
+  q.a0 = &d.table[(static_cast<size_t>(k0) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) *
+                  stride];
+  q.b0 = &d.table[(static_cast<size_t>(k1) * static_cast<size_t>(d.tr) + static_cast<size_t>(l0)) *
+                  stride];
   for (int l = 0; l < np; ++l) {
-    wa[l] = static_cast<float>(lag[l] * h00);
-    wb[l] = static_cast<float>(lag[l] * h01);
-    wda[l] = static_cast<float>(lag[l] * h10);
-    wdb[l] = static_cast<float>(lag[l] * h11);
+    q.wa[l] = static_cast<float>(lag[l] * h00);
+    q.wb[l] = static_cast<float>(lag[l] * h01);
+    q.wda[l] = static_cast<float>(lag[l] * h10);
+    q.wdb[l] = static_cast<float>(lag[l] * h11);
   }
+  return q;
+}
+
+[[gnu::always_inline]] inline void PhaseMaps::Impl::sum(const TableLookup& q, double* out) const {
+  const Impl& d = *this;
+  const int I = d.signals, np = q.np;
+  const size_t stride = 2 * static_cast<size_t>(I);
+  const TableValue *a0 = q.a0, *b0 = q.b0;
+  const float *wa = q.wa, *wb = q.wb, *wda = q.wda, *wdb = q.wdb;
+  // Single precision (the table's quantisation, ~4e-5 of a unit source, is below the
+  // interpolation error); blocks of 16 and then 8 signals with all terms in one pass so the
+  // compiler vectorises them.
   int i0 = 0;
-  for (; i0 + 32 <= I; i0 += 32) table_block<32>(a0, b0, stride, I, np, wa, wb, wda, wdb, i0, out);
-  for (; i0 + 8 <= I; i0 += 8) table_block<8>(a0, b0, stride, I, np, wa, wb, wda, wdb, i0, out);
+  const float* scale = d.table_scale.data();
+  for (; i0 + 16 <= I; i0 += 16)
+    table_block<16>(a0, b0, stride, I, np, wa, wb, wda, wdb, scale, i0, out);
+  for (; i0 + 8 <= I; i0 += 8)
+    table_block<8>(a0, b0, stride, I, np, wa, wb, wda, wdb, scale, i0, out);
   for (; i0 < I; ++i0) {
     float acc = 0;
     for (int l = 0; l < np; ++l) {
       const TableValue* a = a0 + static_cast<size_t>(l) * stride + i0;
       const TableValue* b = b0 + static_cast<size_t>(l) * stride + i0;
-      acc += wa[l] * a[0] + wb[l] * b[0] + wda[l] * a[I] + wdb[l] * b[I];
+      acc += wa[l] * static_cast<float>(a[0]) + wb[l] * static_cast<float>(b[0]) +
+             wda[l] * static_cast<float>(a[I]) + wdb[l] * static_cast<float>(b[I]);
     }
-    out[i0] = acc;
+    out[i0] = acc * scale[i0];
+  }
+}
+
+// Compiled twice: for x86-64-v3 (AVX2) where the processor has it, and the baseline.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+void PhaseMaps::predict_table(const Eigen::Vector2d& input, double* out) const {
+  impl_->sum(impl_->lookup(input), out);
+}
+
+// The same, several maps at once: every set-up first, so that their chains of dependent
+// operations (square root, arctangent, divisions, the rows' addresses) overlap instead of
+// each waiting for the sums of the map before.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+void PhaseMaps::predict_tables(const std::vector<PhaseMaps>& maps, const Eigen::Vector2d* inputs,
+                               double* const* outs) {
+  constexpr size_t kGroup = 4;
+  for (size_t j0 = 0; j0 < maps.size(); j0 += kGroup) {
+    const size_t n = std::min(kGroup, maps.size() - j0);
+    TableLookup q[kGroup];
+    for (size_t j = 0; j < n; ++j) q[j] = maps[j0 + j].impl_->lookup(inputs[j0 + j]);
+    for (size_t j = 0; j < n; ++j) maps[j0 + j].impl_->sum(q[j], outs[j0 + j]);
   }
 }
 
@@ -406,7 +487,9 @@ TableError PhaseMaps::table_error(int inputs) const {
 
 double PhaseMaps::source_sd() const { return impl_->source_sd; }
 
-std::size_t PhaseMaps::table_bytes() const { return impl_->table.size() * sizeof(TableValue); }
+std::size_t PhaseMaps::table_bytes() const {
+  return impl_->table.size() * sizeof(TableValue) + impl_->table_scale.size() * sizeof(float);
+}
 
 Eigen::MatrixXd PhaseMaps::targets() const { return impl_->targets; }
 

@@ -80,6 +80,10 @@ class PhaseMaps {
   // signal.
   void predict_table(const Eigen::Vector2d& input, double* out) const;
   void predict_table(const Eigen::Vector2d& input, Eigen::Ref<Eigen::VectorXd> out) const;
+  // predict_table of several maps at once, maps[j] at inputs[j] into outs[j] (the same values):
+  // faster than one after the other (their scalar set-ups overlap). What the crowds use.
+  static void predict_tables(const std::vector<PhaseMaps>& maps, const Eigen::Vector2d* inputs,
+                             double* const* outs);
   // Measures predict_table against predict on `inputs` directions x radii (deterministic).
   TableError table_error(int inputs = 20000) const;
   double source_sd() const;  // of the source the maps were trained on

@@ -1,6 +1,7 @@
 #include "synthesis/synthesis.h"
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 
 #include "mocap/rotation.h"
@@ -91,8 +92,21 @@ void joint_signals_table(const std::vector<PhaseMaps>& maps, const StyleMix& mix
   const int J = static_cast<int>(maps.size());
   const int I = maps.empty() ? 0 : maps[0].signal_count();
   if (scratch.rows() != I || scratch.cols() != J) scratch.resize(I, J);
-  for (int j = 0; j < J; ++j)
-    maps[j].predict_table(maps[j].normalise(states[static_cast<size_t>(j)], mix.omega0), scratch.col(j).data());
+  constexpr int kStack = 8;
+  std::array<Eigen::Vector2d, kStack> inputs;
+  std::array<double*, kStack> outs;
+  if (J <= kStack) {
+    for (int j = 0; j < J; ++j) {
+      inputs[static_cast<size_t>(j)] =
+          maps[j].normalise(states[static_cast<size_t>(j)], mix.omega0);
+      outs[static_cast<size_t>(j)] = scratch.col(j).data();
+    }
+    PhaseMaps::predict_tables(maps, inputs.data(), outs.data());
+  } else {
+    for (int j = 0; j < J; ++j)
+      maps[j].predict_table(maps[j].normalise(states[static_cast<size_t>(j)], mix.omega0),
+                            scratch.col(j).data());
+  }
   // Eq. 7 column by column (both matrices are column-major I x J). Here, not in predict_table's
   // AVX2 build, where the compiler would fuse the multiply-adds and change their rounding.
   out = mix.means;

@@ -93,6 +93,31 @@ class TestPhaseMap : public QObject {
       }
     }
   }
+
+  void severalMapsAtOnceGiveTheSameValues() {
+    // predict_tables (the crowds' lookup of all three oscillators) is predict_table one map
+    // after the other, to the bit, at any direction and radius (the clamp's cases included).
+    const Model& m = bundled();
+    std::vector<PhaseMaps> maps;
+    for (int j = 0; j < m.source_count(); ++j)
+      maps.emplace_back(m.sources.col(j), m.delays.col(j), normal_oscillator());
+    const int I = maps[0].signal_count();
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> ang(-std::numbers::pi, std::numbers::pi), rad(0.0, 2.0);
+    Eigen::MatrixXd together(I, 3), alone(I, 3);
+    for (int n = 0; n < 300; ++n) {
+      Eigen::Vector2d inputs[3];
+      double* outs[3];
+      for (int j = 0; j < 3; ++j) {
+        const double a = ang(rng), r = n == 0 ? 0.0 : rad(rng);
+        inputs[j] = Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+        outs[j] = together.col(j).data();
+        maps[static_cast<size_t>(j)].predict_table(inputs[j], alone.col(j).data());
+      }
+      PhaseMaps::predict_tables(maps, inputs, outs);
+      QVERIFY2(together == alone, qPrintable(QString("input set %1").arg(n)));
+    }
+  }
 };
 
 QTEST_GUILESS_MAIN(TestPhaseMap)
