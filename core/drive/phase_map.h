@@ -75,9 +75,9 @@ class PhaseMaps {
 
   // Tabulated evaluator for crowds: predict's values at a grid of directions x relative radii
   // of the clamped input (built with the maps), cubic Hermite in the direction (values and
-  // derivatives) and cubic (Lagrange, 4 nodes) in the radius. Differs from predict by at most
-  // table_error(); no allocation, about 20x faster than predict. `out` gets one value per
-  // signal.
+  // derivatives) and cubic (Lagrange, 4 nodes) in the radius, stored in 16 bits. Differs from
+  // predict by at most table_error(); no allocation, about 7x faster than predict and 450x
+  // than svm_predict per map (`synergy bench maps`). `out` gets one value per signal.
   void predict_table(const Eigen::Vector2d& input, double* out) const;
   void predict_table(const Eigen::Vector2d& input, Eigen::Ref<Eigen::VectorXd> out) const;
   // predict_table of several maps at once, maps[j] at inputs[j] into outs[j] (the same values):
