@@ -407,8 +407,8 @@ template <int W>
   const size_t stride = 2 * static_cast<size_t>(I);
   const TableValue *a0 = q.a0, *b0 = q.b0;
   const float *wa = q.wa, *wb = q.wb, *wda = q.wda, *wdb = q.wdb;
-  // Single precision (the table's quantisation, ~4e-5 of a unit source, is below the
-  // interpolation error); blocks of 16 and then 8 signals with all terms in one pass so the
+  // Single precision (the table's quantisation, steps of at most 6e-5 of the source SD, is below
+  // the interpolation error); blocks of 16 and then 8 signals with all terms in one pass so the
   // compiler vectorises them.
   int i0 = 0;
   const float* scale = d.table_scale.data();
