@@ -3,10 +3,14 @@
 #include <libsvm/svm.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
+#include <system_error>
+#include <thread>
 
 #include "util/fast_math.h"
 
@@ -194,18 +198,15 @@ PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delay
   }
   const double sigma = o.sigma_spacings * kTwoPi / d.m;
   d.gamma = 1.0 / (2 * sigma * sigma);
-  svm_set_print_string_function(quiet);
+  static std::once_flag silenced;  // libsvm's print function is one global for the process
+  std::call_once(silenced, [] { svm_set_print_string_function(quiet); });
   d.coef = Eigen::MatrixXd::Zero(p, d.signals);
   d.rho.resize(d.signals);
-  std::vector<double> y(static_cast<size_t>(p));
+  std::vector<svm_parameter> pars(static_cast<size_t>(d.signals));
   for (int i = 0; i < d.signals; ++i) {
-    for (int k = 0; k < p; ++k) y[k] = d.targets(k % d.m, i);
     const double range = d.targets.col(i).maxCoeff() - d.targets.col(i).minCoeff();
-    svm_problem prob;
-    prob.l = p;
-    prob.y = y.data();
-    prob.x = d.rows.data();
-    svm_parameter par{};
+    svm_parameter& par = pars[static_cast<size_t>(i)];
+    par = svm_parameter{};
     par.svm_type = EPSILON_SVR;
     par.kernel_type = RBF;
     par.gamma = d.gamma;
@@ -215,10 +216,42 @@ PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delay
     par.cache_size = 50;
     par.shrinking = 1;
     par.probability = 0;
+    svm_problem prob{p, nullptr, d.rows.data()};
     if (const char* err = svm_check_parameter(&prob, &par)) throw std::runtime_error(std::string("libsvm: ") + err);
-    svm_model* model = svm_train(&prob, &par);
+  }
+  // The signals' SVRs are independent problems on the same inputs: several threads take the
+  // next untrained signal until none is left (each model is the same whichever thread trains
+  // it, so the maps do not depend on the thread count). libsvm's svm_train keeps no state of its
+  // own between calls; the inputs are shared read-only, each thread has its own targets.
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const int threads =
+      std::clamp(o.threads > 0 ? o.threads : static_cast<int>(hw), 1, std::min(d.signals, 64));
+  d.models.assign(static_cast<size_t>(d.signals), nullptr);
+  std::vector<std::vector<double>> ys(static_cast<size_t>(threads),
+                                      std::vector<double>(static_cast<size_t>(p)));
+  std::atomic<int> next{0};
+  const auto train = [&](std::vector<double>& y) noexcept {
+    for (int i; (i = next.fetch_add(1)) < d.signals;) {
+      for (int k = 0; k < p; ++k) y[static_cast<size_t>(k)] = d.targets(k % d.m, i);
+      svm_problem prob{p, y.data(), d.rows.data()};
+      d.models[static_cast<size_t>(i)] = svm_train(&prob, &pars[static_cast<size_t>(i)]);
+    }
+  };
+  {
+    std::vector<std::jthread> workers;
+    workers.reserve(static_cast<size_t>(threads - 1));
+    for (int t = 1; t < threads; ++t) {
+      try {
+        workers.emplace_back(train, std::ref(ys[static_cast<size_t>(t)]));
+      } catch (const std::system_error&) {
+        break;  // no more threads to be had: this one trains what is left
+      }
+    }
+    train(ys[0]);
+  }  // joined
+  for (int i = 0; i < d.signals; ++i) {
+    const svm_model* model = d.models[static_cast<size_t>(i)];
     if (!model) throw std::runtime_error("libsvm: training failed");
-    d.models.push_back(model);
     // Dual coefficients by training index, for the shared-kernel evaluator.
     const int nsv = svm_get_nr_sv(model);
     std::vector<int> idx(static_cast<size_t>(nsv));

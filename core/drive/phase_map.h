@@ -35,6 +35,8 @@ struct PhaseMapOptions {
   // its kinks) and in its relative radius across the annulus (>= 2).
   int table_phases = 512;
   int table_radii = 9;
+  // Threads that train the signals' SVRs (0: one per core). The maps are the same for any count.
+  int threads = 0;
 };
 
 // Largest difference between the tabulated and the kernel evaluator, relative to the source's

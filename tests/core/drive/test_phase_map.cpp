@@ -118,6 +118,32 @@ class TestPhaseMap : public QObject {
       QVERIFY2(together == alone, qPrintable(QString("input set %1").arg(n)));
     }
   }
+
+  void theThreadCountDoesNotChangeTheMaps() {
+    // The signals' SVRs train on several threads: one thread or three give the same maps, to the
+    // bit (the fit, the kernel evaluator and the table).
+    const Model& m = bundled();
+    PhaseMapOptions one, three;
+    one.threads = 1;
+    three.threads = 3;
+    const PhaseMaps a(m.sources.col(1), m.delays.col(1), normal_oscillator(), one);
+    const PhaseMaps b(m.sources.col(1), m.delays.col(1), normal_oscillator(), three);
+    QVERIFY(a.residual_rms() == b.residual_rms());
+    QVERIFY(a.predictions() == b.predictions());
+    Eigen::VectorXd pa(a.signal_count()), pb(b.signal_count()), ta(a.signal_count()),
+        tb(b.signal_count());
+    for (int n = 0; n < 100; ++n) {
+      const double t = 2 * std::numbers::pi * n / 100, r = 0.5 + 0.01 * n;
+      const Eigen::Vector2d x(r * std::cos(t), r * std::sin(t));
+      a.predict(x, pa);
+      b.predict(x, pb);
+      a.predict_table(x, ta);
+      b.predict_table(x, tb);
+      QVERIFY2(pa == pb && ta == tb, qPrintable(QString("input %1").arg(n)));
+      for (int i : {0, a.signal_count() / 2, a.signal_count() - 1})
+        QCOMPARE(a.predict_libsvm(i, x), b.predict_libsvm(i, x));
+    }
+  }
 };
 
 QTEST_GUILESS_MAIN(TestPhaseMap)
