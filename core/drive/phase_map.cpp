@@ -212,7 +212,7 @@ PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delay
     par.gamma = d.gamma;
     par.C = o.c_factor * std::max(range, 1e-9);
     par.p = o.epsilon_fraction * std::max(range, 1e-9);
-    par.eps = 1e-4;
+    par.eps = o.tolerance;
     par.cache_size = 50;
     par.shrinking = 1;
     par.probability = 0;

@@ -30,6 +30,9 @@ struct PhaseMapOptions {
   double sigma_spacings = 1.0;
   double c_factor = 10;
   double epsilon_fraction = 0.002;
+  // libsvm's stopping tolerance (its default): 1e-4 takes 4 times the iterations and moves the
+  // fit by less than 1e-4 of the source's SD (docs/drive.md).
+  double tolerance = 1e-3;
   // Tabulated evaluator (predict_table): nodes in the direction of the clamped input (a
   // multiple of 256, the radius table's resolution, so table intervals never straddle one of
   // its kinks) and in its relative radius across the annulus (>= 2).
