@@ -1,5 +1,7 @@
 #include "crowd/crowd.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -59,12 +61,17 @@ void Crowd::step(int threads) {
     step_range(0, n, x, scratch);
     return;
   }
-  pool_->run(threads, [this, n, threads](int t) {
-    const int b = static_cast<int>(static_cast<long long>(n) * t / threads);
-    const int e = static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
+  // The avatars in chunks that the threads take in turn: on a shared machine one thread may be
+  // slowed for a while, and the other then steps more chunks instead of waiting for it. Each
+  // avatar's step is the same whichever thread runs it.
+  constexpr int kChunk = 128;
+  const int chunks = (n + kChunk - 1) / kChunk;
+  std::atomic<int> next{0};
+  pool_->run(threads, [this, n, chunks, &next](int) {
     Eigen::VectorXd x(model_.signal_count());
     Eigen::MatrixXd scratch(model_.signal_count(), 3);
-    step_range(b, e, x, scratch);
+    for (int c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+      step_range(c * kChunk, std::min(n, (c + 1) * kChunk), x, scratch);
   });
 }
 

@@ -3,8 +3,8 @@
 //
 // First step of the crowd runtime: avatars do not interact yet (inter-avatar coupling,
 // navigation and scenarios are the interactive-crowds issue). The step is deterministic and
-// gives bit-identical results for any thread count (avatars are independent and each thread
-// works on a fixed contiguous block with its own scratch).
+// gives bit-identical results for any thread count (avatars are independent; the threads take
+// chunks of 128 avatars in turn, each thread with its own scratch).
 #pragma once
 
 #include <cstdint>

@@ -44,25 +44,30 @@ class TestCrowd : public QObject {
     const Model m = load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json");
     const std::vector<StyleMix> mixes = {style_mix(m, m.find_style("normal")), style_mix(m, m.find_style("sad"))};
     const std::vector<PhaseMaps> maps = train_maps(m, mixes[0]);
-    Crowd one(m, mixes, maps, 150, 7, 200), two(m, mixes, maps, 150, 7, 200);
+    // 300 avatars: the threads take chunks of 128 in turn (two whole, one of 44).
+    const int n = 300;
+    Crowd one(m, mixes, maps, n, 7, 200), two(m, mixes, maps, n, 7, 200),
+        three(m, mixes, maps, n, 7, 200);
     for (int s = 0; s < 240; ++s) {  // 2 s at 120 Hz
       one.step(1);
       two.step(2);
+      three.step(3);
     }
-    for (int a = 0; a < one.size(); ++a) {
-      QVERIFY(one.propagation(a).ground == two.propagation(a).ground);
-      QCOMPARE(one.propagation(a).heading_rad, two.propagation(a).heading_rad);
-      for (size_t j = 0; j < one.pose(a).positions.size(); ++j)
-        QVERIFY(one.pose(a).positions[j] == two.pose(a).positions[j]);
-    }
+    for (const Crowd* other : {&two, &three})
+      for (int a = 0; a < one.size(); ++a) {
+        QVERIFY(one.propagation(a).ground == other->propagation(a).ground);
+        QCOMPARE(one.propagation(a).heading_rad, other->propagation(a).heading_rad);
+        for (size_t j = 0; j < one.pose(a).positions.size(); ++j)
+          QVERIFY(one.pose(a).positions[j] == other->pose(a).positions[j]);
+      }
     // Everyone walked (about 1 m/s for 2 s; units are cm), starting at different phases.
-    Crowd start(m, mixes, maps, 150, 7, 200);
+    Crowd start(m, mixes, maps, n, 7, 200);
     int different_phase = 0;
     for (int a = 0; a < one.size(); ++a) {
       QVERIFY2((one.propagation(a).ground - start.propagation(a).ground).norm() > 50, qPrintable(QString::number(a)));
       if (a > 0 && std::abs(start.oscillators(a)[0].y - start.oscillators(0)[0].y) > 1e-3) ++different_phase;
     }
-    QVERIFY(different_phase > 100);
+    QVERIFY(different_phase > 200);
   }
 };
 
