@@ -30,8 +30,8 @@ struct PhaseMapOptions {
   double sigma_spacings = 1.0;
   double c_factor = 10;
   double epsilon_fraction = 0.002;
-  // libsvm's stopping tolerance (its default): 1e-4 takes 4 times the iterations and moves the
-  // fit by less than 1e-4 of the source's SD (docs/drive.md).
+  // libsvm's stopping tolerance (its default). 1e-4 takes 4 times the iterations for maps that
+  // differ by at most 4.4e-3 of the source's SD, below the fit's own error (docs/drive.md).
   double tolerance = 1e-3;
   // Tabulated evaluator (predict_table): nodes in the direction of the clamped input (a
   // multiple of 256, the radius table's resolution, so table intervals never straddle one of
