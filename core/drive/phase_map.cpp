@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "util/fast_math.h"
+#include "util/worker_pool.h"
 
 namespace synergy {
 
@@ -237,18 +238,12 @@ PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delay
       d.models[static_cast<size_t>(i)] = svm_train(&prob, &pars[static_cast<size_t>(i)]);
     }
   };
-  {
-    std::vector<std::jthread> workers;
-    workers.reserve(static_cast<size_t>(threads - 1));
-    for (int t = 1; t < threads; ++t) {
-      try {
-        workers.emplace_back(train, std::ref(ys[static_cast<size_t>(t)]));
-      } catch (const std::system_error&) {
-        break;  // no more threads to be had: this one trains what is left
-      }
-    }
-    train(ys[0]);
-  }  // joined
+  WorkerPool pool;
+  try {
+    pool.run(threads, [&](int t) { train(ys[static_cast<size_t>(t)]); });
+  } catch (const std::system_error&) {  // no threads to be had (train itself cannot throw)
+    train(ys[0]);                       // this one trains what is left
+  }
   for (int i = 0; i < d.signals; ++i) {
     const svm_model* model = d.models[static_cast<size_t>(i)];
     if (!model) throw std::runtime_error("libsvm: training failed");

@@ -96,8 +96,8 @@ class TestSynthesis : public QObject {
     qInfo(
         "%s: amplitude %.4f after the kick (limit cycle %.4f); the kick changes the step across it "
         "by %.3f of the signal's largest; largest step %.4f rad against the capture's %.4f; per "
-        "signal at most %.3f "
-        "times the capture's (unperturbed %.3f) and %.3f times the unperturbed walk's",
+        "signal at most %.3f times the capture's (unperturbed %.3f) and %.3f times the "
+        "unperturbed walk's",
         qPrintable(style), kicked.peak, amplitude, kick_jump, kicked.largest.maxCoeff(),
         captured_step.maxCoeff(), (kicked.largest / captured_step).maxCoeff(),
         (plain.largest / captured_step).maxCoeff(), (kicked.largest / plain.largest).maxCoeff());
