@@ -337,6 +337,7 @@ bool StudioWindow::openModel(const QString& path) {
 void StudioWindow::useModel(std::shared_ptr<const Model> model, const QString& origin) {
   if (maps_watcher_.isRunning()) maps_watcher_.waitForFinished();
   pending_ = model;
+  adopting_ = true;
   model_origin_ = origin;
   // The plots that need no maps show the new model at once.
   const ModelData partial{model, nullptr};
@@ -361,6 +362,7 @@ void StudioWindow::useModel(std::shared_ptr<const Model> model, const QString& o
 }
 
 void StudioWindow::mapsTrained() {
+  adopting_ = false;
   auto maps = maps_watcher_.result();
   if (!maps) {
     report(tr("Cannot train the phase-space maps of %1: %2").arg(model_origin_, maps_error_), true);
@@ -430,7 +432,9 @@ bool StudioWindow::startScenario(const Scenario& scenario) {
   }
 }
 
-bool StudioWindow::sceneReady() const { return driver_->running() && model_.maps != nullptr; }
+bool StudioWindow::sceneReady() const {
+  return driver_->running() && model_.maps != nullptr && !adopting_;
+}
 
 bool StudioWindow::waitUntilReady(int timeout_ms) {
   QElapsedTimer clock;

@@ -56,7 +56,8 @@ class StudioWindow : public QMainWindow {
   bool startRecording(const QString& path, double fps = 30, const QString& codec = QStringLiteral("avc1"));
   int stopRecording();
 
-  // True once a model's maps are trained and its scene is running.
+  // True once a model's maps are trained and its scene is running (false again while a newer
+  // model's maps train: its scene is about to replace the running one).
   bool sceneReady() const;
   // Waits (processing events) until the maps are trained or `timeout_ms` passed.
   bool waitUntilReady(int timeout_ms);
@@ -117,6 +118,7 @@ class StudioWindow : public QMainWindow {
   ModelData model_;          // shown in the panels and running in the scene
   QString model_origin_;
   std::shared_ptr<const Model> pending_;  // waiting for its maps
+  bool adopting_ = false;  // useModel's maps are training, or mapsTrained has not run yet
   QFutureWatcher<std::shared_ptr<const std::vector<PhaseMaps>>> maps_watcher_;
   QString maps_error_;
   Scenario scenario_;
