@@ -32,6 +32,7 @@ add_library(synergy_core STATIC
   drive/phase_map.cpp
   model/model.cpp
   synthesis/synthesis.cpp
+  synthesis/pose_batch.cpp
   synthesis/propagation.cpp
   synthesis/evaluate.cpp
   crowd/crowd.cpp
@@ -51,3 +52,6 @@ target_include_directories(synergy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(synergy_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json ${LIBSVM_LIBRARY} synergy_warnings)
 target_include_directories(synergy_core SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})
 set_target_properties(synergy_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Posing in groups gives the same numbers as posing one avatar at a time only if its AVX2 build
+# fuses no multiply and add (synthesis/pose_batch.h).
+set_source_files_properties(synthesis/pose_batch.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

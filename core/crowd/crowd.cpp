@@ -1,11 +1,13 @@
 #include "crowd/crowd.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
+#include "synthesis/pose_batch.h"
 #include "util/random.h"
 
 namespace synergy {
@@ -40,15 +42,36 @@ Crowd::Crowd(const Model& model, std::vector<StyleMix> mixes, const std::vector<
   }
 }
 
-void Crowd::step_range(int begin, int end, Eigen::VectorXd& x, Eigen::MatrixXd& scratch) {
-  std::vector<OscState> st(3);
-  for (int a = begin; a < end; ++a) {
-    const StyleMix& mix = mixes_[mix_[a]];
-    for (int j = 0; j < 3; ++j) st[j] = oscillators_[a][j];
-    joint_signals_table(maps_, mix, st, x, scratch);
-    propagate_frame(model_, feet_, x, props_[a], frames_, a, poses_[a]);
-    const VdpParams p{options_.drive.lambda, options_.drive.k, mix.omega0};
-    oscillators_[a] = guard_->step(oscillators_[a], {p, p, p}, options_.alpha, options_.dt);
+// A thread's scratch: the joint signals of a group of avatars, the maps' outputs, the
+// oscillator states and the group's pose requests.
+struct Crowd::Scratch {
+  explicit Scratch(int signals) : maps(signals, 3), states(3) {
+    for (Eigen::VectorXd& v : x) v.resize(signals);
+  }
+  std::array<Eigen::VectorXd, kPoseLanes> x;
+  Eigen::MatrixXd maps;
+  std::vector<OscState> states;
+  std::array<PoseRequest, kPoseLanes> group;
+};
+
+void Crowd::step_range(int begin, int end, Scratch& s) {
+  // In groups of kPoseLanes avatars: their joint signals, then their poses at once (the same
+  // numbers as one at a time: synthesis/pose_batch.h), then each one's propagation and
+  // oscillators.
+  for (int g = begin; g < end; g += kPoseLanes) {
+    const int count = std::min(kPoseLanes, end - g);
+    for (int l = 0; l < count; ++l) {
+      const int a = g + l;
+      for (int j = 0; j < 3; ++j) s.states[j] = oscillators_[a][j];
+      joint_signals_table(maps_, mixes_[mix_[a]], s.states, s.x[l], s.maps);
+      s.group[l] = {&s.x[l], props_[a].ground, props_[a].heading_rad, a, &poses_[a]};
+    }
+    pose_frames(model_, std::span(s.group.data(), static_cast<size_t>(count)), frames_);
+    for (int a = g; a < g + count; ++a) {
+      propagate_posed(model_, feet_, props_[a], frames_, a, poses_[a]);
+      const VdpParams p{options_.drive.lambda, options_.drive.k, mixes_[mix_[a]].omega0};
+      oscillators_[a] = guard_->step(oscillators_[a], {p, p, p}, options_.alpha, options_.dt);
+    }
   }
 }
 
@@ -56,9 +79,8 @@ void Crowd::step(int threads) {
   const int n = size();
   threads = std::max(1, std::min(threads, n / 32 + 1));
   if (threads == 1) {
-    Eigen::VectorXd x(model_.signal_count());
-    Eigen::MatrixXd scratch(model_.signal_count(), 3);
-    step_range(0, n, x, scratch);
+    Scratch scratch(model_.signal_count());
+    step_range(0, n, scratch);
     return;
   }
   // The avatars in chunks that the threads take in turn: on a shared machine one thread may be
@@ -68,10 +90,9 @@ void Crowd::step(int threads) {
   const int chunks = (n + kChunk - 1) / kChunk;
   std::atomic<int> next{0};
   pool_->run(threads, [this, n, chunks, &next](int) {
-    Eigen::VectorXd x(model_.signal_count());
-    Eigen::MatrixXd scratch(model_.signal_count(), 3);
+    Scratch scratch(model_.signal_count());
     for (int c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
-      step_range(c * kChunk, std::min(n, (c + 1) * kChunk), x, scratch);
+      step_range(c * kChunk, std::min(n, (c + 1) * kChunk), scratch);
   });
 }
 

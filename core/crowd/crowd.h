@@ -51,7 +51,8 @@ class Crowd {
   std::size_t bytes_per_avatar() const;
 
  private:
-  void step_range(int begin, int end, Eigen::VectorXd& signals, Eigen::MatrixXd& scratch);
+  struct Scratch;
+  void step_range(int begin, int end, Scratch& scratch);
 
   const Model& model_;
   FootContacts feet_;  // the feet of model_ (propagation)

@@ -1,11 +1,13 @@
 #include "crowd/simulation.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
+#include "synthesis/pose_batch.h"
 #include "util/fast_math.h"
 #include "util/file_io.h"
 #include "util/random.h"
@@ -41,7 +43,8 @@ std::array<double, 4> mix_coefficients(double mu, double beta, double turn) {
 
 struct Simulation::Scratch {
   StyleMix mix;
-  Eigen::VectorXd signals;
+  std::array<Eigen::VectorXd, kPoseLanes> signals;  // of a group of avatars posed at once
+  std::array<PoseRequest, kPoseLanes> group;
   Eigen::MatrixXd maps;
   std::vector<OscState> states = std::vector<OscState>(3);
 };
@@ -229,8 +232,8 @@ void Simulation::run_blocks(int threads, void (Simulation::*part)(int, int, Scra
   threads = std::max(1, std::min(threads, n_ / 32 + 1));
   if (static_cast<int>(scratch_.size()) < threads) scratch_.resize(idx(threads));
   for (Scratch& s : scratch_)
-    if (s.signals.size() != model_.signal_count()) {
-      s.signals.resize(model_.signal_count());
+    if (s.signals[0].size() != model_.signal_count()) {
+      for (Eigen::VectorXd& x : s.signals) x.resize(model_.signal_count());
       s.maps.resize(model_.signal_count(), 3);
       s.mix = styles_[0];
     }
@@ -451,35 +454,52 @@ void Simulation::synthesize_range(int begin, int end, Scratch& s) {
   const double upm = options_.units_per_m;
   const StyleMix& L = styles_[idx(left_)];
   const StyleMix& R = styles_[idx(right_)];
-  for (int a = begin; a < end; ++a) {
-    const size_t i = idx(a);
-    const StyleMix& A = styles_[idx(style_a_[i])];
-    const StyleMix& B = styles_[idx(style_b_[i])];
-    const double beta = (1 - mu_[i]) * style_beta_[idx(style_a_[i])] + mu_[i] * style_beta_[idx(style_b_[i])];
-    const std::array<double, 4> c = mix_coefficients(mu_[i], beta, turn_[i]);
-    s.mix.weights = c[0] * A.weights + c[1] * B.weights + c[2] * L.weights + c[3] * R.weights;
-    s.mix.means = c[0] * A.means + c[1] * B.means + c[2] * L.means + c[3] * R.means;
-    const double omega_mix = c[0] * A.omega0 + c[1] * B.omega0 + c[2] * L.omega0 + c[3] * R.omega0;
-    const double period_mix = c[0] * style_period_s_[idx(style_a_[i])] + c[1] * style_period_s_[idx(style_b_[i])] +
-                              c[2] * style_period_s_[idx(left_)] + c[3] * style_period_s_[idx(right_)];
-    const double omega = omega_mix * speed_[i] * follow_scale_[i] * phase_scale_[i] * speed_scale_[i];
-    s.mix.omega0 = omega;
-    omega_[i] = omega;
-    cycle_[i] = period_mix * omega_mix / omega;
-    for (int j = 0; j < 3; ++j) s.states[idx(j)] = osc_[i][idx(j)];
-    joint_signals_table(maps_, s.mix, s.states, s.signals, s.maps);
-    propagate_frame(model_, feet_, s.signals, props_[i], frames_, a, poses_[i]);
-    const double k = scale_[i];
-    if (k != 1)
-      for (auto& q : poses_[i].positions) q *= k;
-    const VdpParams vp{options_.drive.lambda, options_.drive.k, omega};
-    osc_[i] = guard_.step(osc_[i], {vp, vp, vp}, alpha_[i], dt_, {oc1_force_[i], 0, 0});
-    // Root on the floor in metres, and its velocity low-passed over half a cycle (eq. 13 uses
-    // the avatars' actual motion; the low-pass removes most of the sway within a step).
-    const Eigen::Vector2d next = props_[i].ground * k / upm;
-    const Eigen::Vector2d v = (next - pos_[i]) / dt_;
-    pos_next_[i] = next;
-    vel_[i] += (v - vel_[i]) * std::min(1.0, dt_ / (0.5 * cycle_[i]));
+  // In groups of kPoseLanes avatars: their mixes and joint signals, then their poses at once
+  // (the same numbers as one at a time: synthesis/pose_batch.h), then each one's propagation,
+  // oscillators and motion.
+  for (int g = begin; g < end; g += kPoseLanes) {
+    const int count = std::min(kPoseLanes, end - g);
+    for (int l = 0; l < count; ++l) {
+      const int a = g + l;
+      const size_t i = idx(a);
+      const StyleMix& A = styles_[idx(style_a_[i])];
+      const StyleMix& B = styles_[idx(style_b_[i])];
+      const double beta =
+          (1 - mu_[i]) * style_beta_[idx(style_a_[i])] + mu_[i] * style_beta_[idx(style_b_[i])];
+      const std::array<double, 4> c = mix_coefficients(mu_[i], beta, turn_[i]);
+      s.mix.weights = c[0] * A.weights + c[1] * B.weights + c[2] * L.weights + c[3] * R.weights;
+      s.mix.means = c[0] * A.means + c[1] * B.means + c[2] * L.means + c[3] * R.means;
+      const double omega_mix =
+          c[0] * A.omega0 + c[1] * B.omega0 + c[2] * L.omega0 + c[3] * R.omega0;
+      const double period_mix =
+          c[0] * style_period_s_[idx(style_a_[i])] + c[1] * style_period_s_[idx(style_b_[i])] +
+          c[2] * style_period_s_[idx(left_)] + c[3] * style_period_s_[idx(right_)];
+      const double omega =
+          omega_mix * speed_[i] * follow_scale_[i] * phase_scale_[i] * speed_scale_[i];
+      s.mix.omega0 = omega;
+      omega_[i] = omega;
+      cycle_[i] = period_mix * omega_mix / omega;
+      for (int j = 0; j < 3; ++j) s.states[idx(j)] = osc_[i][idx(j)];
+      joint_signals_table(maps_, s.mix, s.states, s.signals[idx(l)], s.maps);
+      s.group[idx(l)] = {&s.signals[idx(l)], props_[i].ground, props_[i].heading_rad, a,
+                         &poses_[i]};
+    }
+    pose_frames(model_, std::span(s.group.data(), idx(count)), frames_);
+    for (int a = g; a < g + count; ++a) {
+      const size_t i = idx(a);
+      propagate_posed(model_, feet_, props_[i], frames_, a, poses_[i]);
+      const double k = scale_[i];
+      if (k != 1)
+        for (auto& q : poses_[i].positions) q *= k;
+      const VdpParams vp{options_.drive.lambda, options_.drive.k, omega_[i]};
+      osc_[i] = guard_.step(osc_[i], {vp, vp, vp}, alpha_[i], dt_, {oc1_force_[i], 0, 0});
+      // Root on the floor in metres, and its velocity low-passed over half a cycle (eq. 13 uses
+      // the avatars' actual motion; the low-pass removes most of the sway within a step).
+      const Eigen::Vector2d next = props_[i].ground * k / upm;
+      const Eigen::Vector2d v = (next - pos_[i]) / dt_;
+      pos_next_[i] = next;
+      vel_[i] += (v - vel_[i]) * std::min(1.0, dt_ / (0.5 * cycle_[i]));
+    }
   }
 }
 

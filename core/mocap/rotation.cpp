@@ -74,29 +74,18 @@ Eigen::Vector3d quat_log(const Eigen::Quaterniond& q_in) {
 
 Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v) {
   // Up to pi (quat_log's range, and every joint of a synthesized figure), cos(x) and sin(x)/x
-  // for x = angle / 2 <= pi / 2 from their Taylor series to x^22: the first omitted terms are
-  // below 2e-17, i.e. within rounding of sin/cos, without their call, the square root or the
-  // division. The crowd runtime does this for every joint of every avatar each step (it took
-  // 13 % of a step through sin/cos); tests/core/mocap/test_rotation.cpp compares it with
-  // Eigen's AngleAxis.
-  static constexpr auto taylor = [] {
-    // taylor[n] = {(-1)^n / (2n)!, (-1)^n / (2n+1)!}: both series side by side, so that one
-    // two-lane operation advances both (the same operations per lane as one at a time).
-    std::array<std::array<double, 2>, 12> k{};
-    double f = 1;
-    for (int n = 0; n < 12; ++n) {
-      if (n > 0) f *= -static_cast<double>(2 * n - 1) * static_cast<double>(2 * n);
-      k[static_cast<size_t>(n)] = {1 / f, 1 / (f * static_cast<double>(2 * n + 1))};
-    }
-    return k;
-  }();
+  // for x = angle / 2 <= pi / 2 from their Taylor series (kQuatExpSeries), without the call of
+  // sin/cos, the square root or the division. The crowd runtime does this for every joint of
+  // every avatar each step (it took 13 % of a step through sin/cos); tests/core/mocap/
+  // test_rotation.cpp compares it with Eigen's AngleAxis. synthesis/pose_batch.cpp does the same
+  // operations for several avatars at once.
   const double t2 = v.squaredNorm();
   if (t2 <= std::numbers::pi * std::numbers::pi) {
     // Estrin's scheme (pairs, then pairs of pairs), not Horner's: a short chain of dependent
     // operations, so the joints of a pose overlap.
     const double x2 = 0.25 * t2, x4 = x2 * x2, x8 = x4 * x4;
     auto k = [](int n) {
-      return Eigen::Map<const Eigen::Array2d>(taylor[static_cast<size_t>(n)].data());
+      return Eigen::Map<const Eigen::Array2d>(kQuatExpSeries[static_cast<size_t>(n)].data());
     };
     const Eigen::Array2d p0 = k(0) + k(1) * x2, p1 = k(2) + k(3) * x2, p2 = k(4) + k(5) * x2;
     const Eigen::Array2d p3 = k(6) + k(7) * x2, p4 = k(8) + k(9) * x2, p5 = k(10) + k(11) * x2;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <span>
 #include <vector>
 
@@ -21,6 +22,20 @@ Eigen::Vector3d quat_to_euler(const Eigen::Quaterniond& q, const int axes[3],
 // Rotation vector (axis * angle, |angle| <= pi) of a unit quaternion, and its inverse.
 Eigen::Vector3d quat_log(const Eigen::Quaterniond& q);
 Eigen::Quaterniond quat_exp(const Eigen::Vector3d& v);
+
+// The Taylor series quat_exp sums up to angle pi: kQuatExpSeries[n] = {(-1)^n / (2n)!,
+// (-1)^n / (2n+1)!}, the terms of cos(x) and sin(x) / x in x^2n for x = angle / 2 <= pi / 2,
+// side by side so that one two-lane operation advances both. To x^22: the first omitted terms
+// are below 2e-17, within rounding of sin and cos.
+inline constexpr std::array<std::array<double, 2>, 12> kQuatExpSeries = [] {
+  std::array<std::array<double, 2>, 12> k{};
+  double f = 1;
+  for (int n = 0; n < 12; ++n) {
+    if (n > 0) f *= -static_cast<double>(2 * n - 1) * static_cast<double>(2 * n);
+    k[static_cast<size_t>(n)] = {1 / f, 1 / (f * static_cast<double>(2 * n + 1))};
+  }
+  return k;
+}();
 
 // Flips signs so that consecutive quaternions lie in the same hemisphere (q and -q are the
 // same rotation; a sign-continuous track interpolates and averages correctly).

@@ -225,15 +225,20 @@ FootContacts foot_contacts(const Model& m) {
 
 void propagate_frame(const Model& m, const FootContacts& fc, const Eigen::VectorXd& x, PropagationState& s,
                      Clip& clip, int frame, Pose& pose) {
+  pose_frame(m, x, s.ground, s.heading_rad, clip, frame);
+  forward_kinematics(clip, frame, pose);
+  propagate_posed(m, fc, s, clip, frame, pose);
+}
+
+void propagate_posed(const Model& m, const FootContacts& fc, PropagationState& s, Clip& clip,
+                     int frame, Pose& pose) {
   const int up = m.up_axis, a0 = (up + 1) % 3, a1 = (up + 2) % 3;
   const int n = clip.joint_count();
-  // Pose once at the current floor position and heading. The corrections below move only the
+  // Posed once at the current floor position and heading. The corrections below move only the
   // pelvis (its floor position, heading and height); they are applied to the pose as the rigid
   // motion they are, instead of posing and running the kinematics again (same result to
   // rounding). The joints above the pelvis are at rest (pose_frame), so its parent's frame has
   // no rotation.
-  pose_frame(m, x, s.ground, s.heading_rad, clip, frame);
-  forward_kinematics(clip, frame, pose);
   const Skeleton& sk = m.skeleton;
   // The figure: the pelvis and the joints below it (foot_contacts marks them once).
   std::vector<char> own_mask;

@@ -107,6 +107,12 @@ struct PropagationState {
 void propagate_frame(const Model& model, const FootContacts& contacts, const Eigen::VectorXd& signals,
                      PropagationState& state, Clip& clip, int frame, Pose& pose);
 
+// propagate_frame's step after posing: the frame has been posed from the signals at the state's
+// floor position and heading (pose_frame and forward_kinematics into `pose`, or pose_frames for
+// a group of avatars at once: synthesis/pose_batch.h). The crowd runtimes pose in groups.
+void propagate_posed(const Model& model, const FootContacts& contacts, PropagationState& state,
+                     Clip& clip, int frame, Pose& pose);
+
 // Heading change per cycle (radians, positive = left) of a cycle of joint signals (samples x
 // signals, e.g. model_cycle or maps_cycle) walked for `cycles` cycles after one to settle.
 double cycle_turn_rad(const Model& model, const FootContacts& contacts, const Eigen::MatrixXd& cycle, int cycles = 3);
