@@ -77,17 +77,19 @@ void Crowd::step_range(int begin, int end, Scratch& s) {
 
 void Crowd::step(int threads) {
   const int n = size();
-  threads = std::max(1, std::min(threads, n / 32 + 1));
+  // The avatars in chunks that the threads take in turn: on a shared machine one thread may be
+  // slowed for a while, and the other then steps more chunks instead of waiting for it. Each
+  // avatar's step is the same whichever thread runs it. No more threads than chunks: a thread
+  // with nothing to step would only cost its wake-up (measured: 100 avatars, one chunk, stepped
+  // 25 % slower with a second thread woken for nothing).
+  constexpr int kChunk = 128;
+  const int chunks = (n + kChunk - 1) / kChunk;
+  threads = std::max(1, std::min(threads, chunks));
   if (threads == 1) {
     Scratch scratch(model_.signal_count());
     step_range(0, n, scratch);
     return;
   }
-  // The avatars in chunks that the threads take in turn: on a shared machine one thread may be
-  // slowed for a while, and the other then steps more chunks instead of waiting for it. Each
-  // avatar's step is the same whichever thread runs it.
-  constexpr int kChunk = 128;
-  const int chunks = (n + kChunk - 1) / kChunk;
   std::atomic<int> next{0};
   pool_->run(threads, [this, n, chunks, &next](int) {
     Scratch scratch(model_.signal_count());
