@@ -55,3 +55,8 @@ set_target_properties(synergy_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Posing in groups gives the same numbers as posing one avatar at a time only if its AVX2 build
 # fuses no multiply and add (synthesis/pose_batch.h).
 set_source_files_properties(synthesis/pose_batch.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Optimised builds of the method at -O3 and without errno from the maths functions (core reads
+# errno only after system calls): the crowd runtime steps 10-15 % more avatars a second
+# (synergy bench runtime, docs/drive.md, session 16) with the same results to the bit — IEEE
+# arithmetic either way, no -ffast-math. Debug and sanitizer builds keep their own levels.
+target_compile_options(synergy_core PRIVATE "$<$<CONFIG:Release,RelWithDebInfo>:-O3;-fno-math-errno>")
