@@ -52,11 +52,19 @@ target_include_directories(synergy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(synergy_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json ${LIBSVM_LIBRARY} synergy_warnings)
 target_include_directories(synergy_core SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})
 set_target_properties(synergy_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The crowd runtime's hot code at -O3 and without errno from the maths functions (these files
+# read errno nowhere): about 10 % more avatar-steps a second (synergy bench runtime, docs/drive.md,
+# session 16) with the same results to the bit, IEEE arithmetic either way (no -ffast-math).
+# Only these files: elsewhere GCC 12's -O3 warns falsely (-Wrestrict in std::string's
+# operator+, GCC bug 105329). Debug and sanitizer builds keep their own levels.
+set(synergy_hot_options "$<$<CONFIG:Release,RelWithDebInfo>:-O3;-fno-math-errno>")
+set_source_files_properties(
+  drive/phase_map.cpp drive/oscillator.cpp drive/guard.cpp synthesis/synthesis.cpp
+  synthesis/propagation.cpp crowd/crowd.cpp crowd/simulation.cpp mocap/kinematics.cpp
+  mocap/rotation.cpp mocap/signals.cpp
+  PROPERTIES COMPILE_OPTIONS "${synergy_hot_options}")
 # Posing in groups gives the same numbers as posing one avatar at a time only if its AVX2 build
-# fuses no multiply and add (synthesis/pose_batch.h).
-set_source_files_properties(synthesis/pose_batch.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# Optimised builds of the method at -O3 and without errno from the maths functions (core reads
-# errno only after system calls): the crowd runtime steps 10-15 % more avatars a second
-# (synergy bench runtime, docs/drive.md, session 16) with the same results to the bit — IEEE
-# arithmetic either way, no -ffast-math. Debug and sanitizer builds keep their own levels.
-target_compile_options(synergy_core PRIVATE "$<$<CONFIG:Release,RelWithDebInfo>:-O3;-fno-math-errno>")
+# fuses no multiply and add (synthesis/pose_batch.h). Its lane vectors never cross a call that
+# is not inlined, so the ABI note GCC gives for them (-Wpsabi) does not apply.
+set_source_files_properties(synthesis/pose_batch.cpp PROPERTIES COMPILE_OPTIONS
+  "-ffp-contract=off;-Wno-psabi;${synergy_hot_options}")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 
@@ -114,13 +115,19 @@ void pose_group(const Model& m, const PoseRequest* req, int count, Clip& clip, Q
   const Quat4 identity = broadcast(Eigen::Quaterniond::Identity());
   for (int j = 0; j < n; ++j) local[j] = identity;
   for (size_t k = 0; k < m.joints.size(); ++k) {
-    Vec4 v;
+    // Gathered into arrays, then copied into the lanes whole (GCC 12 at -O3 takes lane-by-lane
+    // writes into a fresh vector for reads of an uninitialised one).
+    double vx[kPoseLanes], vy[kPoseLanes], vz[kPoseLanes];
     for (int l = 0; l < kPoseLanes; ++l) {
       const double* x = lane(l).signals->data() + 3 * k;
-      v.x[l] = x[0];
-      v.y[l] = x[1];
-      v.z[l] = x[2];
+      vx[l] = x[0];
+      vy[l] = x[1];
+      vz[l] = x[2];
     }
+    Vec4 v;
+    std::memcpy(&v.x, vx, sizeof v.x);
+    std::memcpy(&v.y, vy, sizeof v.y);
+    std::memcpy(&v.z, vz, sizeof v.z);
     const int j = m.joints[k];
     Quat4 q = multiply(broadcast(m.reference_rotations[k]), quat_exp_lanes(v));
     if (j == m.pelvis) q = multiply(turn, q);
