@@ -81,7 +81,7 @@ void Crowd::step(int threads) {
   // slowed for a while, and the other then steps more chunks instead of waiting for it. Each
   // avatar's step is the same whichever thread runs it. No more threads than chunks: a thread
   // with nothing to step would only cost its wake-up (measured: 100 avatars, one chunk, stepped
-  // 25 % slower with a second thread woken for nothing).
+  // up to 25 % slower with a second thread woken for nothing).
   constexpr int kChunk = 128;
   const int chunks = (n + kChunk - 1) / kChunk;
   threads = std::max(1, std::min(threads, chunks));

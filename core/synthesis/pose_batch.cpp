@@ -9,9 +9,6 @@
 #include "mocap/rotation.h"
 #include "synthesis/synthesis.h"
 
-// The vector types of the lanes are never passed between functions that are not inlined.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
 namespace synergy {
 
 namespace {
