@@ -38,6 +38,7 @@ synergy_add_test(core/synthesis/test_propagation.cpp LABELS core)
 synergy_add_test(core/synthesis/test_pose_batch.cpp LABELS core)
 synergy_add_test(core/crowd/test_crowd.cpp LABELS core)
 synergy_add_test(app/test_cli.cpp LABELS app)
+synergy_add_test(app/test_golden.cpp LABELS app slow)
 if(SYNERGY_BUILD_GUI)
   target_compile_definitions(test_cli PRIVATE SYNERGY_TEST_RENDER)  # synergy render is built
 endif()
