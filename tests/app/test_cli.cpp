@@ -144,7 +144,7 @@ class TestCli : public QObject {
     const QJsonObject o = QJsonDocument::fromJson(r.out.toUtf8()).object();
     QCOMPARE(o["errors"].toArray().size(), 0);
     const QJsonArray files = o["files"].toArray();
-    QCOMPARE(files.size(), 30);
+    QCOMPARE(files.size(), args.size() - 2);  // every clip read, none refused
     int walks = 0;
     for (const auto& v : files) {
       const QJsonObject f = v.toObject();
