@@ -33,9 +33,16 @@ add_library(synergy_core STATIC
   model/model.cpp
   synthesis/synthesis.cpp
   synthesis/pose_batch.cpp
+  synthesis/blend.cpp
   synthesis/propagation.cpp
   synthesis/evaluate.cpp
-  crowd/crowd.cpp
+  crowd/crowd_state.cpp
+  crowd/setup.cpp
+  crowd/sense.cpp
+  crowd/steer.cpp
+  crowd/social.cpp
+  crowd/synthesize.cpp
+  crowd/measure.cpp
   crowd/grid.cpp
   crowd/export.cpp
   crowd/navigation.cpp
@@ -60,11 +67,13 @@ set_target_properties(synergy_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(synergy_hot_options "$<$<CONFIG:Release,RelWithDebInfo>:-O3;-fno-math-errno>")
 set_source_files_properties(
   drive/phase_map.cpp drive/oscillator.cpp drive/guard.cpp synthesis/synthesis.cpp
-  synthesis/propagation.cpp crowd/crowd.cpp crowd/simulation.cpp mocap/kinematics.cpp
+  synthesis/propagation.cpp crowd/simulation.cpp crowd/sense.cpp crowd/steer.cpp
+  crowd/social.cpp crowd/synthesize.cpp crowd/measure.cpp crowd/crowd_state.cpp mocap/kinematics.cpp
   mocap/rotation.cpp mocap/signals.cpp
   PROPERTIES COMPILE_OPTIONS "${synergy_hot_options}")
-# Posing in groups gives the same numbers as posing one avatar at a time only if its AVX2 build
-# fuses no multiply and add (synthesis/pose_batch.h). Its lane vectors never cross a call that
+# Posing in groups (and blending the style mixes) gives the same numbers as posing one avatar at
+# a time (and Eigen's blend) only if its AVX2 build fuses no multiply and add
+# (synthesis/pose_batch.h, synthesis/blend.h). Its lane vectors never cross a call that
 # is not inlined, so the ABI note GCC gives for them (-Wpsabi) does not apply.
-set_source_files_properties(synthesis/pose_batch.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(synthesis/pose_batch.cpp synthesis/blend.cpp PROPERTIES COMPILE_OPTIONS
   "-ffp-contract=off;-Wno-psabi;${synergy_hot_options}")

@@ -265,7 +265,7 @@ void ControlPanel::refresh() {
   }
   // A scenario without couplings has nothing to switch on: the controls say so instead of
   // showing a lock-step that does nothing.
-  const bool coupled = !sim->scenario().couplings.empty();
+  const bool coupled = !sim->couplings().empty();
   {
     const QSignalBlocker block(lockstep_);
     lockstep_->setChecked(coupled && sim->coupling_on());

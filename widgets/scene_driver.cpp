@@ -84,7 +84,7 @@ double SceneDriver::alpha() const {
 
 double SceneDriver::couplingPhaseGain() const {
   if (coupling_phase_gain_ >= 0) return coupling_phase_gain_;
-  if (sim_ && !sim_->scenario().couplings.empty()) return sim_->scenario().couplings.front().phase_gain;
+  if (sim_ && !sim_->couplings().empty()) return sim_->couplings().front().phase_gain;
   return Coupling{}.phase_gain;
 }
 

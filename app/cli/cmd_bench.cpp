@@ -20,7 +20,6 @@
 #include "resources.h"
 #include "mocap/bvh.h"
 #include "mocap/rotation.h"
-#include "crowd/crowd.h"
 #include "crowd/simulation.h"
 #include "drive/phase_map.h"
 #include "synergy/learn.h"
@@ -69,8 +68,10 @@ const char* const kBenchHelp =
     "              default 512; R relative radii across the annulus, 2..16, default 9): its\n"
     "              speed and its largest error against the kernel evaluator, relative to the\n"
     "              source SD, inside the annulus and beyond it.\n"
-    "  runtime     Full crowd steps per second (oscillators + maps + synthesis + kinematics +\n"
-    "              propagation) of the bundled model for each avatar count, with 1 and T threads\n"
+    "  runtime     Crowd steps per second of the scenario simulation with the avatars only\n"
+    "              walking (oscillators + maps + style mix + kinematics + propagation; no\n"
+    "              sensing, steering, coupling or emotion), a grid of avatars of the bundled\n"
+    "              model walking straight on, for each avatar count, with 1 and T threads\n"
     "              (default: the machine's cores), each measured R times (default 3) for S\n"
     "              seconds (default 1): the best and the median rate; and the bytes of state per\n"
     "              avatar. The best is the rate the machine gives when nothing else takes its\n"
@@ -402,23 +403,27 @@ int bench_runtime(const Args& args) {
   const int threads = args.integer("--threads", hw, 1, 256);
   const double seconds = args.number("--seconds", 1.0, 0.05, 600);
   const int repeat = args.integer("--repeat", 3, 1, 100);
-  std::vector<StyleMix> mixes;
+  std::vector<std::string> styles;
   for (const char* name : {"normal", "sad", "happy", "proud"})
-    if (m.find_style(name) >= 0) mixes.push_back(style_mix(m, m.find_style(name)));
-  if (mixes.empty()) mixes.push_back(style_mix(m, 0));
-  const std::vector<PhaseMaps> maps = train_maps(m, mixes.front());
+    if (m.find_style(name) >= 0) styles.push_back(name);
+  if (styles.empty()) styles.push_back(m.styles.front().name);
+  const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style(styles.front())));
   nlohmann::json results = nlohmann::json::array();
   std::size_t bytes = 0;
   std::vector<int> thread_counts = {1};
   if (threads > 1) thread_counts.push_back(threads);
   double target_rate = -1;  // the best rate of 10,000 avatars on 2 threads, when measured
-  CrowdOptions options;
+  // The scenario simulation's own step, with the avatars only walking (no sensing, steering,
+  // coupling or emotion): synthesis, propagation and the oscillators.
+  SimulationOptions options;
+  options.interaction = false;
   options.lock_feet = !args.flag("--no-foot-lock");
   if (!args.flag("--json")) std::printf("foot locking: %s\n", options.lock_feet ? "on" : "off (--no-foot-lock)");
   for (int n : counts)
     for (int t : thread_counts) {
-      Crowd crowd(m, mixes, maps, n, 1, 2 * m.hip_height, options);
-      bytes = crowd.bytes_per_avatar();
+      const Scenario grid = walking_grid_scenario(styles, n, 2 * m.hip_height / options.units_per_m, 1);
+      Simulation crowd(m, grid, maps, options);
+      bytes = bytes_per_avatar(crowd.state());
       crowd.step(t);  // warm-up
       // Each repeat for `seconds`: other processes on the machine only ever slow a repeat down,
       // so the best shows the machine's own rate and the median how steady it was.
@@ -447,7 +452,7 @@ int bench_runtime(const Args& args) {
   if (args.flag("--json")) {
     std::cout << nlohmann::json{{"results", results}, {"bytes_per_avatar", bytes},
                                 {"fast_vs_libsvm_speedup", speedup},
-                                {"table_vs_libsvm_speedup", timing.table_speedup()}, {"dt_s", options.dt},
+                                {"table_vs_libsvm_speedup", timing.table_speedup()}, {"dt_s", Scenario{}.dt_s},
                                 {"foot_lock", options.lock_feet}}
                      .dump(2)
               << "\n";

@@ -299,6 +299,25 @@ std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::ui
   return out;
 }
 
+Scenario walking_grid_scenario(const std::vector<std::string>& styles, int avatars, double spacing_m,
+                               std::uint64_t seed) {
+  if (avatars < 0 || avatars > 1000000) throw std::invalid_argument("walking_grid_scenario: 0..1000000 avatars");
+  if (styles.empty()) throw std::invalid_argument("walking_grid_scenario: no styles");
+  Scenario s;
+  s.name = "walking-grid";
+  s.seed = seed;
+  const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(avatars)))));
+  s.avatars.resize(static_cast<size_t>(avatars));
+  for (int a = 0; a < avatars; ++a) {
+    ScenarioAvatar& v = s.avatars[static_cast<size_t>(a)];
+    v.start_m = {(a % side) * spacing_m, (a / side) * spacing_m};
+    v.heading_rad = 0;
+    v.style = styles[static_cast<size_t>(a) % styles.size()];
+    v.group = a;
+  }
+  return s;
+}
+
 Scenario circle_swap_scenario(int avatars, double spacing_m) {
   Scenario s;
   s.name = "circle-swap";

@@ -118,6 +118,13 @@ Scenario circle_swap_scenario(int avatars, double spacing_m = 1.5);
 // 30 s for the jam in the middle.
 double circle_swap_duration_s(int avatars, double spacing_m);
 
+// `avatars` on a square grid `spacing_m` apart, all facing +x with no goals (they walk straight
+// on), styles cycling through `styles`, start phases drawn from `seed`: the crowd `synergy bench
+// runtime` steps (with SimulationOptions::interaction off). Throws std::invalid_argument for a
+// count outside 0..1,000,000 or no styles.
+Scenario walking_grid_scenario(const std::vector<std::string>& styles, int avatars, double spacing_m,
+                               std::uint64_t seed);
+
 // A generated scenario again with another avatar count (everything else kept; a circle-swap
 // gets circle_swap_duration_s for the new count). Throws
 // ScenarioError(file, "generator", ...) if the scenario is not generated.

@@ -1,10 +1,10 @@
-// The crowd runtime: avatars walk, as one figure does alone, and results are bit-identical for
-// any thread count.
+// The crowd runtime (Simulation): avatars walk as one figure does alone, and results are
+// bit-identical for any thread count; the worker pool it steps them on.
 #include <QtTest>
 #include <atomic>
 #include <stdexcept>
 
-#include "crowd/crowd.h"
+#include "crowd/simulation.h"
 #include "synthesis/propagation.h"
 #include "synthesis/synthesis.h"
 #include "util/worker_pool.h"
@@ -44,63 +44,84 @@ class TestCrowd : public QObject {
 
   void bitIdenticalForAnyThreadCount() {
     const Model m = load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json");
-    const std::vector<StyleMix> mixes = {style_mix(m, m.find_style("normal")), style_mix(m, m.find_style("sad"))};
-    const std::vector<PhaseMaps> maps = train_maps(m, mixes[0]);
-    // 300 avatars: the threads take chunks of 128 in turn (two whole, one of 44).
-    const int n = 300;
-    Crowd one(m, mixes, maps, n, 7, 200), two(m, mixes, maps, n, 7, 200),
-        three(m, mixes, maps, n, 7, 200);
+    const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style("normal")));
+    // 300 avatars in a plaza, interacting: the threads take chunks of 128 in turn (two whole,
+    // one of 44), and every stage must give each avatar the same numbers whichever thread
+    // steps it.
+    ScenarioGenerator g;
+    g.type = "plaza";
+    g.avatars = 300;
+    g.size_m = 60;
+    g.styles = {"normal", "sad", "happy"};
+    Scenario sc;
+    sc.avatars = generate_avatars(g, 7);
+    sc.generator = g;
+    Simulation one(m, sc, maps), two(m, sc, maps), three(m, sc, maps);
     for (int s = 0; s < 240; ++s) {  // 2 s at 120 Hz
       one.step(1);
       two.step(2);
       three.step(3);
     }
-    for (const Crowd* other : {&two, &three})
+    for (const Simulation* other : {&two, &three})
       for (int a = 0; a < one.size(); ++a) {
-        QVERIFY(one.propagation(a).ground == other->propagation(a).ground);
-        QCOMPARE(one.propagation(a).heading_rad, other->propagation(a).heading_rad);
+        QVERIFY(one.state().propagation[a].ground == other->state().propagation[a].ground);
+        QCOMPARE(one.heading_rad(a), other->heading_rad(a));
+        QCOMPARE(one.turn(a), other->turn(a));
+        QCOMPARE(one.speed_scale(a), other->speed_scale(a));
         for (size_t j = 0; j < one.pose(a).positions.size(); ++j)
           QVERIFY(one.pose(a).positions[j] == other->pose(a).positions[j]);
       }
-    // Everyone walked (about 1 m/s for 2 s; units are cm), starting at different phases.
-    Crowd start(m, mixes, maps, n, 7, 200);
+    QCOMPARE(one.metrics().collisions, two.metrics().collisions);
+    QCOMPARE(one.metrics().min_distance_m, three.metrics().min_distance_m);
+    // Everyone walked (at least half a metre in 2 s; a walk is about 1.2 m/s) and they started
+    // at different phases (drawn from the seed).
+    Simulation start(m, sc, maps);
     int different_phase = 0;
     for (int a = 0; a < one.size(); ++a) {
-      QVERIFY2((one.propagation(a).ground - start.propagation(a).ground).norm() > 50, qPrintable(QString::number(a)));
+      QVERIFY2((one.root_m(a) - start.root_m(a)).norm() > 0.5, qPrintable(QString::number(a)));
       if (a > 0 && std::abs(start.oscillators(a)[0].y - start.oscillators(0)[0].y) > 1e-3) ++different_phase;
     }
-    QVERIFY(different_phase > 200);
+    QVERIFY(different_phase > 250);
   }
 
   void avatarsWalkAsOneFigureStepsAlone() {
-    // The crowd poses avatars four at a time (synthesis/pose_batch.h); each must still walk
-    // exactly as one figure stepped alone through propagate_frame. 7 avatars: a whole group
-    // and a partial one.
+    // Without interaction each avatar of the runtime (posed four at a time, synthesis/
+    // pose_batch.h) walks exactly as one figure stepped alone through propagate_frame with its
+    // style's straight mix (eq. 14's balance of the style with the curved walks, turn 0).
+    // 7 avatars: a whole group and a partial one.
     const Model m = load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json");
-    const std::vector<StyleMix> mixes = {style_mix(m, m.find_style("happy")),
-                                         style_mix(m, m.find_style("sad")),
-                                         style_mix(m, m.find_style("normal"))};
-    const std::vector<PhaseMaps> maps = train_maps(m, mixes[2]);
+    const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style("normal")));
     const int n = 7;
-    const CrowdOptions options;
-    Crowd crowd(m, mixes, maps, n, 11, 150, options);
+    SimulationOptions options;
+    options.interaction = false;
+    const Scenario grid = walking_grid_scenario({"happy", "sad", "normal"}, n, 1.5, 11);
+    Simulation crowd(m, grid, maps, options);
+    const CrowdState& cs = crowd.state();
     const FootContacts feet = foot_contacts(m);
     std::vector<Triple> start;
     std::vector<PropagationState> start_state;
     for (int a = 0; a < n; ++a) {
       start.push_back(crowd.oscillators(a));
-      start_state.push_back(crowd.propagation(a));
+      start_state.push_back(cs.propagation[static_cast<size_t>(a)]);
     }
     for (int s = 0; s < 120; ++s) crowd.step(2);
     OscillatorGuard guard;
+    const StyleMix L = style_mix(m, m.find_style("turn-left")), R = style_mix(m, m.find_style("turn-right"));
     for (int a = 0; a < n; ++a) {
-      const StyleMix& mix = mixes[static_cast<size_t>(a) % mixes.size()];
+      const size_t style = static_cast<size_t>(cs.style_a[static_cast<size_t>(a)]);
+      QCOMPARE(cs.styles.names[style], grid.avatars[static_cast<size_t>(a)].style);
+      const StyleMix A = style_mix(m, m.find_style(cs.styles.names[style]));
+      const double beta = cs.styles.beta[style];
+      StyleMix mix;
+      mix.weights = 0.75 * A.weights + 0.0 * A.weights + (1 + beta) / 8 * L.weights + (1 - beta) / 8 * R.weights;
+      mix.means = 0.75 * A.means + 0.0 * A.means + (1 + beta) / 8 * L.means + (1 - beta) / 8 * R.means;
+      mix.omega0 = 0.75 * A.omega0 + 0.0 * A.omega0 + (1 + beta) / 8 * L.omega0 + (1 - beta) / 8 * R.omega0;
       Triple osc = start[static_cast<size_t>(a)];
       PropagationState state = start_state[static_cast<size_t>(a)];
       Clip clip;
       clip.skeleton = m.skeleton;
       clip.up_axis = m.up_axis;
-      clip.frame_time_s = options.dt;
+      clip.frame_time_s = grid.dt_s;
       clip.resize(1);
       Pose pose;
       Eigen::VectorXd x(m.signal_count());
@@ -111,10 +132,10 @@ class TestCrowd : public QObject {
         for (int j = 0; j < 3; ++j) st[static_cast<size_t>(j)] = osc[j];
         joint_signals_table(maps, mix, st, x, scratch);
         propagate_frame(m, feet, x, state, clip, 0, pose);
-        osc = guard.step(osc, {p, p, p}, options.alpha, options.dt);
+        osc = guard.step(osc, {p, p, p}, options.alpha, grid.dt_s);
       }
-      QVERIFY2(crowd.propagation(a).ground == state.ground, qPrintable(QString::number(a)));
-      QVERIFY(crowd.propagation(a).heading_rad == state.heading_rad);
+      QVERIFY2(cs.propagation[static_cast<size_t>(a)].ground == state.ground, qPrintable(QString::number(a)));
+      QVERIFY(crowd.heading_rad(a) == state.heading_rad);
       for (int j = 0; j < 3; ++j)
         QVERIFY(crowd.oscillators(a)[j].y == osc[j].y && crowd.oscillators(a)[j].v == osc[j].v);
       for (size_t j = 0; j < pose.positions.size(); ++j) {

@@ -1,0 +1,25 @@
+// The settings of a crowd simulation that do not change while it runs (a scenario's own
+// settings override some of them: Simulation's constructor).
+#pragma once
+
+#include "crowd/navigation.h"
+#include "synthesis/synthesis.h"
+
+namespace synergy {
+
+struct SimulationOptions {
+  double alpha = 0.5;        // coupling of an avatar's own three oscillators (eq. 8)
+  DriveParameters drive;
+  double units_per_m = 100;  // model length units per metre (the bundled model is in cm)
+  NavigationParams navigation;
+  FollowerParams follower;
+  double emotion_time_constant_cycles = 1;  // mu follows g(d) through this low-pass
+  double collision_m = 0.5;                 // roots closer than this: a collision
+  double sync_threshold_rad = 0.1;          // Oc1 phase spread below this: synchronised
+  // Off: the avatars only walk (synthesis and propagation); nobody senses, steers, couples or
+  // changes emotion, and goals are ignored. What `synergy bench runtime` measures.
+  bool interaction = true;
+  bool lock_feet = true;  // the legs' IK keeps feet on the floor from sliding (FootContacts::lock)
+};
+
+}  // namespace synergy

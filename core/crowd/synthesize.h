@@ -1,0 +1,57 @@
+// Stage 4 of a crowd step: every avatar walks one step (paper sections 3, 4.1, 4.3).
+// Its style mix (eq. 9's emotion morph of its two straight styles, eq. 14's balance with the
+// curved walks and the turn morph: mix_coefficients), the eigenfrequency (eq. 10, times the
+// user's speed, the follower's, the coupling phase term's and the speed modulation's scales),
+// the joint signals from the oscillators' phase maps (eq. 5-7), the pose (quaternions, forward
+// kinematics), the stance-foot propagation over the floor (4.1), the oscillators' step (eq. 8
+// with the Oc1 force of the social stage), and the root's next position and low-passed velocity.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "crowd/crowd_state.h"
+#include "drive/guard.h"
+#include "drive/phase_map.h"
+#include "model/model.h"
+#include "synthesis/blend.h"
+#include "synthesis/pose_batch.h"
+#include "synthesis/propagation.h"
+#include "synthesis/synthesis.h"
+
+namespace synergy {
+
+// Coefficients (a, b, left, right) of the four mixes an avatar blends: straight styles a and b
+// with emotion mu (0 = a, eq. 9), eq. 14's balance beta and the turn morph (section 4.3, -1 right
+// .. 1 left), i.e. turn_mix(balanced_mix(morph(b, a, mu), L, R, beta), L, R, turn) written as
+// one linear blend ca A + cb B + cl L + cr R.
+std::array<double, 4> mix_coefficients(double mu, double beta, double turn);
+
+// What the synthesis reads besides the crowd's state.
+struct SynthesisContext {
+  const Model& model;
+  const FootContacts& feet;  // foot_contacts(model), with or without foot locking
+  const std::vector<PhaseMaps>& maps;
+  DriveParameters drive;
+  double units_per_m = 100;
+  OscillatorGuard& guard;  // every oscillator step goes through it (thread-safe counts)
+};
+
+// A thread's working memory: its last blends of the style mixes (blend.h), the joint signals
+// and pose requests of a group of avatars posed at once (pose_batch.h), the maps' outputs. No
+// allocation once sized.
+struct SynthesisScratch {
+  BlendCache blends;
+  std::array<Eigen::VectorXd, kPoseLanes> signals;
+  std::array<PoseRequest, kPoseLanes> group;
+  Eigen::MatrixXd maps;
+  std::vector<OscState> states = std::vector<OscState>(3);
+  // Sizes the buffers for `model`'s signals (a no-op once they have the size).
+  void fit(const Model& model, const StyleMix& any_mix);
+};
+
+// One step of the avatars in [begin, end), in groups of kPoseLanes.
+void synthesize(CrowdState& s, const SynthesisContext& c, SynthesisScratch& scratch, int begin, int end);
+
+}  // namespace synergy

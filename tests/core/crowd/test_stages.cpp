@@ -1,0 +1,238 @@
+// The stages of a crowd step, each on a state built by hand (crowd_state.h resize): sense,
+// steer, social, measure, and the low-pass they share. The synthesis stage is tested through
+// the whole runtime in test_crowd.cpp (each avatar walks as one figure stepped alone).
+#include <QtTest>
+#include <cmath>
+#include <numbers>
+
+#include "crowd/measure.h"
+#include "crowd/sense.h"
+#include "crowd/social.h"
+#include "crowd/steer.h"
+#include "util/filters.h"
+
+using namespace synergy;
+
+namespace {
+
+constexpr double kDt = 1.0 / 120;
+
+CrowdState crowd(int n) {
+  CrowdState s;
+  s.dt_s = kDt;
+  resize(s, n);
+  return s;
+}
+
+}  // namespace
+
+class TestStages : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void lowPass() {
+    // Forward Euler with the gain dt / tau capped at 1.
+    QCOMPARE(low_pass(0.0, 1.0, 1.0, 0.1), 0.1);
+    QCOMPARE(low_pass(2.0, 1.0, 0.5, 0.1), 2.0 + (1.0 - 2.0) * 0.2);
+    // A time constant at or below the step lands on the target, never beyond it.
+    QCOMPARE(low_pass(0.0, 1.0, 0.05, 0.1), 1.0);
+    QCOMPARE(low_pass(0.0, 1.0, 0.0, 0.1), 1.0);
+    QCOMPARE(low_pass(0.0, 1.0, std::nan(""), 0.1), 1.0);
+    const Eigen::Vector2d v = low_pass<Eigen::Vector2d>({0, 4}, {1, 2}, 1.0, 0.25);
+    QCOMPARE(v.x(), 0.25);
+    QCOMPARE(v.y(), 3.5);
+  }
+
+  void senseNeighboursContactsAndSpeed() {
+    NavigationParams nav;
+    nav.reciprocal_sides = false;  // eq. 12-13 as the paper has them, plus the clearance floor
+    CrowdState s = crowd(3);
+    // Avatar 0 at the origin heading +x; 1 coming toward it 3 m ahead and 0.2 m to its left;
+    // 2 right beside it, 0.3 m to the left: a contact.
+    s.position_m = {{0, 0}, {3, 0.2}, {0, 0.3}};
+    s.velocity_m_s = {{1.2, 0}, {-1.2, 0}, {1.2, 0}};
+    s.heading[1].desired_rad = std::numbers::pi;
+    NeighbourGrid g;
+    build_neighbour_grid(s, nav.neighbour_radius_m, g);
+    sense(s, g, nav, {}, 0.5, 0, 3);
+    QCOMPARE(s.sensed.nearest_m[0], 0.3);
+    QCOMPARE(s.sensed.new_collisions[0], 1);  // counted once, by the lower index
+    QCOMPARE(s.sensed.contacts[0][0], 2);
+    QCOMPARE(s.sensed.new_collisions[2], 0);
+    // Avatar 1 is ahead on the left and approaching: the heading rate turns 0 right (away,
+    // negative). 0 and 1 would pass 0.2 m apart, a tie for who goes first (within
+    // give_way_tie_m): the higher index gives way (slows), the lower walks on.
+    QVERIFY2(s.sensed.rate_rad_s[0] < -0.1, qPrintable(QString::number(s.sensed.rate_rad_s[0])));
+    QCOMPARE(s.sensed.speed[0], 1.0);
+    QVERIFY2(s.sensed.speed[1] < 1, qPrintable(QString::number(s.sensed.speed[1])));
+    // Still in contact at the next sense: not a new collision.
+    s.steps = 1;
+    sense(s, g, nav, {}, 0.5, 0, 3);
+    QCOMPARE(s.sensed.new_collisions[0], 0);
+    QCOMPARE(s.sensed.contacts[0][0], 2);
+  }
+
+  void senseIsStaggered() {
+    // Sensing every 4 steps: on step 1 only the avatar with (1 + a) % 4 == 0 senses; the
+    // others hold what they had and report no new collision.
+    NavigationParams nav;
+    CrowdState s = crowd(8);
+    for (int a = 0; a < 8; ++a) s.position_m[static_cast<size_t>(a)] = {0.1 * a, 0};
+    std::fill(s.sensed.nearest_m.begin(), s.sensed.nearest_m.end(), 42.0);
+    std::fill(s.sensed.new_collisions.begin(), s.sensed.new_collisions.end(), 7);
+    s.sensing_every = 4;
+    s.steps = 1;
+    NeighbourGrid g;
+    build_neighbour_grid(s, nav.neighbour_radius_m, g);
+    sense(s, g, nav, {}, 0.5, 0, 8);
+    for (int a = 0; a < 8; ++a) {
+      const bool due = (1 + a) % 4 == 0;
+      QCOMPARE(s.sensed.nearest_m[static_cast<size_t>(a)] == 42.0, !due);
+      if (!due) QCOMPARE(s.sensed.new_collisions[static_cast<size_t>(a)], 0);
+    }
+    QCOMPARE(s.sensed.nearest_m[3], 0.1);  // 3 sensed: 2 and 4 are 0.1 m away
+  }
+
+  void steerTowardGoalAndAroundObstacle() {
+    NavigationParams nav;
+    CrowdState s = crowd(2);
+    // 0: a goal ahead on the left; 1: a goal straight ahead behind an obstacle slightly right.
+    s.goals.points_m = {{{10, 10}}, {{10, 5}}};
+    s.goals.current_m = {{10, 10}, {10, 5}};
+    s.goals.count = {1, 1};
+    s.position_m = {{0, 0}, {0, 5}};
+    s.velocity_m_s = {{1.2, 0}, {1.2, 0}};
+    steer(s, nav, {}, 0, 1);
+    QVERIFY(s.heading[0].desired_rad > 0);  // eq. 11's goal term: sin(pi/4) > 0, turn left
+    QVERIFY(s.turn[0] > 0);
+    const std::vector<Obstacle> obstacles = {{{3, 4.9}, 0.5}};
+    steer(s, nav, obstacles, 1, 2);
+    QVERIFY2(s.heading[1].desired_rad > 0, qPrintable(QString::number(s.heading[1].desired_rad)));
+  }
+
+  void steerReachesGoalsInOrder() {
+    NavigationParams nav;
+    CrowdState s = crowd(1);
+    s.goals.points_m = {{{0.5, 0}, {10, 0}}};
+    s.goals.current_m = {{0.5, 0}};
+    s.goals.count = {2};
+    steer(s, nav, {}, 0, 1);  // within goal_radius_m of the first goal
+    QCOMPARE(s.goals.index[0], 1);
+    QCOMPARE(s.goals.current_m[0], Eigen::Vector2d(10, 0));
+    QVERIFY(!s.goals.reached[0]);
+    s.position_m[0] = {9.5, 0};
+    steer(s, nav, {}, 0, 1);
+    QCOMPARE(s.goals.index[0], 2);
+    QVERIFY(s.goals.reached[0]);
+  }
+
+  void steerSpeedScale() {
+    // Slows down with a time constant of slow_down_cycles gait cycles, speeds up with
+    // speed_up_cycles (the low-pass's exact step).
+    NavigationParams nav;
+    CrowdState s = crowd(1);
+    s.sensed.speed[0] = 0.3;
+    steer(s, nav, {}, 0, 1);
+    QCOMPARE(s.speed_scale[0], low_pass(1.0, 0.3, nav.slow_down_cycles * 1.0, kDt));
+    const double slowed = s.speed_scale[0];
+    s.sensed.speed[0] = 1;
+    steer(s, nav, {}, 0, 1);
+    QCOMPARE(s.speed_scale[0], low_pass(slowed, 1.0, nav.speed_up_cycles * 1.0, kDt));
+  }
+
+  void socialEmotion() {
+    const std::vector<EmotionRule> rules = {{"normal", "happy", 2.5, 1.5, true, true},
+                                            {"normal", "sad", 2.5, 1.5, false, true}};
+    const FollowerParams follower;
+    const SocialParams p{rules, follower, 1.0};
+    CrowdState s = crowd(3);
+    s.social.rule = {0, 1, -1};
+    s.sensed.emotion_m = {1.0, 1.0, 1.0};  // within the threshold: g = 1
+    social(s, p, 0, 3);
+    QCOMPARE(s.social.mu_target[0], 1.0);
+    QCOMPARE(s.mu[0], low_pass(0.0, 1.0, 1.0, kDt));  // one gait cycle's low-pass
+    QCOMPARE(s.mu[2], 0.0);                          // no rule: stays
+    s.sensed.emotion_m = {10.0, 10.0, 10.0};          // far again: g = 0
+    social(s, p, 0, 3);
+    QCOMPARE(s.social.mu_target[0], 1.0);  // latched
+    QCOMPARE(s.social.mu_target[1], 0.0);  // not latched
+    // A forced mu wins over g(d).
+    s.social.mu_override[2] = 0.25;
+    const double before = s.mu[2];
+    social(s, p, 0, 3);
+    QCOMPARE(s.mu[2], low_pass(before, 0.25, 1.0, kDt));
+  }
+
+  void socialFollowerCatchesUp() {
+    const FollowerParams follower;
+    const SocialParams p{{}, follower, 1.0};
+    CrowdState s = crowd(2);
+    // 1 follows 0 at 2 m but is 5 m behind, both walking at 1.2 m/s: it speeds up.
+    s.social.leader = {-1, 0};
+    s.position_m = {{5, 0}, {0, 0}};
+    s.velocity_m_s = {{1.2, 0}, {1.2, 0}};
+    social(s, p, 0, 2);
+    QVERIFY2(s.social.follow_scale[1] > 1.5, qPrintable(QString::number(s.social.follow_scale[1])));
+    QCOMPARE(s.social.follow_scale[0], 1.0);  // the leader is nobody's follower
+    QCOMPARE(s.social.follow_error[1], -1.0);  // not yet within 10 % of the set distance
+  }
+
+  void couplingForces() {
+    CrowdState s = crowd(3);
+    s.social.group = {0, 0, 1};
+    s.oscillators[0][0] = {1.0, 1.0};
+    s.oscillators[1][0] = {1.0, 3.0};
+    s.oscillators[2][0] = {1.0, 5.0};
+    Coupling k;  // symmetric, group 0, strength 2
+    s.coupling.couplings = {k};
+    s.coupling.target_v = {0};
+    s.coupling.phase_rad = {0};
+    s.coupling.order = {0};
+    s.coupling.members = {2};
+    couple_groups(s);
+    QCOMPARE(s.coupling.target_v[0], 2.0);  // the group's mean Oc1 velocity
+    QCOMPARE(*s.coupling.since_s, 0.0);
+    social(s, {{}, FollowerParams{}, 1.0}, 0, 3);
+    QCOMPARE(s.social.oc1_force[0], k.strength * (2.0 - 1.0));
+    QCOMPARE(s.social.oc1_force[1], k.strength * (2.0 - 3.0));
+    QCOMPARE(s.social.oc1_force[2], 0.0);  // another group
+    // Leader mode: toward the leader's velocity; the leader itself is not pulled.
+    s.coupling.couplings[0].mode = Coupling::Mode::leader;
+    s.coupling.couplings[0].leader = 1;
+    couple_groups(s);
+    social(s, {{}, FollowerParams{}, 1.0}, 0, 3);
+    QCOMPARE(s.social.oc1_force[0], k.strength * (3.0 - 1.0));
+    QCOMPARE(s.social.oc1_force[1], 0.0);
+    // Switched off (or before its start): no target, no force, no active coupling.
+    s.coupling.on = false;
+    couple_groups(s);
+    QVERIFY(std::isnan(s.coupling.target_v[0]));
+    QVERIFY(!s.coupling.since_s);
+    social(s, {{}, FollowerParams{}, 1.0}, 0, 3);
+    QCOMPARE(s.social.oc1_force[0], 0.0);
+  }
+
+  void measureEndsTheStep() {
+    CrowdState s = crowd(2);
+    s.next_position_m = {{1, 2}, {3, 4}};
+    s.sensed.new_collisions = {1, 2};
+    s.sensed.nearest_m = {0.4, 0.7};
+    s.social.follow_error = {-1, 0.05};
+    s.goals.points_m = {{{5, 5}}, {}};
+    s.goals.reached = {1, 0};
+    measure(s, 0.1);
+    QCOMPARE(s.position_m[1], Eigen::Vector2d(3, 4));
+    QCOMPARE(s.steps, 1LL);
+    QCOMPARE(s.time_s, kDt);
+    measure(s, 0.1);
+    const SimulationMetrics m = metrics(s, 0.1, {});
+    QCOMPARE(m.collisions, 6LL);  // both steps' new contacts
+    QCOMPARE(*m.min_distance_m, 0.4);
+    QCOMPARE(*m.follow_distance_error, 0.05);
+    QCOMPARE(m.goals_total, 1);
+    QCOMPARE(m.goals_reached, 1);
+    QVERIFY(!m.sync_cycles);  // no coupling
+  }
+};
+
+QTEST_GUILESS_MAIN(TestStages)
+#include "test_stages.moc"
