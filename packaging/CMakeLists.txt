@@ -53,19 +53,26 @@ install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${docdir} COMPONENT Do
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${docdir} COMPONENT Documentation
         FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
 
-# Bash completion of the synergy CLI.
-install(FILES bash-completion/synergy DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
-        COMPONENT Manual)
+# Bash completion of the synergy CLI, generated at build time: the commands, options and what
+# their values are come from the program's option tables (`synergy --bash-completion`), the
+# completion function from bash-completion/synergy.
+set(completion ${out}/bash-completion/synergy)
+add_custom_command(OUTPUT ${completion}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${out}/bash-completion
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:synergy> -DLOGIC=${CMAKE_CURRENT_SOURCE_DIR}/bash-completion/synergy
+          -DOUT=${completion} -P ${CMAKE_CURRENT_SOURCE_DIR}/make-completion.cmake
+  DEPENDS synergy bash-completion/synergy make-completion.cmake VERBATIM)
+add_custom_target(synergy_completion ALL DEPENDS ${completion})
+install(FILES ${completion} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT Manual)
 if(SYNERGY_BUILD_TESTS)
   enable_testing()  # this directory comes before the top level's enable_testing()
   add_test(NAME bash_completion
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check-completion.sh $<TARGET_FILE:synergy>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/bash-completion/synergy)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check-completion.sh $<TARGET_FILE:synergy> ${completion})
   set_tests_properties(bash_completion PROPERTIES LABELS app)
 endif()
 
-# Man pages, generated at build time by help2man from the built programs' --help and --version,
-# gzipped as Debian wants them: synergy(1), one synergy-COMMAND(1) per command, synergy-studio(1).
+# Man pages, generated at build time by help2man from the built programs' --help and --version
+# (the commands' option tables give their help), gzipped as Debian wants them: synergy(1), one synergy-COMMAND(1) per command, synergy-studio(1).
 option(SYNERGY_BUILD_MANUAL "Generate the man pages with help2man" ON)
 if(SYNERGY_BUILD_MANUAL)
   find_program(SYNERGY_HELP2MAN help2man)

@@ -9,28 +9,12 @@
 
 namespace synergy::cli {
 
-const char* const kCompareHelp =
-    "Usage: synergy compare [--max-sources K] [--json|--csv] [OPTIONS] FILE...\n"
-    "\n"
-    "VAF = 1 - sum (x - x_hat)^2 / sum (x - x_bar)^2 over all styles, signals and samples of the\n"
-    "averaged cycles (the mean of each style and signal removed), for k = 1..K components of:\n"
-    "anechoic (k sources with delays), PCA, FastICA and a truncated Fourier series per signal.\n"
-    "--json prints {\"anechoic\": [...], \"pca\": [...], \"ica\": [...], \"fourier\": [...]}\n"
-    "(index 0 is one component); --csv a table with a row per k.\n"
-    "\n"
-    "Options:\n"
-    "  --max-sources K     Largest number of components (1..12, default 8)\n"
-    "  --json, --csv       Output format (default: a table)\n"
-    "Learning options (as for synergy learn; --sources is replaced by 1..K):\n"
-    SYNERGY_LEARN_OPTIONS_HELP;
+namespace {
 
-int run_compare(const std::vector<std::string>& argv) {
-  std::vector<std::string> options = kLearnOptionNames;
-  options.push_back("--max-sources");
-  Args a(argv, {"--json", "--csv", "--per-cycle"}, options);
+int run_compare(const Args& a) {
   if (a.positional().empty()) throw UsageError("no input file");
   if (a.flag("--json") && a.flag("--csv")) throw UsageError("--json and --csv exclude each other");
-  const int K = a.integer("--max-sources", 8, 1, 12);
+  const int K = a.integer("--max-sources");
   const LearnOptions o = learn_options(a, a.positional());
   const TrialSet set = build_trials(load_clips(a.positional(), o));
   VafTable t;
@@ -58,6 +42,28 @@ int run_compare(const std::vector<std::string>& argv) {
       std::printf("%10d %9.4f %9.4f %9.4f %9.4f\n", k + 1, t.anechoic[k], t.pca[k], t.ica[k], t.fourier[k]);
   }
   return 0;
+}
+
+}  // namespace
+
+const Command& compare_command() {
+  static const Command c{
+      .name = "compare",
+      .summary = "VAF of the anechoic model against PCA, ICA and Fourier for 1..K components",
+      .operands = "FILE...",
+      .about = "VAF = 1 - sum (x - x_hat)^2 / sum (x - x_bar)^2 over all styles, signals and samples of the averaged "
+               "cycles (the mean of each style and signal removed), for k = 1..K components of: anechoic (k sources "
+               "with delays), PCA, FastICA and a truncated Fourier series per signal.\n"
+               "The learning options are synergy learn's, but for the number of sources: 1..K.",
+      .options = Options{integer("--max-sources", "K", 1, 12, 8, "Largest number of components"),
+                         flag("--json",
+                              "Print {\"anechoic\": [...], \"pca\": [...], \"ica\": [...], \"fourier\": [...]} "
+                              "(index 0 is one component)"),
+                         flag("--csv", "Print a CSV table with a row per k")} +
+                 fit_options_table(false) + load_options_table(),
+      .run = run_compare,
+      .operand_completion = {Complete::capture}};
+  return c;
 }
 
 }  // namespace synergy::cli

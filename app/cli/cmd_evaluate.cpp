@@ -6,38 +6,12 @@
 
 #include "commands.h"
 #include "resources.h"
+#include "common_options.h"
 #include "learn_args.h"
 #include "synergy/vaf.h"
 #include "synthesis/evaluate.h"
 
 namespace synergy::cli {
-
-const char* const kEvaluateHelp =
-    "Usage: synergy evaluate [--model MODEL] [--json] [OPTIONS] FILE...\n"
-    "\n"
-    "For every style found in FILE... (labelled as synergy learn does) that the model knows, runs\n"
-    "the oscillators, the SVR phase maps, synthesis and stance-foot propagation to steady state\n"
-    "and prints: model_vaf (the model's eq. 1 reconstruction vs the clips' averaged cycle),\n"
-    "synthesis_vaf (one synthesized cycle vs the same), svr_rms_max, speed_ratio (synthesized /\n"
-    "captured speed, each per hip height and measured over whole gait cycles), the turn per cycle\n"
-    "of both, and foot_skate_cm_s (mean horizontal speed of a foot's lowest point while the foot is\n"
-    "in contact) with reference_foot_skate_cm_s (the same on the clips). captured_cycle_speed_ratio\n"
-    "and captured_cycle_turn_deg_per_cycle propagate the clips' own averaged cycle the same way:\n"
-    "what the propagation makes of the capture without the synergies.\n"
-    "\n"
-    "Then the targets over the styles evaluated: synthesis_vaf pooled over them (>= 0.95) and\n"
-    "per style (>= 0.90), foot skate (<= 2 cm/s and <= the clip's + 1), speed_ratio (0.9-1.1) and,\n"
-    "for curved walks (captured turn >= 10 deg a cycle), the turn relative to the capture's\n"
-    "(within 20 %). --json adds them as \"summary\": {\"styles\", \"pooled_synthesis_vaf\",\n"
-    "\"min_synthesis_vaf\", \"min_synthesis_vaf_style\", \"styles_vaf_at_least_0_90\",\n"
-    "\"styles_skate_within_target\", \"styles_speed_within_target\",\n"
-    "\"curved_walks\": [{\"name\", \"relative_error\"}]}.\n"
-    "\n"
-    "Options:\n"
-    "  --model MODEL       Model file (default: the bundled default model)\n"
-    "  --json              {\"styles\": [{\"name\", \"model_vaf\", \"synthesis_vaf\", ...}]}\n"
-    "  --label, --left-foot, --right-foot, --amc-fps: as for synergy learn (the cycles are\n"
-    "                      resampled to the model's samples per cycle)\n";
 
 namespace {
 
@@ -87,12 +61,7 @@ EvaluationSummary summarize(const std::vector<StyleEvaluation>& styles) {
   return s;
 }
 
-}  // namespace
-
-int run_evaluate(const std::vector<std::string>& argv) {
-  std::vector<std::string> options = kLearnOptionNames;
-  options.push_back("--model");
-  Args a(argv, {"--json", "--per-cycle"}, options);
+int run_evaluate(const Args& a) {
   if (a.positional().empty()) throw UsageError("no input file");
   const Model model = load_model(a.value("--model", default_model_path()));
   LearnOptions o = learn_options(a, a.positional());
@@ -162,6 +131,39 @@ int run_evaluate(const std::vector<std::string>& argv) {
                 t.synthesized_deg, t.captured_deg, 100 * t.relative_error,
                 std::abs(t.relative_error) <= 0.2 ? "met" : "not met");
   return 0;
+}
+
+}  // namespace
+
+const Command& evaluate_command() {
+  static const Command c{
+      .name = "evaluate",
+      .summary = "How faithful synthesized walking (oscillators, SVR maps) is to the capture",
+      .operands = "FILE...",
+      .about =
+          "For every style found in FILE... (labelled as synergy learn does) that the model knows, runs the "
+          "oscillators, the SVR phase maps, synthesis and stance-foot propagation to steady state and prints: "
+          "model_vaf (the model's eq. 1 reconstruction vs the clips' averaged cycle), synthesis_vaf (one synthesized "
+          "cycle vs the same), svr_rms_max, speed_ratio (synthesized / captured speed, each per hip height and "
+          "measured over whole gait cycles), the turn per cycle of both, and foot_skate_cm_s (mean horizontal speed "
+          "of a foot's lowest point while the foot is in contact) with reference_foot_skate_cm_s (the same on the "
+          "clips). captured_cycle_speed_ratio and captured_cycle_turn_deg_per_cycle propagate the clips' own "
+          "averaged cycle the same way: what the propagation makes of the capture without the synergies.\n"
+          "\n"
+          "Then the targets over the styles evaluated: synthesis_vaf pooled over them (>= 0.95) and per style (>= "
+          "0.90), foot skate (<= 2 cm/s and <= the clip's + 1), speed_ratio (0.9-1.1) and, for curved walks "
+          "(captured turn >= 10 deg a cycle), the turn relative to the capture's (within 20 %). --json adds them as "
+          "\"summary\": {\"styles\", \"pooled_synthesis_vaf\", \"min_synthesis_vaf\", "
+          "\"min_synthesis_vaf_style\", \"styles_vaf_at_least_0_90\", \"styles_skate_within_target\", "
+          "\"styles_speed_within_target\", \"curved_walks\": [{\"name\", \"relative_error\"}]}.\n"
+          "\n"
+          "The cycles are resampled to the model's samples per cycle; --label and the feet are as for synergy learn.",
+      .options = Options{model_option(),
+                         flag("--json", "{\"styles\": [{\"name\", \"model_vaf\", \"synthesis_vaf\", ...}]}")} +
+                 load_options_table(),
+      .run = run_evaluate,
+      .operand_completion = {Complete::capture}};
+  return c;
 }
 
 }  // namespace synergy::cli

@@ -10,16 +10,6 @@
 
 namespace synergy::cli {
 
-const char* const kExportCsvHelp =
-    "Usage: synergy export-csv MODEL.synergy.json DIR\n"
-    "\n"
-    "Writes into DIR (created if needed), each file atomically:\n"
-    "  sources.csv   sample, phase, source_1..source_J (one cycle, unit RMS)\n"
-    "  delays.csv    signal, delay_1..delay_J (fractions of a cycle)\n"
-    "  weights.csv   style, signal, weight_1..weight_J\n"
-    "  means.csv     style, signal, mean\n"
-    "  styles.csv    style, frequency_hz, vaf, turn_deg_per_cycle, files\n";
-
 namespace {
 std::string num(double v) {
   char b[32];
@@ -31,10 +21,8 @@ std::string csv_field(const std::string& s) {
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
 }
-}  // namespace
 
-int run_export_csv(const std::vector<std::string>& argv) {
-  Args a(argv, {}, {});
+int run_export_csv(const Args& a) {
   if (a.positional().size() != 2) throw UsageError("expected MODEL and DIR");
   const Model m = load_model(a.positional()[0]);
   const std::filesystem::path dir(a.positional()[1]);
@@ -80,6 +68,24 @@ int run_export_csv(const std::vector<std::string>& argv) {
   write_file_atomic((dir / "styles.csv").string(), styles);
   std::printf("wrote sources.csv, delays.csv, weights.csv, means.csv, styles.csv to %s\n", dir.string().c_str());
   return 0;
+}
+
+}  // namespace
+
+const Command& export_csv_command() {
+  static const Command c{
+      .name = "export-csv",
+      .summary = "Write a model's sources, delays, weights and means as CSV",
+      .operands = "MODEL.synergy.json DIR",
+      .about = "Writes into DIR (created if needed), each file atomically:\n"
+               "  sources.csv   sample, phase, source_1..source_J (one cycle, unit RMS)\n"
+               "  delays.csv    signal, delay_1..delay_J (fractions of a cycle)\n"
+               "  weights.csv   style, signal, weight_1..weight_J\n"
+               "  means.csv     style, signal, mean\n"
+               "  styles.csv    style, frequency_hz, vaf, turn_deg_per_cycle, files",
+      .run = run_export_csv,
+      .operand_completion = {Complete::json, Complete::directory}};
+  return c;
 }
 
 }  // namespace synergy::cli

@@ -7,26 +7,12 @@
 
 #include "args.h"
 #include "commands.h"
+#include "learn_args.h"
 #include "mocap/analysis.h"
 #include "mocap/load.h"
 #include "util/file_io.h"
 
 namespace synergy::cli {
-
-const char* const kInfoHelp =
-    "Usage: synergy info [--json] [--left-foot NAME] [--right-foot NAME] [--amc-fps HZ] FILE...\n"
-    "\n"
-    "Reports per capture file (BVH, or ASF/AMC given as the .amc file with its .asf beside it):\n"
-    "joints, frames, frame rate, duration, scale (hip height), the feet used, the gait cycles\n"
-    "found (count, mean period +- sd) and the fraction of frames each foot is on the ground.\n"
-    "A file that cannot be read gives one line on stderr naming it and the reason; the other\n"
-    "files are still reported and the exit status is 1.\n"
-    "\n"
-    "Options:\n"
-    "  --json              One JSON object on stdout: {\"files\": [...], \"errors\": [...]}\n"
-    "  --left-foot NAME    Joint to use as the left foot (default: found by name)\n"
-    "  --right-foot NAME   Joint to use as the right foot (default: found by name)\n"
-    "  --amc-fps HZ        Frame rate of AMC files, which do not record it (default 120)\n";
 
 namespace {
 
@@ -113,17 +99,14 @@ void print_text(const Report& r) {
               a.turn_deg_per_cycle);
 }
 
-}  // namespace
-
-int run_info(const std::vector<std::string>& argv) {
-  Args args(argv, {"--json"}, {"--left-foot", "--right-foot", "--amc-fps"});
+int run_info(const Args& args) {
   if (args.positional().empty()) throw UsageError("no input file");
   AnalysisOptions options;
   options.left_foot = args.value("--left-foot");
   options.right_foot = args.value("--right-foot");
   const bool json = args.flag("--json");
   LoadOptions load;
-  load.amc_frame_rate_hz = args.number("--amc-fps", load.amc_frame_rate_hz, 1, 10000);
+  load.amc_frame_rate_hz = args.number("--amc-fps");
 
   nlohmann::json files = nlohmann::json::array(), errors = nlohmann::json::array();
   int failed = 0;
@@ -150,6 +133,25 @@ int run_info(const std::vector<std::string>& argv) {
   }
   if (json) std::cout << nlohmann::json{{"files", files}, {"errors", errors}}.dump(2) << "\n";
   return failed > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+const Command& info_command() {
+  static const Command c{
+      .name = "info",
+      .summary = "Report joints, frames, frame rate, scale, feet and gait cycles of capture files",
+      .operands = "FILE...",
+      .about = "Reports per capture file (BVH, or ASF/AMC given as the .amc file with its .asf beside it): joints, "
+               "frames, frame rate, duration, scale (hip height), the feet used, the gait cycles found (count, mean "
+               "period +- sd) and the fraction of frames each foot is on the ground. A file that cannot be read "
+               "gives one line on stderr naming it and the reason; the other files are still reported and the exit "
+               "status is 1.",
+      .options = Options{flag("--json", "One JSON object on stdout: {\"files\": [...], \"errors\": [...]}")} +
+                 capture_options_table(),
+      .run = run_info,
+      .operand_completion = {Complete::capture}};
+  return c;
 }
 
 }  // namespace synergy::cli

@@ -11,26 +11,10 @@
 
 namespace synergy::cli {
 
-const char* const kLearnHelp =
-    "Usage: synergy learn [OPTIONS] [--json] -o MODEL.synergy.json FILE...\n"
-    "\n"
-    "Learns an anechoic mixture model (paper eq. 1): J sources and delays shared by all styles,\n"
-    "weights and mean angles per style. Clips with the same style label (from file names of the\n"
-    "form <dataset>_<content>_<style>_<id>.bvh, or --label) are averaged into one style.\n"
-    "Progress goes to stderr; the summary table (or with --json one object\n"
-    "{\"vaf\", \"sources\", \"styles\", \"seconds\", ...}) to stdout. The model is saved atomically.\n"
-    "\n"
-    "Options:\n"
-    "  -o, --output FILE   Model file to write (required)\n"
-    "  --json              Print the summary as JSON\n"
-    SYNERGY_LEARN_OPTIONS_HELP;
+namespace {
 
-int run_learn(const std::vector<std::string>& argv) {
-  std::vector<std::string> options = kLearnOptionNames;
-  options.insert(options.end(), {"-o", "--output"});
-  Args a(argv, {"--json", "--per-cycle", "--balance-styles"}, options);
-  const std::string out = a.has("-o") ? a.value("-o") : a.value("--output");
-  if (out.empty()) throw UsageError("no output file (-o MODEL.synergy.json)");
+int run_learn(const Args& a) {
+  const std::string out = a.value("--output");
   if (a.positional().empty()) throw UsageError("no input file");
   const LearnOptions o = learn_options(a, a.positional());
   const auto t0 = std::chrono::steady_clock::now();
@@ -81,6 +65,29 @@ int run_learn(const std::vector<std::string>& argv) {
     std::printf("  %-24s %6.4f %8.3f %6zu %9.1f°\n", s.name.c_str(), s.vaf, s.frequency_hz,
                 s.files.size(), s.turn_deg_per_cycle);
   return 0;
+}
+
+}  // namespace
+
+const Command& learn_command() {
+  static const Command c{
+      .name = "learn",
+      .summary = "Learn a synergy model (sources, delays, style weights) from capture files",
+      .operands = "FILE...",
+      .about = "Learns an anechoic mixture model (paper eq. 1): J sources and delays shared by all styles, weights "
+               "and mean angles per style. Clips with the same style label (from file names of the form "
+               "<dataset>_<content>_<style>_<id>.bvh, or --label) are averaged into one style.\n"
+               "Progress goes to stderr; the summary table (or with --json one object {\"vaf\", \"sources\", "
+               "\"styles\", \"seconds\", ...}) to stdout. The model is saved atomically.",
+      .options = Options{text("--output", "MODEL", "Model file to write (MODEL.synergy.json)")
+                             .with_alias("-o")
+                             .required("no output file")
+                             .completes(Complete::file),
+                         flag("--json", "Print the summary as JSON")} +
+                 fit_options_table() + load_options_table(),
+      .run = run_learn,
+      .operand_completion = {Complete::capture}};
+  return c;
 }
 
 }  // namespace synergy::cli

@@ -8,76 +8,43 @@
 
 #include "args.h"
 #include "commands.h"
+#include "common_options.h"
 #include "resources.h"
 #include "crowd/export.h"
 #include "crowd/simulation.h"
 
 namespace synergy::cli {
 
-const char* const kSimulateHelp =
-    "Usage: synergy simulate SCENARIO [--model MODEL] [--avatars N] [--duration S] [--out DIR]\n"
-    "                        [--threads T] [--fps HZ] [--sensing-hz HZ] [--json]\n"
-    "\n"
-    "Runs a crowd scenario (JSON, see docs/scenarios.md): avatars driven by coupled oscillators\n"
-    "and the synergy model, navigating to their goals, avoiding each other and the obstacles,\n"
-    "synchronising and changing emotion as the scenario says. Prints the metrics: collisions\n"
-    "(two roots closer than 0.5 m, counted per pair and approach), min_distance_m, goals_reached\n"
-    "(of goals_total avatars with goals), sync_cycles (gait cycles from the coupling's switch-on\n"
-    "until the Oc1 phase spread stays below 0.1 rad; null without coupling or if never\n"
-    "synchronised), follow_distance_error (largest |d - d_set| / d_set of a follower after first\n"
-    "coming within 10 % of d_set; null without followers), oscillator_resets (oscillators the\n"
-    "numerical guard put back on their limit cycle after a non-finite or runaway value) and\n"
-    "substepped_steps (oscillator steps split for stiff settings), seconds (simulated) and\n"
-    "wall_seconds.\n"
-    "\n"
-    "Options:\n"
-    "  --model MODEL   Synergy model (default: the bundled one)\n"
-    "  --avatars N     Avatar count of a generated scenario (circle-swap, plaza)\n"
-    "  --duration S    Simulated seconds (default: the scenario's duration_s)\n"
-    "  --out DIR       Write avatar_<i>.bvh per avatar and paths.csv of the root paths to DIR\n"
-    "  --fps HZ        Frame rate of the exported animation (default 30)\n"
-    "  --threads T     Worker threads (default: the machine's cores)\n"
-    "  --sensing-hz HZ How often each avatar senses the others (neighbour search, avoidance,\n"
-    "                  predicted collisions, speed rule, nearest distance and contacts, so also\n"
-    "                  the collision count), staggered over the crowd (default 30; 0: every step)\n"
-    "  --json          One JSON object: {\"scenario\", \"model\", \"avatars\", \"steps\", \"collisions\",\n"
-    "                  \"min_distance_m\", \"goals_reached\", \"goals_total\", \"sync_cycles\",\n"
-    "                  \"follow_distance_error\", \"oscillator_resets\",\n"
-    "                  \"substepped_steps\", \"sensing_hz\", \"seconds\", \"wall_seconds\"}\n";
-
 namespace {
 
 nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
 
-std::string text(const std::optional<double>& v, const char* format) {
+std::string formatted(const std::optional<double>& v, const char* format) {
   if (!v) return "null";
   char b[64];
   std::snprintf(b, sizeof b, format, *v);
   return b;
 }
 
-}  // namespace
-
-int run_simulate(const std::vector<std::string>& argv) {
-  Args args(argv, {"--json"}, {"--model", "--avatars", "--duration", "--out", "--threads", "--fps", "--sensing-hz"});
+int run_simulate(const Args& args) {
   if (args.positional().size() != 1) throw UsageError("expected one scenario file");
   const std::string path = args.positional()[0];
   Scenario scenario = load_scenario(path);
-  if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0, 1, 1000000), path);
-  if (args.has("--duration")) scenario.duration_s = args.number("--duration", 0, 0.01, 1e6);
+  if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0), path);
+  if (args.has("--duration")) scenario.duration_s = args.number("--duration", 0);
   const std::string model_path = args.value("--model", default_model_path());
   const Model model = load_crowd_model(model_path);
   const int reference = neutral_style(model);
   const std::vector<PhaseMaps> maps = train_maps(model, style_mix(model, reference));
   SimulationOptions options;
-  options.navigation.sensing_hz = args.number("--sensing-hz", options.navigation.sensing_hz, 0, 1e6);
+  options.navigation.sensing_hz = args.number("--sensing-hz");
   Simulation sim(model, scenario, maps, options);
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = args.integer("--threads", hw, 1, 256);
+  const int threads = args.integer("--threads", hw);
   const long long steps = std::llround(scenario.duration_s / scenario.dt_s);
   std::optional<CrowdRecorder> recorder;
   if (args.has("--out")) {
-    const double fps = args.number("--fps", 30, 1, 1000);
+    const double fps = args.number("--fps");
     const int every = std::max(1, static_cast<int>(std::lround(1 / (fps * scenario.dt_s))));
     recorder.emplace(sim, every, steps / every + 2);
   }
@@ -115,14 +82,46 @@ int run_simulate(const std::vector<std::string>& argv) {
   std::printf("steps                  %lld (%.1f s simulated in %.1f s, %d thread(s))\n", m.steps, m.seconds, wall, threads);
   std::printf("collisions             %lld (roots closer than 0.5 m, seen when an avatar senses: %.3g Hz)\n",
               m.collisions, sim.sensing_hz());
-  std::printf("min_distance_m         %s\n", text(m.min_distance_m, "%.3f").c_str());
+  std::printf("min_distance_m         %s\n", formatted(m.min_distance_m, "%.3f").c_str());
   std::printf("goals_reached          %d of %d\n", m.goals_reached, m.goals_total);
-  std::printf("sync_cycles            %s\n", text(m.sync_cycles, "%.2f").c_str());
-  std::printf("follow_distance_error  %s\n", text(m.follow_distance_error, "%.3f").c_str());
+  std::printf("sync_cycles            %s\n", formatted(m.sync_cycles, "%.2f").c_str());
+  std::printf("follow_distance_error  %s\n", formatted(m.follow_distance_error, "%.3f").c_str());
   std::printf("oscillator_resets      %lld (%lld non-finite, %lld diverged); %lld step(s) sub-stepped\n",
               m.guard.resets(), m.guard.non_finite_resets, m.guard.diverged_resets, m.guard.substepped_steps);
   if (recorder) std::printf("wrote                  %d BVH files and paths.csv to %s\n", m.avatars, args.value("--out").c_str());
   return 0;
+}
+
+}  // namespace
+
+const Command& simulate_command() {
+  static const Command c{
+      .name = "simulate",
+      .summary = "Run a crowd scenario: coupled, navigating, emotional avatars; print metrics",
+      .operands = "SCENARIO",
+      .about = "Runs a crowd scenario (JSON, see docs/scenarios.md): avatars driven by coupled oscillators and the "
+               "synergy model, navigating to their goals, avoiding each other and the obstacles, synchronising and "
+               "changing emotion as the scenario says. Prints the metrics: collisions (two roots closer than 0.5 m, "
+               "counted per pair and approach), min_distance_m, goals_reached (of goals_total avatars with goals), "
+               "sync_cycles (gait cycles from the coupling's switch-on until the Oc1 phase spread stays below 0.1 "
+               "rad; null without coupling or if never synchronised), follow_distance_error (largest |d - d_set| / "
+               "d_set of a follower after first coming within 10 % of d_set; null without followers), "
+               "oscillator_resets (oscillators the numerical guard put back on their limit cycle after a non-finite "
+               "or runaway value) and substepped_steps (oscillator steps split for stiff settings), seconds "
+               "(simulated) and wall_seconds.",
+      .options = {model_option(), scenario_avatars_option(), duration_option(1e6),
+                  text("--out", "DIR", "Write avatar_<i>.bvh per avatar and paths.csv of the root paths to DIR")
+                      .completes(Complete::directory),
+                  number("--fps", "HZ", 1, 1000, 30, "Frame rate of the exported animation"), threads_option(),
+                  sensing_hz_option(),
+                  flag("--json",
+                       "One JSON object: {\"scenario\", \"model\", \"avatars\", \"steps\", \"collisions\", "
+                       "\"min_distance_m\", \"goals_reached\", \"goals_total\", \"sync_cycles\", "
+                       "\"follow_distance_error\", \"oscillator_resets\", \"substepped_steps\", \"sensing_hz\", "
+                       "\"seconds\", \"wall_seconds\"}")},
+      .run = run_simulate,
+      .operand_completion = {Complete::json}};
+  return c;
 }
 
 }  // namespace synergy::cli

@@ -1,29 +1,17 @@
-// The synergy subcommands. Each takes its arguments (after the subcommand name) and returns the
-// process exit status; errors it cannot report itself propagate to main, which prints one line.
+// The synergy subcommands, one file each; main.cpp lists them in this order.
 #pragma once
 
-#include <string>
-#include <vector>
+#include "command.h"
 
 namespace synergy::cli {
 
-int run_info(const std::vector<std::string>& args);
-int run_bench(const std::vector<std::string>& args);
-int run_learn(const std::vector<std::string>& args);
-int run_compare(const std::vector<std::string>& args);
-int run_export_csv(const std::vector<std::string>& args);
-int run_evaluate(const std::vector<std::string>& args);
-int run_simulate(const std::vector<std::string>& args);
-int run_render(const std::vector<std::string>& args);
-int run_bench_video(const std::vector<std::string>& args);
-
-extern const char* const kInfoHelp;
-extern const char* const kBenchHelp;
-extern const char* const kLearnHelp;
-extern const char* const kCompareHelp;
-extern const char* const kExportCsvHelp;
-extern const char* const kEvaluateHelp;
-extern const char* const kSimulateHelp;
-extern const char* const kRenderHelp;
+const Command& info_command();
+const Command& learn_command();
+const Command& compare_command();
+const Command& export_csv_command();
+const Command& evaluate_command();
+const Command& simulate_command();
+const Command& render_command();  // cmd_render.cpp: built into both synergy and synergy-render
+const Command& bench_command();   // bench/bench.cpp: one file per benchmark under bench/
 
 }  // namespace synergy::cli

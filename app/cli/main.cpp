@@ -1,93 +1,117 @@
-// synergy: the headless front end. One file per subcommand; this file only dispatches and turns
-// errors into one line on stderr with a non-zero exit status.
+// synergy: the headless front end. One file per subcommand (commands.h); this file only
+// dispatches and turns errors into one line on stderr with a non-zero exit status.
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
 
 #include "args.h"
 #include "commands.h"
+#include "help.h"
 #include "synergy_version.h"
 
 namespace {
 
-const char* const kHelp =
-    "Usage: synergy COMMAND [OPTIONS] [ARGS]\n"
-    "\n"
-    "Synergy Studio's command line: learn synergies from motion capture and animate with them.\n"
-    "\n"
-    "Commands:\n"
-    "  info        Report joints, frames, frame rate, scale, feet and gait cycles of capture files\n"
-    "  learn       Learn a synergy model (sources, delays, style weights) from capture files\n"
-    "  compare     VAF of the anechoic model against PCA, ICA and Fourier for 1..K components\n"
-    "  export-csv  Write a model's sources, delays, weights and means as CSV\n"
-    "  evaluate    How faithful synthesized walking (oscillators, SVR maps) is to the capture\n"
-    "  simulate    Run a crowd scenario: coupled, navigating, emotional avatars; print metrics\n"
-    "  render      Render a scenario to a video file (H.264 .mp4 by default; needs an X display)\n"
-    "  bench       Measure the speed of parts of the program (io, learn, maps, runtime, navigation,\n"
-    "              video)\n"
-    "\n"
-    "Options:\n"
-    "  -h, --help     Show this help (synergy COMMAND --help for a command's own)\n"
-    "  --version      Print the version\n"
-    "\n"
-    "Environment:\n"
-    "  SYNERGY_RESOURCES_DIR  Directory with the bundled models/ and scenarios/ (default: the\n"
-    "                         installed share/synergy-studio beside the program's bin/)\n";
+using synergy::cli::Command;
 
-struct Command {
-  const char* name;
-  int (*run)(const std::vector<std::string>&);
-  const char* help;
-};
+const std::vector<const Command*>& commands() {
+  static const std::vector<const Command*> list = {
+      &synergy::cli::info_command(),     &synergy::cli::learn_command(),    &synergy::cli::compare_command(),
+      &synergy::cli::export_csv_command(), &synergy::cli::evaluate_command(), &synergy::cli::simulate_command(),
+      &synergy::cli::render_command(),   &synergy::cli::bench_command()};
+  return list;
+}
 
-const Command kCommands[] = {
-    {"info", synergy::cli::run_info, synergy::cli::kInfoHelp},
-    {"learn", synergy::cli::run_learn, synergy::cli::kLearnHelp},
-    {"compare", synergy::cli::run_compare, synergy::cli::kCompareHelp},
-    {"export-csv", synergy::cli::run_export_csv, synergy::cli::kExportCsvHelp},
-    {"evaluate", synergy::cli::run_evaluate, synergy::cli::kEvaluateHelp},
-    {"simulate", synergy::cli::run_simulate, synergy::cli::kSimulateHelp},
-    {"render", synergy::cli::run_render, synergy::cli::kRenderHelp},
-    {"bench", synergy::cli::run_bench, synergy::cli::kBenchHelp},
-};
+std::string help() {
+  return "Usage: synergy COMMAND [OPTIONS] [ARGS]\n"
+         "\n"
+         "Synergy Studio's command line: learn synergies from motion capture and animate with them.\n"
+         "\n"
+         "Commands:\n" +
+         synergy::cli::commands_help(commands()) +
+         "\n"
+         "Options:\n"
+         "  -h, --help     Show this help (synergy COMMAND --help for a command's own)\n"
+         "  --version      Print the version\n"
+         "\n"
+         "Environment:\n"
+         "  SYNERGY_RESOURCES_DIR  Directory with the bundled models/ and scenarios/ (default: the\n"
+         "                         installed share/synergy-studio beside the program's bin/)\n";
+}
+
+bool asks_help(const std::string& a) { return a == "-h" || a == "--help"; }
+
+const Command* find(const std::vector<const Command*>& list, const std::string& name) {
+  for (const Command* c : list)
+    if (c->name == name) return c;
+  return nullptr;
+}
+
+std::string names(const std::vector<const Command*>& list) {
+  std::string s;
+  for (const Command* c : list) s += (s.empty() ? "(" : ", ") + c->name;
+  return s + ")";
+}
+
+// Runs `synergy PATH ARGS`: a command of commands picks its subcommand from the first argument;
+// --help anywhere shows the help of what was named.
+int run(const Command& command, std::vector<std::string> args) {
+  const Command* c = &command;
+  std::string path = c->name;
+  try {
+    if (!c->subcommands.empty()) {
+      const Command* s = args.empty() ? nullptr : find(c->subcommands, args[0]);
+      if (!s) {
+        for (const auto& a : args)
+          if (asks_help(a)) {
+            std::fputs(synergy::cli::help_text(*c, "synergy " + path).c_str(), stdout);
+            return 0;
+          }
+        if (args.empty() || args[0].empty() || args[0][0] == '-')
+          throw synergy::cli::UsageError("which " + c->subcommand_kind + "? " + names(c->subcommands));
+        throw synergy::cli::UsageError("unknown " + c->subcommand_kind + " '" + args[0] + "' " + names(c->subcommands));
+      }
+      c = s;
+      path += " " + s->name;
+      args.erase(args.begin());
+    }
+    for (const auto& a : args)
+      if (asks_help(a)) {
+        std::fputs(synergy::cli::help_text(*c, "synergy " + path).c_str(), stdout);
+        return 0;
+      }
+    return c->run(synergy::cli::Args(args, c->options));
+  } catch (const synergy::cli::UsageError& e) {
+    std::fprintf(stderr, "synergy %s: %s (see synergy %s --help)\n", path.c_str(), e.what(), path.c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "synergy %s: %s\n", path.c_str(), e.what());
+    return 1;
+  }
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
-    std::fputs(kHelp, stderr);
+    std::fputs(help().c_str(), stderr);
     return 2;
   }
   const std::string cmd = args[0];
   if (cmd == "-h" || cmd == "--help" || cmd == "help") {
-    std::fputs(kHelp, stdout);
+    std::fputs(help().c_str(), stdout);
     return 0;
   }
   if (cmd == "--version") {
     std::printf("synergy %s\n", SYNERGY_VERSION);
     return 0;
   }
-  for (const Command& c : kCommands) {
-    if (cmd != c.name) continue;
-    std::vector<std::string> rest(args.begin() + 1, args.end());
-    for (const auto& a : rest)
-      if (a == "-h" || a == "--help") {
-        std::fputs(c.help, stdout);
-        return 0;
-      }
-    try {
-      return c.run(rest);
-    } catch (const synergy::cli::UsageError& e) {
-      std::fprintf(stderr, "synergy %s: %s (see synergy %s --help)\n", c.name, e.what(), c.name);
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "synergy %s: %s\n", c.name, e.what());
-      return 1;
-    }
+  if (cmd == "--bash-completion") {  // for the build (packaging/make-completion.cmake), not in the help
+    std::fputs(synergy::cli::bash_completion_data(commands()).c_str(), stdout);
+    return 0;
   }
+  if (const Command* c = find(commands(), cmd)) return run(*c, {args.begin() + 1, args.end()});
   std::fprintf(stderr, "synergy: unknown command '%s' (see synergy --help)\n", cmd.c_str());
   return 2;
 }

@@ -76,6 +76,13 @@ class TestCli : public QObject {
     Run c = run_synergy({"dance"});
     QCOMPARE(c.code, 2);
     QVERIFY(c.err.contains("unknown command 'dance'"));
+    // compare takes synergy learn's fitting options (one table) but --sources: it fits 1..K.
+    Run balance = run_synergy({"compare", "--balance-styles"});
+    QCOMPARE(balance.code, 2);
+    QVERIFY2(balance.err.contains("no input file"), qPrintable(balance.err));
+    Run sources = run_synergy({"compare", "--sources", "3", good()});
+    QCOMPARE(sources.code, 2);
+    QVERIFY2(sources.err.contains("unknown option --sources"), qPrintable(sources.err));
   }
 
   // Every malformed BVH of tests/data/bad/, a directory and a named pipe: exit 1 and the reader's
@@ -318,6 +325,31 @@ class TestCli : public QObject {
     QCOMPARE(crowd.code, 0);
     QVERIFY2(crowd.out.contains(QRegularExpression("target: >= 1000000 avatar-steps/s with 10000 avatars on 2 threads: (met|not met) \\(best [0-9]+\\)")),
              qPrintable(crowd.out));
+  }
+
+  // Every benchmark's --help is its own, from its option table; an option of another benchmark is
+  // refused with the benchmark named.
+  void benchHelpIsEachBenchmarksOwn() {
+    Run all = run_synergy({"bench", "--help"});
+    QCOMPARE(all.code, 0);
+    for (const char* b : {"io", "learn", "starts", "stability", "maps", "runtime", "navigation", "soak", "video",
+                          "avoidance"}) {
+      QVERIFY2(all.out.contains(QString("synergy bench %1 [").arg(b)), b);
+      Run one = run_synergy({"bench", b, "--help"});
+      QCOMPARE(one.code, 0);
+      QVERIFY2(one.out.startsWith(QString("Usage: synergy bench %1 ").arg(b)), qPrintable(one.out));
+      QVERIFY2(one.out.contains("--json"), b);
+    }
+    Run io = run_synergy({"bench", "io", "--help"});
+    QVERIFY2(io.out.contains(QRegularExpression("--mb SIZE +Size of the generated BVH in MB \\(1\\.\\.2000, default 50\\)")),
+             qPrintable(io.out));
+    QVERIFY(!io.out.contains("--avatars"));
+    Run other = run_synergy({"bench", "io", "--avatars", "3"});
+    QCOMPARE(other.code, 2);
+    QCOMPARE(other.err, QString("synergy bench io: unknown option --avatars (see synergy bench io --help)\n"));
+    Run which = run_synergy({"bench"});
+    QCOMPARE(which.code, 2);
+    QVERIFY2(which.err.startsWith("synergy bench: which benchmark? (io, learn, "), qPrintable(which.err));
   }
 
   void benchAvoidanceSummarisesPerturbedRuns() {

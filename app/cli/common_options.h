@@ -1,0 +1,38 @@
+// Options that several commands and benchmarks share, written once.
+#pragma once
+
+#include "args.h"
+#include "crowd/navigation.h"
+
+namespace synergy::cli {
+
+// --model MODEL; the commands read it as args.value("--model", default_model_path()).
+inline Option model_option() {
+  return text("--model", "MODEL", "Synergy model file").default_is("the bundled one").completes(Complete::json);
+}
+
+// --threads T, 1..256; read as args.integer("--threads", the cores).
+inline Option threads_option() {
+  return integer("--threads", "T", 1, 256, "Worker threads").default_is("the machine's cores");
+}
+
+// --sensing-hz HZ: NavigationParams::sensing_hz.
+inline Option sensing_hz_option() {
+  return number("--sensing-hz", "HZ", 0, 1e6, NavigationParams{}.sensing_hz,
+                "How often each avatar senses the others (neighbour search, avoidance, predicted collisions, speed "
+                "rule, nearest distance and contacts, so also the collision count), staggered over the crowd; 0: "
+                "every step");
+}
+
+// --avatars N of a generated scenario (with_avatar_count), 1..1,000,000.
+inline Option scenario_avatars_option() {
+  return integer("--avatars", "N", 1, 1000000, "Avatar count of a generated scenario: circle-swap, plaza")
+      .default_is("the scenario's");
+}
+
+// --duration S, simulated seconds from 0.01 to `max`.
+inline Option duration_option(double max) {
+  return number("--duration", "S", 0.01, max, "Simulated seconds").default_is("the scenario's duration_s");
+}
+
+}  // namespace synergy::cli
