@@ -316,19 +316,17 @@ class TestCli : public QObject {
       QVERIFY(res["median_avatar_steps_per_s"].toDouble() > 0);
       QVERIFY(res["avatar_steps_per_s"].toDouble() >= res["median_avatar_steps_per_s"].toDouble());
     }
-    // The text names the 1,000,000 target when 10,000 avatars ran on 2 threads, and only then.
+    // The text gives the figures and the machine they were measured on, and no verdict on them.
     Run text = run_synergy({"bench", "runtime", "--avatars", "20", "--threads", "2", "--seconds", "0.05", "--repeat", "1"});
     QCOMPARE(text.code, 0);
     QVERIFY2(text.out.contains("median of 1"), qPrintable(text.out));
-    QVERIFY2(!text.out.contains("target:"), qPrintable(text.out));
-    Run crowd = run_synergy({"bench", "runtime", "--avatars", "10000", "--threads", "2", "--seconds", "0.05", "--repeat", "1"});
-    QCOMPARE(crowd.code, 0);
-    QVERIFY2(crowd.out.contains(QRegularExpression("target: >= 1000000 avatar-steps/s with 10000 avatars on 2 threads: (met|not met) \\(best [0-9]+\\)")),
-             qPrintable(crowd.out));
+    QVERIFY2(text.out.contains(QRegularExpression("^machine: .+, [0-9]+ cores? online, load average( [0-9.]+){3}\n")),
+             qPrintable(text.out));
+    QVERIFY2(!text.out.contains("target") && !text.out.contains(" met"), qPrintable(text.out));
   }
 
   // Every benchmark's --help is its own, from its option table; an option of another benchmark is
-  // refused with the benchmark named.
+  // refused with the benchmark named. --json carries the machine.
   void benchHelpIsEachBenchmarksOwn() {
     Run all = run_synergy({"bench", "--help"});
     QCOMPARE(all.code, 0);
@@ -350,6 +348,12 @@ class TestCli : public QObject {
     Run which = run_synergy({"bench"});
     QCOMPARE(which.code, 2);
     QVERIFY2(which.err.startsWith("synergy bench: which benchmark? (io, learn, "), qPrintable(which.err));
+    Run json = run_synergy({"bench", "io", "--mb", "1", "--repeat", "1", "--json"});
+    QCOMPARE(json.code, 0);
+    const QJsonObject machine = QJsonDocument::fromJson(json.out.toUtf8()).object()["machine"].toObject();
+    QVERIFY2(machine["cores_online"].toInt() >= 1, qPrintable(json.out));
+    QCOMPARE(machine["load_average"].toArray().size(), 3);
+    QVERIFY(machine.contains("cpu"));
   }
 
   void benchAvoidanceSummarisesPerturbedRuns() {

@@ -38,6 +38,7 @@ int bench_avoidance(const Args& args) {
   std::vector<std::uint64_t> seeds(static_cast<size_t>(runs));
   // The scenario's own problems (a style the model lacks, ...) are reported before any run starts.
   const double sensing_hz = Simulation(model, base, maps, options).sensing_hz();
+  if (!args.flag("--json")) print_machine();
   std::atomic<int> next{0};
   std::mutex failure_mutex;
   std::exception_ptr failure;  // the first run that threw; the others stop taking runs

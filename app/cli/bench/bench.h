@@ -1,5 +1,6 @@
 // synergy bench: one file per benchmark in this directory, each a Command (command.h) with its
-// option table, and what they share.
+// option table, and what they share. Benchmarks print their figures and the machine they ran on;
+// they do not judge them.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,7 +25,21 @@ const Command& video_benchmark();  // video.cpp: built into synergy and synergy-
 const Command& soak_benchmark();
 const Command& avoidance_benchmark();
 
-// Every benchmark's JSON: `j` on stdout (indented by `indent`, -1: one line).
+// The machine a benchmark runs on: the CPU model (/proc/cpuinfo), the cores online and the load
+// average over 1, 5 and 15 minutes (/proc/loadavg); what is unknown is left empty.
+struct Machine {
+  std::string cpu;
+  int cores_online = 0;
+  std::vector<double> load_average;
+};
+Machine this_machine();
+// "machine: AMD EPYC 7B13, 2 cores online, load average 1.52 1.31 1.20"
+std::string machine_line(const Machine& m);
+nlohmann::json machine_json(const Machine& m);
+
+// Every benchmark's start in text mode: the machine line on stdout.
+void print_machine();
+// Every benchmark's JSON: `j` with "machine" added, on stdout (indented by `indent`, -1: one line).
 void print_json(nlohmann::json j, int indent = -1);
 
 // --json: one JSON object instead of the text.

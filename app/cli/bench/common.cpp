@@ -1,8 +1,11 @@
-// What the benchmarks share: the JSON output, common options and measurements.
+// What the benchmarks share: the machine line, the JSON output, common options and measurements.
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <thread>
@@ -14,11 +17,60 @@
 
 namespace synergy::cli {
 
+Machine this_machine() {
+  Machine m;
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    // x86: "model name\t: AMD EPYC 7B13"; some ARM kernels give only "Hardware" or "Model".
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string key = line.substr(0, colon);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if (key != "model name" && key != "Hardware" && key != "Model") continue;
+    const size_t start = line.find_first_not_of(" \t", colon + 1);
+    if (start == std::string::npos) continue;
+    m.cpu = line.substr(start);
+    if (key == "model name") break;
+  }
+  const long cores = ::sysconf(_SC_NPROCESSORS_ONLN);
+  m.cores_online = cores > 0 ? static_cast<int>(cores) : 0;
+  std::ifstream loadavg("/proc/loadavg");
+  double l = 0;
+  for (int k = 0; k < 3 && loadavg >> l; ++k) m.load_average.push_back(l);
+  return m;
+}
+
+std::string machine_line(const Machine& m) {
+  std::string s = "machine: " + (m.cpu.empty() ? std::string("unknown CPU") : m.cpu) + ", ";
+  s += m.cores_online > 0 ? std::to_string(m.cores_online) + (m.cores_online == 1 ? " core" : " cores") + " online"
+                          : "cores online unknown";
+  s += ", load average";
+  if (m.load_average.empty()) s += " unknown";
+  char b[32];
+  for (double l : m.load_average) {
+    std::snprintf(b, sizeof b, " %.2f", l);
+    s += b;
+  }
+  return s;
+}
+
+nlohmann::json machine_json(const Machine& m) {
+  return {{"cpu", m.cpu.empty() ? nlohmann::json() : nlohmann::json(m.cpu)},
+          {"cores_online", m.cores_online > 0 ? nlohmann::json(m.cores_online) : nlohmann::json()},
+          {"load_average", m.load_average}};
+}
+
+void print_machine() {
+  std::printf("%s\n", machine_line(this_machine()).c_str());
+  std::fflush(stdout);
+}
+
 void print_json(nlohmann::json j, int indent) {
+  j["machine"] = machine_json(this_machine());
   std::cout << j.dump(indent) << "\n";
 }
 
-Option json_option() { return flag("--json", "One JSON object: \"bench\" and the figures"); }
+Option json_option() { return flag("--json", "One JSON object: \"bench\", \"machine\" and the figures"); }
 
 Option give_way_option() {
   return flag("--no-give-way",

@@ -61,6 +61,7 @@ int bench_io(const Args& args) {
   } else {
     inputs.emplace_back("generated.bvh", generated_bvh(args.number("--mb")));
   }
+  if (!args.flag("--json")) print_machine();
   double bytes = 0, seconds = 0;
   for (const auto& [name, text] : inputs) {
     bytes += static_cast<double>(text.size());

@@ -14,6 +14,7 @@ int bench_learn(const Args& args) {
   const std::vector<std::string>& files = args.positional();
   if (files.empty()) throw UsageError("bench learn needs capture files");
   LearnOptions o;
+  if (!args.flag("--json")) print_machine();
   auto t0 = std::chrono::steady_clock::now();
   const TrialSet set = build_trials(load_clips(files, o));
   const double load_s = seconds_since(t0);

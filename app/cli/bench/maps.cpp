@@ -19,6 +19,7 @@ int bench_maps(const Args& args) {
   const int s = m.find_style(style);
   if (s < 0) throw UsageError("no style '" + style + "' in " + path);
   const VdpParams osc{2.0, 1.0, omega0_for_period(1.0 / m.styles[s].frequency_hz, 2.0, 1.0)};
+  if (!args.flag("--json")) print_machine();
   auto t0 = std::chrono::steady_clock::now();
   std::vector<PhaseMaps> maps;
   double worst = 0;

@@ -23,6 +23,7 @@ int bench_navigation(const Args& args) {
   options.navigation.give_way = !args.flag("--no-give-way");
   options.navigation.reciprocal_sides = !args.flag("--no-reciprocal-sides");
   nlohmann::json results = nlohmann::json::array();
+  if (!args.flag("--json")) print_machine();
   for (int n : counts) {
     Scenario s;
     s.name = "bench-plaza";

@@ -27,10 +27,12 @@ int bench_runtime(const Args& args) {
   std::size_t bytes = 0;
   std::vector<int> thread_counts = {1};
   if (threads > 1) thread_counts.push_back(threads);
-  double target_rate = -1;  // the best rate of 10,000 avatars on 2 threads, when measured
   CrowdOptions options;
   options.lock_feet = !args.flag("--no-foot-lock");
-  if (!args.flag("--json")) std::printf("foot locking: %s\n", options.lock_feet ? "on" : "off (--no-foot-lock)");
+  if (!args.flag("--json")) {
+    print_machine();
+    std::printf("foot locking: %s\n", options.lock_feet ? "on" : "off (--no-foot-lock)");
+  }
   for (int n : counts)
     for (int t : thread_counts) {
       Crowd crowd(m, mixes, maps, n, 1, 2 * m.hip_height, options);
@@ -56,12 +58,11 @@ int bench_runtime(const Args& args) {
         std::printf("%6d avatars, %d thread(s): %10.0f avatar-steps/s (%.1f steps/s of the crowd; "
                     "median of %d: %.0f)\n",
                     n, t, best, best / n, repeat, median);
-      if (n == 10000 && t == 2) target_rate = best;
     }
   const EvaluatorTiming timing = time_evaluators(maps.front(), "bench runtime");
   const double speedup = timing.speedup();
   if (args.flag("--json")) {
-    print_json({{"results", results}, {"bytes_per_avatar", bytes},
+    print_json({{"bench", "runtime"}, {"results", results}, {"bytes_per_avatar", bytes},
                 {"fast_vs_libsvm_speedup", speedup}, {"table_vs_libsvm_speedup", timing.table_speedup()},
                 {"dt_s", options.dt}, {"foot_lock", options.lock_feet}},
                2);
@@ -69,9 +70,6 @@ int bench_runtime(const Args& args) {
     std::printf("state: %zu bytes per avatar; maps: shared kernels %.1fx faster than svm_predict per map, the"
                 " crowd's table %.0fx\n",
                 bytes, speedup, timing.table_speedup());
-    if (target_rate >= 0)
-      std::printf("target: >= 1000000 avatar-steps/s with 10000 avatars on 2 threads: %s (best %.0f)\n",
-                  target_rate >= 1e6 ? "met" : "not met", target_rate);
   }
   return 0;
 }

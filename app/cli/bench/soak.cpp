@@ -91,9 +91,11 @@ int bench_soak(const Args& args) {
   const double threshold = SimulationOptions{}.sync_threshold_rad;
   std::pair<double, double> start_rss{0, 0};
   nlohmann::json reports = nlohmann::json::array();
-  if (!json)
+  if (!json) {
+    print_machine();
     std::printf("soak: %d avatars in %zu coupled groups, %.0f s simulated = %lld steps of %.4f s, %d thread(s)\n", n,
                 s.couplings.size(), seconds, steps, sim.dt_s(), threads);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   for (long long k = 1; k <= steps; ++k) {
     sim.step(threads);
@@ -124,7 +126,6 @@ int bench_soak(const Args& args) {
     }
   }
   const auto end_rss = rss_mb();
-  const bool lock_holds = locked_since_s && worst_spread_locked < threshold;
   const SimulationMetrics mt = sim.metrics();
   if (json) {
     print_json({{"bench", "soak"},
@@ -135,9 +136,10 @@ int bench_soak(const Args& args) {
                 {"wall_s", seconds_since(t0)},
                 {"non_finite_steps", bad_steps},
                 {"first_non_finite_s", bad_steps ? nlohmann::json(first_bad_s) : nlohmann::json()},
-                {"phase_lock_holds", lock_holds},
+                {"sync_threshold_rad", threshold},
                 {"locked_since_s", locked_since_s ? nlohmann::json(*locked_since_s) : nlohmann::json()},
                 {"worst_spread_after_lock_rad", worst_spread_locked},
+                {"end_spread_rad", mt.phase_spread_rad},
                 {"oscillator_resets", mt.guard.resets()},
                 {"substepped_steps", mt.guard.substepped_steps},
                 {"start_peak_rss_mb", start_rss.second},
@@ -150,11 +152,10 @@ int bench_soak(const Args& args) {
                                                std::to_string(first_bad_s) + " s").c_str()
                                             : "none (roots and oscillators every step, all joints every second)");
     if (locked_since_s)
-      std::printf("phase lock: %s (locked at %.0f s; largest spread since %.4f rad, threshold %.2f)\n",
-                  lock_holds ? "holds" : "LOST", *locked_since_s, worst_spread_locked, threshold);
+      std::printf("phase spread: below %.2f rad from %.0f s; largest since %.4f rad, %.4f rad at the end\n", threshold,
+                  *locked_since_s, worst_spread_locked, mt.phase_spread_rad);
     else
-      std::printf("phase lock: never reached (spread %.4f rad at the end, threshold %.2f)\n", mt.phase_spread_rad,
-                  threshold);
+      std::printf("phase spread: never below %.2f rad; %.4f rad at the end\n", threshold, mt.phase_spread_rad);
     std::printf("oscillator guard: %lld resets, %lld steps sub-stepped\n", mt.guard.resets(),
                 mt.guard.substepped_steps);
     std::printf("peak RSS: %.1f MB at the start (after 1 simulated s), %.1f MB at the end (RSS now %.1f MB)\n",
@@ -177,8 +178,8 @@ const Command& soak_benchmark() {
                "Checks every step that no root or oscillator is NaN or infinite and every simulated second all "
                "joints (exit status 1 if any was); prints, every simulated 10 minutes and at the end, the coupled "
                "groups' Oc1 phase spread, the guard's resets, the resident and peak memory (RSS) and the wall time; "
-               "then whether phase lock held (spread below 0.1 rad at every check after it first locked) and the "
-               "peak RSS at the start (after the first simulated second) and end.",
+               "then when the spread first fell below the simulation's sync threshold (0.1 rad) and the largest "
+               "spread after that, and the peak RSS at the start (after the first simulated second) and end.",
       .options = {model_option(),
                   integer("--avatars", "N", 1, 1000000, 1000, "Avatars"),
                   number("--simulated-seconds", "S", 1, 1e6, 3600, "Simulated time"), threads_option(),

@@ -27,6 +27,7 @@ int bench_stability(const Args& args) {
     Eigen::MatrixXd sources;
   };
   std::vector<Run> runs;
+  if (!args.flag("--json")) print_machine();
   auto run = [&](const std::vector<Eigen::MatrixXd>& d, unsigned seed, const std::string& what) {
     a.seed = seed;
     const auto t0 = std::chrono::steady_clock::now();

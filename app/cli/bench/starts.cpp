@@ -26,6 +26,7 @@ int bench_starts(const Args& args) {
     Eigen::MatrixXd sources;
   };
   std::vector<Run> runs;
+  if (!args.flag("--json")) print_machine();
   for (int r = 0; r < starts; ++r) {
     a.only_start = r;
     const auto t0 = std::chrono::steady_clock::now();

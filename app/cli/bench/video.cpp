@@ -37,6 +37,7 @@ int bench_video(const Args& args) {
   const std::string plaza = scenario_path("plaza.json");
   Scenario scenario = with_avatar_count(load_scenario(plaza), avatars, plaza);
   const ModelData data = load_model_data(args.value("--model", default_model_path()));
+  if (!args.flag("--json")) print_machine();
   const VideoResult r = export_video(data, scenario, s);
   std::error_code ignore;
   std::filesystem::remove(s.path, ignore);
