@@ -8,7 +8,6 @@ find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
 find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 
 add_library(synergy_core STATIC
-  mocap/error.cpp
   mocap/clip.cpp
   mocap/rotation.cpp
   mocap/text_reader.cpp
@@ -41,6 +40,7 @@ add_library(synergy_core STATIC
   crowd/navigation.cpp
   crowd/scenario.cpp
   crowd/simulation.cpp
+  util/error.cpp
   util/file_io.cpp
   util/worker_pool.cpp
   util/sha256.cpp

@@ -2,25 +2,16 @@
 #pragma once
 
 #include <stdexcept>
-#include <string>
+
+#include "util/error.h"
 
 namespace synergy {
 
-// A file could not be read or parsed. what() is "file:line: reason" (line omitted when 0),
+// A motion-capture file could not be read or parsed: the readers' FileError (util/error.h), so
+// that one catch takes both a malformed clip and a file that cannot be read at all.
+// what() is "file:line: reason" (line omitted when 0),
 // e.g. "dataset-1_walk_sad_001.bvh:87: frame 3 has 131 values, expected 132".
-class MocapError : public std::runtime_error {
- public:
-  MocapError(std::string file, int line, std::string reason);
-
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }  // 1-based; 0 when the error concerns the whole file
-  const std::string& reason() const { return reason_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string reason_;
-};
+using MocapError = FileError;
 
 // The data was read but cannot be used for the requested analysis (e.g. no feet found).
 class AnalysisError : public std::runtime_error {

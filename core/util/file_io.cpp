@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "mocap/error.h"
+#include "util/error.h"
 
 namespace synergy {
 
@@ -44,22 +44,22 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes) {
   // O_NONBLOCK: opening a named pipe (or a device) must not wait for a writer; such files are
   // refused below. Reads of a regular file ignore the flag.
   Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
-  if (fd.get() < 0) throw MocapError(path, 0, "cannot open: " + errno_text(errno));
+  if (fd.get() < 0) throw FileError(path, 0, "cannot open: " + errno_text(errno));
   struct stat st {};
-  if (::fstat(fd.get(), &st) != 0) throw MocapError(path, 0, "cannot stat: " + errno_text(errno));
-  if (S_ISDIR(st.st_mode)) throw MocapError(path, 0, "is a directory, not a file");
-  if (!S_ISREG(st.st_mode)) throw MocapError(path, 0, "is not a regular file");
+  if (::fstat(fd.get(), &st) != 0) throw FileError(path, 0, "cannot stat: " + errno_text(errno));
+  if (S_ISDIR(st.st_mode)) throw FileError(path, 0, "is a directory, not a file");
+  if (!S_ISREG(st.st_mode)) throw FileError(path, 0, "is not a regular file");
   if (static_cast<std::uint64_t>(st.st_size) > max_bytes)
-    throw MocapError(path, 0,
-                     "file is " + std::to_string(st.st_size) + " bytes, larger than the limit of " +
-                         std::to_string(max_bytes));
+    throw FileError(path, 0,
+                    "file is " + std::to_string(st.st_size) + " bytes, larger than the limit of " +
+                        std::to_string(max_bytes));
   std::string data(static_cast<size_t>(st.st_size), '\0');
   size_t done = 0;
   while (done < data.size()) {
     const ssize_t n = ::read(fd.get(), data.data() + done, data.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw MocapError(path, 0, "read failed: " + errno_text(errno));
+      throw FileError(path, 0, "read failed: " + errno_text(errno));
     }
     if (n == 0) break;  // file shrank while reading
     done += static_cast<size_t>(n);

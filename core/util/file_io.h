@@ -7,8 +7,8 @@
 
 namespace synergy {
 
-// Reads a regular file completely. Throws MocapError(path, 0, reason) when it does not exist,
-// is a directory, cannot be read, or is larger than `max_bytes`.
+// Reads a regular file completely. Throws FileError(path, 0, reason) (util/error.h) when it does
+// not exist, is a directory, cannot be read, or is larger than `max_bytes`.
 std::string read_text_file(const std::string& path, std::uint64_t max_bytes = 2ull << 30);
 
 // Writes `content` to `path` so that readers see either the old file or the complete new one:

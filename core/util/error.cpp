@@ -1,4 +1,4 @@
-#include "mocap/error.h"
+#include "util/error.h"
 
 namespace synergy {
 
@@ -11,7 +11,7 @@ std::string compose(const std::string& file, int line, const std::string& reason
 }
 }  // namespace
 
-MocapError::MocapError(std::string file, int line, std::string reason)
+FileError::FileError(std::string file, int line, std::string reason)
     : std::runtime_error(compose(file, line, reason)),
       file_(std::move(file)),
       line_(line),
