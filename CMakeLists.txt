@@ -33,6 +33,19 @@ add_library(synergy_warnings INTERFACE)
 target_compile_options(synergy_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${SYNERGY_WERROR}>:-Werror>)
 
+# A module's include root: a folder in the build tree holding one link, named like the module's
+# source folder and pointing to it (build/<preset>/include-roots/synergy_mocap/mocap -> core/mocap).
+# Sources write `#include "mocap/clip.h"`; only targets that link synergy_mocap get that root, so
+# an include of a module a target does not link fails to compile ("No such file or directory").
+# No source folder is an include root itself: core/ would show every module to every target.
+function(synergy_include_root target source_dir)
+  get_filename_component(name "${source_dir}" NAME)
+  set(root "${CMAKE_BINARY_DIR}/include-roots/${target}")
+  file(MAKE_DIRECTORY "${root}")
+  file(CREATE_LINK "${source_dir}" "${root}/${name}" SYMBOLIC)
+  target_include_directories(${target} PUBLIC "${root}")
+endfunction()
+
 # Qt's `signals`/`slots`/`emit` macros would clash with core names (Signals, ClipAnalysis::signals):
 # Qt code uses Q_SIGNALS, Q_SLOTS and Q_EMIT.
 add_compile_definitions(QT_NO_KEYWORDS)

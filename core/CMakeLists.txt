@@ -1,4 +1,5 @@
-# synergy_core: the method. Eigen, libsvm and small libraries only — no Qt, VTK or OpenCV.
+# The method: one library per module (synergy_util ... synergy_crowd) and synergy_core, all of
+# them. Eigen, libsvm and small libraries only — no Qt, VTK or OpenCV.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 # JSON for model and scenario files: Debian's nlohmann-json3 (header-only, well kept).
@@ -7,7 +8,30 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
 find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 
-add_library(synergy_core STATIC
+# One static library per module, each linking only the modules it includes: PUBLIC where its
+# headers include them, PRIVATE where only its sources do. With synergy_include_root (top-level
+# CMakeLists.txt) a module sees the headers of no module above it, so a wrong-way include fails
+# to compile. The modules from the bottom up (drive needs util only):
+#   util <- mocap <- model <- synergy
+#   util <- drive
+#   drive, mocap, model, synergy <- synthesis <- crowd
+function(synergy_core_module module)
+  add_library(synergy_${module} STATIC ${ARGN})
+  synergy_include_root(synergy_${module} ${CMAKE_CURRENT_SOURCE_DIR}/${module})
+  target_link_libraries(synergy_${module} PRIVATE synergy_warnings)
+  set_target_properties(synergy_${module} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+synergy_core_module(util
+  util/error.cpp
+  util/file_io.cpp
+  util/worker_pool.cpp
+  util/sha256.cpp
+  util/resources.cpp
+)
+target_link_libraries(synergy_util PUBLIC Threads::Threads)
+
+synergy_core_module(mocap
   mocap/clip.cpp
   mocap/rotation.cpp
   mocap/text_reader.cpp
@@ -21,37 +45,63 @@ add_library(synergy_core STATIC
   mocap/analysis.cpp
   mocap/style_label.cpp
   mocap/load.cpp
+)
+# mocap/error.h names util's FileError.
+target_link_libraries(synergy_mocap PUBLIC synergy_util Eigen3::Eigen)
+
+synergy_core_module(model model/model.cpp)
+target_link_libraries(synergy_model PUBLIC synergy_mocap Eigen3::Eigen
+                                    PRIVATE synergy_util nlohmann_json::nlohmann_json)
+
+# The program version, for the provenance of learned models (and the front ends' --version).
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/synergy_version.h @ONLY)
+add_library(synergy_version INTERFACE)
+target_include_directories(synergy_version INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+synergy_core_module(synergy
   synergy/vaf.cpp
   synergy/anechoic.cpp
   synergy/baselines.cpp
   synergy/trials.cpp
   synergy/learn.cpp
+)
+target_link_libraries(synergy_synergy PUBLIC synergy_mocap synergy_model Eigen3::Eigen
+                                      PRIVATE synergy_util synergy_version)
+
+synergy_core_module(drive
   drive/oscillator.cpp
   drive/guard.cpp
   drive/phase_map.cpp
-  model/model.cpp
+)
+target_link_libraries(synergy_drive PUBLIC Eigen3::Eigen PRIVATE synergy_util ${LIBSVM_LIBRARY})
+target_include_directories(synergy_drive SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})
+
+synergy_core_module(synthesis
   synthesis/synthesis.cpp
   synthesis/pose_batch.cpp
   synthesis/propagation.cpp
   synthesis/evaluate.cpp
+)
+target_link_libraries(synergy_synthesis
+  PUBLIC synergy_drive synergy_mocap synergy_model synergy_synergy Eigen3::Eigen)
+
+synergy_core_module(crowd
   crowd/crowd.cpp
   crowd/grid.cpp
   crowd/export.cpp
   crowd/navigation.cpp
   crowd/scenario.cpp
   crowd/simulation.cpp
-  util/error.cpp
-  util/file_io.cpp
-  util/worker_pool.cpp
-  util/sha256.cpp
-  util/resources.cpp
 )
-configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/synergy_version.h @ONLY)
-target_include_directories(synergy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                                               ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(synergy_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json ${LIBSVM_LIBRARY} synergy_warnings)
-target_include_directories(synergy_core SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})
-set_target_properties(synergy_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(synergy_crowd
+  PUBLIC synergy_drive synergy_mocap synergy_model synergy_synthesis synergy_util Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json)
+
+# The whole method, for the front ends and the tests.
+add_library(synergy_core INTERFACE)
+target_link_libraries(synergy_core INTERFACE synergy_util synergy_mocap synergy_model synergy_synergy
+                      synergy_drive synergy_synthesis synergy_crowd synergy_version)
+
 # The crowd runtime's hot code at -O3 and without errno from the maths functions (these files
 # read errno nowhere): about 10 % more avatar-steps a second (synergy bench runtime, docs/drive.md,
 # session 16) with the same results to the bit, IEEE arithmetic either way (no -ffast-math).
