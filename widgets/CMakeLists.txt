@@ -9,17 +9,8 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore Re
              InteractionStyle)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
-# The renderer: the crowd scene in VTK and the video export with OpenCV, without Qt, so the
-# CLI (synergy render) uses the same drawing as the studio.
-add_library(synergy_render STATIC
-  crowd_scene.cpp
-  figures.cpp
-  video_export.cpp
-)
-target_include_directories(synergy_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(synergy_render PUBLIC synergy_core ${VTK_LIBRARIES} PRIVATE ${OpenCV_LIBS} synergy_warnings)
-target_include_directories(synergy_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-vtk_module_autoinit(TARGETS synergy_render MODULES ${VTK_LIBRARIES})
+# The renderer (VTK + OpenCV, no Qt), shared with the CLI: render/CMakeLists.txt.
+add_subdirectory(render)
 
 add_library(synergy_widgets STATIC
   about_panel.cpp
@@ -36,6 +27,7 @@ add_library(synergy_widgets STATIC
   studio_window.cpp
 )
 target_include_directories(synergy_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# VTK PUBLIC: vtk_view.h hosts a VTK render window and hands out its vtkRenderer.
 target_link_libraries(synergy_widgets
   PUBLIC synergy_core synergy_render Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Concurrent Qt6::Svg
          ${VTK_LIBRARIES}

@@ -4,10 +4,10 @@
 #include <QVBoxLayout>
 #include <cmath>
 
-#include "figures.h"
 #include "mocap/analysis.h"
 #include "mocap/kinematics.h"
 #include "mocap/signals.h"
+#include "render/figures.h"
 #include "synthesis/synthesis.h"
 #include "vtk_view.h"
 

@@ -8,9 +8,9 @@
 #include <QWidget>
 #include <memory>
 
-#include "crowd_scene.h"
-#include "figures.h"
 #include "model/model.h"
+#include "render/crowd_scene.h"
+#include "render/figures.h"
 #include "synthesis/evaluate.h"
 
 class QLabel;

@@ -9,8 +9,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "render/video_export.h"
 #include "scene_driver.h"
-#include "video_export.h"
 #include "vtk_view.h"
 
 namespace synergy {

@@ -7,8 +7,8 @@
 #include <deque>
 
 #include "drive/oscillator.h"
-#include "model_data.h"
 #include "plot_panel.h"
+#include "render/model_data.h"
 
 namespace synergy {
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "crowd_scene.h"
 #include "mocap/analysis.h"
+#include "render/crowd_scene.h"
 
 namespace synergy {
 

@@ -13,8 +13,8 @@
 
 #include "crowd/scenario.h"
 #include "crowd/simulation.h"
-#include "figures.h"
-#include "model_data.h"
+#include "render/figures.h"
+#include "render/model_data.h"
 
 namespace synergy {
 

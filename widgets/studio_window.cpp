@@ -32,14 +32,14 @@
 
 #include "about_panel.h"
 #include "control_panel.h"
-#include "crowd_scene.h"
 #include "data_panel.h"
 #include "live_recorder.h"
 #include "phase_portrait.h"
+#include "render/crowd_scene.h"
+#include "render/video_export.h"
 #include "scene_driver.h"
 #include "synergy_panels.h"
 #include "synthesis/synthesis.h"
-#include "video_export.h"
 #include "vtk_view.h"
 
 namespace synergy {

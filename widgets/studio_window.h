@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "crowd/scenario.h"
-#include "model_data.h"
+#include "render/model_data.h"
 
 class QLabel;
 class QPlainTextEdit;

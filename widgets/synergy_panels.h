@@ -10,8 +10,8 @@
 #include <QtCharts/QChartView>
 
 #include "matrix_view.h"
-#include "model_data.h"
 #include "plot_panel.h"
+#include "render/model_data.h"
 
 class QCheckBox;
 

@@ -30,8 +30,8 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include "model_data.h"
-#include "video_export.h"
+#include "render/model_data.h"
+#include "render/video_export.h"
 #endif
 
 namespace synergy::cli {

@@ -17,13 +17,13 @@
 #include <random>
 
 #include "control_panel.h"
-#include "crowd_scene.h"
 #include "data_panel.h"
+#include "render/crowd_scene.h"
+#include "render/video_export.h"
 #include "scene_driver.h"
 #include "studio_window.h"
 #include "synergy_panels.h"
 #include "test_support.h"
-#include "video_export.h"
 #include "vtk_view.h"
 
 using namespace synergy;

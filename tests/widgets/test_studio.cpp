@@ -22,19 +22,19 @@
 #include <vtkRenderer.h>
 
 #include "clip_preview.h"
+#include "control_panel.h"
 #include "crowd/scenario.h"
 #include "crowd/simulation.h"
+#include "data_panel.h"
 #include "mocap/bvh.h"
 #include "model/model.h"
-#include "control_panel.h"
-#include "crowd_scene.h"
-#include "data_panel.h"
 #include "phase_portrait.h"
+#include "render/crowd_scene.h"
+#include "render/video_export.h"
 #include "scene_driver.h"
 #include "studio_window.h"
 #include "synergy_panels.h"
 #include "test_support.h"
-#include "video_export.h"
 #include "vtk_view.h"
 
 using namespace synergy;

@@ -1,4 +1,4 @@
-#include "video_export.h"
+#include "render/video_export.h"
 
 #include <algorithm>
 #include <chrono>
@@ -14,9 +14,9 @@
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
 
-#include "crowd_scene.h"
-#include "figures.h"
 #include "mocap/analysis.h"
+#include "render/crowd_scene.h"
+#include "render/figures.h"
 
 namespace synergy {
 

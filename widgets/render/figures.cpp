@@ -1,4 +1,4 @@
-#include "figures.h"
+#include "render/figures.h"
 
 #include <algorithm>
 #include <cmath>

@@ -14,7 +14,7 @@
 
 #include "crowd/scenario.h"
 #include "crowd/simulation.h"
-#include "model_data.h"
+#include "render/model_data.h"
 
 namespace synergy {
 

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "crowd/simulation.h"
-#include "crowd_scene.h"
 #include "model/model.h"
+#include "render/crowd_scene.h"
 
 namespace synergy {
 

@@ -9,15 +9,11 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
-#include <vtkActor.h>
-#include <vtkCellArray.h>
-#include <vtkNew.h>
-#include <vtkPoints.h>
-#include <vtkPolyData.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkUnsignedCharArray.h>
 
+// VTK stays out of this header (synergy_render links it PRIVATE): the caller's renderer is the
+// one VTK type here, by pointer; the scene's VTK objects are in crowd_scene.cpp.
 class vtkRenderer;
 
 namespace synergy {
@@ -32,6 +28,9 @@ struct SceneCircle {
 class CrowdScene {
  public:
   explicit CrowdScene(vtkRenderer* renderer);
+  ~CrowdScene();
+  CrowdScene(const CrowdScene&) = delete;
+  CrowdScene& operator=(const CrowdScene&) = delete;
 
   // The figure's skeleton: parent of each joint (-1 for the root; parents precede children).
   // Resets the figures to `avatars` copies (all at the origin until setFigures).
@@ -87,24 +86,9 @@ class CrowdScene {
   Eigen::Vector3f last_followed_{0, 0, 0};
   std::vector<Eigen::Vector3f> roots_;
 
-  vtkNew<vtkPoints> points_;
-  vtkNew<vtkCellArray> bones_;
-  vtkNew<vtkCellArray> joints_;
-  vtkNew<vtkUnsignedCharArray> colours_;
-  vtkNew<vtkPolyData> figures_;
-  vtkNew<vtkPolyDataMapper> figures_mapper_;
-  vtkNew<vtkActor> figures_actor_;
+  struct Pipeline;  // the VTK data, mappers and actors of the figures, floor, markers, trails
+  std::unique_ptr<Pipeline> vtk_;
 
-  vtkNew<vtkPolyData> floor_;
-  vtkNew<vtkPolyDataMapper> floor_mapper_;
-  vtkNew<vtkActor> floor_actor_;
-  vtkNew<vtkPolyData> grid_;
-  vtkNew<vtkPolyDataMapper> grid_mapper_;
-  vtkNew<vtkActor> grid_actor_;
-
-  vtkNew<vtkPolyData> markers_;  // goals (crosses) and obstacles (circles)
-  vtkNew<vtkPolyDataMapper> markers_mapper_;
-  vtkNew<vtkActor> markers_actor_;
   std::vector<Eigen::Vector2d> goals_;
   std::vector<SceneCircle> obstacles_;
 
@@ -112,9 +96,6 @@ class CrowdScene {
   int trail_head_ = 0;
   int trail_filled_ = 0;
   std::vector<Eigen::Vector3f> trail_;  // avatars * trail_length, ring buffer per avatar
-  vtkNew<vtkPolyData> trails_;
-  vtkNew<vtkPolyDataMapper> trails_mapper_;
-  vtkNew<vtkActor> trails_actor_;
 
   Eigen::Vector2d home_centre_{0, 0};
   double home_radius_ = 5;

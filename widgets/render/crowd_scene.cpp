@@ -1,14 +1,46 @@
-#include "crowd_scene.h"
+#include "render/crowd_scene.h"
 
 #include <cmath>
 #include <stdexcept>
+#include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
 
 namespace synergy {
+
+struct CrowdScene::Pipeline {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> bones;
+  vtkNew<vtkCellArray> joints;
+  vtkNew<vtkUnsignedCharArray> colours;
+  vtkNew<vtkPolyData> figures;
+  vtkNew<vtkPolyDataMapper> figures_mapper;
+  vtkNew<vtkActor> figures_actor;
+
+  vtkNew<vtkPolyData> floor;
+  vtkNew<vtkPolyDataMapper> floor_mapper;
+  vtkNew<vtkActor> floor_actor;
+  vtkNew<vtkPolyData> grid;
+  vtkNew<vtkPolyDataMapper> grid_mapper;
+  vtkNew<vtkActor> grid_actor;
+
+  vtkNew<vtkPolyData> markers;  // goals (crosses) and obstacles (circles)
+  vtkNew<vtkPolyDataMapper> markers_mapper;
+  vtkNew<vtkActor> markers_actor;
+
+  vtkNew<vtkPolyData> trails;
+  vtkNew<vtkPolyDataMapper> trails_mapper;
+  vtkNew<vtkActor> trails_actor;
+};
 
 namespace {
 
@@ -28,50 +60,51 @@ void markers_circle(vtkPoints* points, vtkCellArray* lines, const Eigen::Vector2
 
 }  // namespace
 
-CrowdScene::CrowdScene(vtkRenderer* renderer) : renderer_(renderer) {
-  colours_->SetNumberOfComponents(3);
-  colours_->SetName("colour");
-  figures_->SetPoints(points_);
-  figures_->SetLines(bones_);
-  figures_->SetVerts(joints_);
-  figures_->GetPointData()->SetScalars(colours_);
-  figures_mapper_->SetInputData(figures_);
-  figures_mapper_->SetColorModeToDirectScalars();
-  figures_mapper_->SetScalarModeToUsePointData();
-  figures_actor_->SetMapper(figures_mapper_);
-  figures_actor_->GetProperty()->SetLineWidth(3);
-  figures_actor_->GetProperty()->SetPointSize(6);
-  figures_actor_->GetProperty()->SetRenderPointsAsSpheres(true);
-  figures_actor_->GetProperty()->SetAmbient(0.3);
-  renderer_->AddActor(figures_actor_);
+CrowdScene::CrowdScene(vtkRenderer* renderer)
+    : renderer_(renderer), vtk_(std::make_unique<Pipeline>()) {
+  vtk_->colours->SetNumberOfComponents(3);
+  vtk_->colours->SetName("colour");
+  vtk_->figures->SetPoints(vtk_->points);
+  vtk_->figures->SetLines(vtk_->bones);
+  vtk_->figures->SetVerts(vtk_->joints);
+  vtk_->figures->GetPointData()->SetScalars(vtk_->colours);
+  vtk_->figures_mapper->SetInputData(vtk_->figures);
+  vtk_->figures_mapper->SetColorModeToDirectScalars();
+  vtk_->figures_mapper->SetScalarModeToUsePointData();
+  vtk_->figures_actor->SetMapper(vtk_->figures_mapper);
+  vtk_->figures_actor->GetProperty()->SetLineWidth(3);
+  vtk_->figures_actor->GetProperty()->SetPointSize(6);
+  vtk_->figures_actor->GetProperty()->SetRenderPointsAsSpheres(true);
+  vtk_->figures_actor->GetProperty()->SetAmbient(0.3);
+  renderer_->AddActor(vtk_->figures_actor);
 
-  floor_mapper_->SetInputData(floor_);
-  floor_actor_->SetMapper(floor_mapper_);
-  floor_actor_->GetProperty()->SetColor(0.86, 0.87, 0.85);
-  floor_actor_->GetProperty()->SetAmbient(0.6);
-  floor_actor_->GetProperty()->SetDiffuse(0.4);
-  renderer_->AddActor(floor_actor_);
-  grid_mapper_->SetInputData(grid_);
-  grid_actor_->SetMapper(grid_mapper_);
-  grid_actor_->GetProperty()->SetColor(0.62, 0.64, 0.62);
-  grid_actor_->GetProperty()->SetLighting(false);
-  renderer_->AddActor(grid_actor_);
+  vtk_->floor_mapper->SetInputData(vtk_->floor);
+  vtk_->floor_actor->SetMapper(vtk_->floor_mapper);
+  vtk_->floor_actor->GetProperty()->SetColor(0.86, 0.87, 0.85);
+  vtk_->floor_actor->GetProperty()->SetAmbient(0.6);
+  vtk_->floor_actor->GetProperty()->SetDiffuse(0.4);
+  renderer_->AddActor(vtk_->floor_actor);
+  vtk_->grid_mapper->SetInputData(vtk_->grid);
+  vtk_->grid_actor->SetMapper(vtk_->grid_mapper);
+  vtk_->grid_actor->GetProperty()->SetColor(0.62, 0.64, 0.62);
+  vtk_->grid_actor->GetProperty()->SetLighting(false);
+  renderer_->AddActor(vtk_->grid_actor);
 
-  markers_mapper_->SetInputData(markers_);
-  markers_actor_->SetMapper(markers_mapper_);
-  markers_actor_->GetProperty()->SetLineWidth(2);
-  markers_actor_->GetProperty()->SetLighting(false);
-  markers_mapper_->SetColorModeToDirectScalars();
-  markers_mapper_->SetScalarModeToUseCellData();
-  renderer_->AddActor(markers_actor_);
+  vtk_->markers_mapper->SetInputData(vtk_->markers);
+  vtk_->markers_actor->SetMapper(vtk_->markers_mapper);
+  vtk_->markers_actor->GetProperty()->SetLineWidth(2);
+  vtk_->markers_actor->GetProperty()->SetLighting(false);
+  vtk_->markers_mapper->SetColorModeToDirectScalars();
+  vtk_->markers_mapper->SetScalarModeToUseCellData();
+  renderer_->AddActor(vtk_->markers_actor);
 
-  trails_mapper_->SetInputData(trails_);
-  trails_actor_->SetMapper(trails_mapper_);
-  trails_actor_->GetProperty()->SetColor(0.35, 0.45, 0.6);
-  trails_actor_->GetProperty()->SetOpacity(0.6);
-  trails_actor_->GetProperty()->SetLighting(false);
-  trails_actor_->SetVisibility(false);
-  renderer_->AddActor(trails_actor_);
+  vtk_->trails_mapper->SetInputData(vtk_->trails);
+  vtk_->trails_actor->SetMapper(vtk_->trails_mapper);
+  vtk_->trails_actor->GetProperty()->SetColor(0.35, 0.45, 0.6);
+  vtk_->trails_actor->GetProperty()->SetOpacity(0.6);
+  vtk_->trails_actor->GetProperty()->SetLighting(false);
+  vtk_->trails_actor->SetVisibility(false);
+  renderer_->AddActor(vtk_->trails_actor);
 
   renderer_->SetBackground(0.93, 0.95, 0.97);
   renderer_->SetBackground2(0.70, 0.78, 0.86);
@@ -80,7 +113,11 @@ CrowdScene::CrowdScene(vtkRenderer* renderer) : renderer_(renderer) {
   setFloor({0, 0}, 10);
 }
 
-void CrowdScene::setLineWidth(float width) { figures_actor_->GetProperty()->SetLineWidth(width); }
+CrowdScene::~CrowdScene() = default;
+
+void CrowdScene::setLineWidth(float width) {
+  vtk_->figures_actor->GetProperty()->SetLineWidth(width);
+}
 
 void CrowdScene::setSkeleton(const std::vector<int>& parents, int avatars) {
   for (size_t j = 0; j < parents.size(); ++j)
@@ -98,26 +135,27 @@ void CrowdScene::setSkeleton(const std::vector<int>& parents, int avatars) {
 
 void CrowdScene::rebuildTopology() {
   const vtkIdType joints = static_cast<vtkIdType>(parents_.size());
-  points_->SetDataTypeToFloat();
-  points_->SetNumberOfPoints(joints * avatars_);
-  for (vtkIdType p = 0; p < points_->GetNumberOfPoints(); ++p) points_->SetPoint(p, 0, 0, 0);
-  colours_->SetNumberOfTuples(joints * avatars_);
-  colours_->Fill(128);
-  bones_->Reset();
-  joints_->Reset();
+  vtk_->points->SetDataTypeToFloat();
+  vtk_->points->SetNumberOfPoints(joints * avatars_);
+  for (vtkIdType p = 0; p < vtk_->points->GetNumberOfPoints(); ++p)
+    vtk_->points->SetPoint(p, 0, 0, 0);
+  vtk_->colours->SetNumberOfTuples(joints * avatars_);
+  vtk_->colours->Fill(128);
+  vtk_->bones->Reset();
+  vtk_->joints->Reset();
   for (vtkIdType a = 0; a < avatars_; ++a) {
     for (vtkIdType j = 0; j < joints; ++j) {
       const vtkIdType id = a * joints + j;
-      joints_->InsertNextCell(1, &id);
+      vtk_->joints->InsertNextCell(1, &id);
       if (parents_[static_cast<size_t>(j)] >= 0) {
         const vtkIdType ids[2] = {a * joints + parents_[static_cast<size_t>(j)], id};
-        bones_->InsertNextCell(2, ids);
+        vtk_->bones->InsertNextCell(2, ids);
       }
     }
   }
-  points_->Modified();
-  colours_->Modified();
-  figures_->Modified();
+  vtk_->points->Modified();
+  vtk_->colours->Modified();
+  vtk_->figures->Modified();
 }
 
 void CrowdScene::setFigures(const std::vector<Eigen::Vector3f>& positions,
@@ -126,8 +164,8 @@ void CrowdScene::setFigures(const std::vector<Eigen::Vector3f>& positions,
   if (positions.size() != joints * static_cast<size_t>(avatars_) ||
       colours.size() != static_cast<size_t>(avatars_))
     throw std::invalid_argument("CrowdScene::setFigures: sizes do not match the skeleton");
-  auto* xyz = static_cast<float*>(points_->GetVoidPointer(0));
-  unsigned char* rgb = colours_->GetPointer(0);
+  auto* xyz = static_cast<float*>(vtk_->points->GetVoidPointer(0));
+  unsigned char* rgb = vtk_->colours->GetPointer(0);
   for (size_t a = 0; a < static_cast<size_t>(avatars_); ++a) {
     Rgb c = colours[a];
     if (static_cast<int>(a) == selected_) {
@@ -144,9 +182,9 @@ void CrowdScene::setFigures(const std::vector<Eigen::Vector3f>& positions,
     }
     roots_[a] = joints ? positions[a * joints] : Eigen::Vector3f::Zero();
   }
-  points_->Modified();
-  colours_->Modified();
-  figures_->Modified();
+  vtk_->points->Modified();
+  vtk_->colours->Modified();
+  vtk_->figures->Modified();
   if (trail_length_ > 0) updateTrails();
 
   if (followed_ >= 0 && followed_ < avatars_) {
@@ -223,10 +261,10 @@ void CrowdScene::setObstacles(const std::vector<SceneCircle>& obstacles) {
     colours->InsertNextTuple3(30, 130, 60);
     colours->InsertNextTuple3(30, 130, 60);
   }
-  markers_->SetPoints(points);
-  markers_->SetLines(lines);
-  markers_->GetCellData()->SetScalars(colours);
-  markers_->Modified();
+  vtk_->markers->SetPoints(points);
+  vtk_->markers->SetLines(lines);
+  vtk_->markers->GetCellData()->SetScalars(colours);
+  vtk_->markers->Modified();
 }
 
 void CrowdScene::setFloor(const Eigen::Vector2d& centre, double half_size_m, double cell_m) {
@@ -242,9 +280,9 @@ void CrowdScene::setFloor(const Eigen::Vector2d& centre, double half_size_m, dou
   vtkNew<vtkCellArray> polys;
   const vtkIdType ids[4] = {0, 3, 2, 1};  // normal up (+Y)
   polys->InsertNextCell(4, ids);
-  floor_->SetPoints(quad);
-  floor_->SetPolys(polys);
-  floor_->Modified();
+  vtk_->floor->SetPoints(quad);
+  vtk_->floor->SetPolys(polys);
+  vtk_->floor->Modified();
 
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> lines;
@@ -259,9 +297,9 @@ void CrowdScene::setFloor(const Eigen::Vector2d& centre, double half_size_m, dou
     lines->InsertNextCell(2, l1);
     lines->InsertNextCell(2, l2);
   }
-  grid_->SetPoints(points);
-  grid_->SetLines(lines);
-  grid_->Modified();
+  vtk_->grid->SetPoints(points);
+  vtk_->grid->SetLines(lines);
+  vtk_->grid->Modified();
 }
 
 void CrowdScene::setHome(const Eigen::Vector2d& centre, double radius_m) {
@@ -301,10 +339,10 @@ void CrowdScene::setTrailLength(int length) {
   trail_.assign(static_cast<size_t>(avatars_) * static_cast<size_t>(trail_length_), Eigen::Vector3f::Zero());
   trail_head_ = 0;
   trail_filled_ = 0;
-  trails_actor_->SetVisibility(trail_length_ > 0);
+  vtk_->trails_actor->SetVisibility(trail_length_ > 0);
   if (trail_length_ == 0) {
-    trails_->Initialize();
-    trails_->Modified();
+    vtk_->trails->Initialize();
+    vtk_->trails->Modified();
   }
 }
 
@@ -334,9 +372,9 @@ void CrowdScene::updateTrails() {
     }
     if (trail_filled_ >= 2) lines->InsertNextCell(trail_filled_, ids.data());
   }
-  trails_->SetPoints(points);
-  trails_->SetLines(lines);
-  trails_->Modified();
+  vtk_->trails->SetPoints(points);
+  vtk_->trails->SetLines(lines);
+  vtk_->trails->Modified();
 }
 
 }  // namespace synergy
