@@ -14,8 +14,8 @@
 #include <signal.h>
 
 #include "crowd/scenario.h"
+#include "render/video_export.h"
 #include "resources.h"
-#include "video_export.h"
 #endif
 
 namespace synergy::cli {

@@ -10,7 +10,7 @@
 #include "args.h"
 
 #ifdef SYNERGY_WITH_RENDER
-#include "model_data.h"
+#include "render/model_data.h"
 #endif
 
 namespace synergy::cli {

@@ -13,7 +13,7 @@
 
 #include "../resources.h"
 #include "crowd/scenario.h"
-#include "video_export.h"
+#include "render/video_export.h"
 #endif
 
 namespace synergy::cli {
