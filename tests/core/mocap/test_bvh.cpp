@@ -94,12 +94,12 @@ class TestBvh : public QObject {
   void everyBandaiClipParses() {
     SYNERGY_REQUIRE_SHARED_DATA();
     const auto clips = test::bandai_clips();
-    QCOMPARE(clips.size(), size_t(30));
+    QVERIFY(clips.size() >= 66);  // 15 + 12 x 3 dataset-1 walks (straight, sideways, backward), 15 of dataset 2
     for (const auto& path : clips) {
       const Clip c = read_bvh(path);
       QCOMPARE(c.joint_count(), 22);  // joint_Root + 21 rotating joints
       QCOMPARE(c.skeleton.channel_count(), 22 * 6);
-      QVERIFY2(c.frame_count() >= 100, path.c_str());
+      QVERIFY2(c.frame_count() >= 31, path.c_str());  // the shortest, walk-back_normal_001: one step
       QVERIFY(std::abs(c.fps() - 30.0) < 0.01);
     }
   }
@@ -132,20 +132,35 @@ class TestBvh : public QObject {
         }
       QVERIFY2(worst_t < 1e-4, path.c_str());
       QVERIFY2(worst_r * 180 / std::numbers::pi < 1e-4, path.c_str());
-      // Written Euler angles are as continuous as the file's own: no channel jumps from frame
-      // to frame more than it did in the original (the writer picks the nearest solution).
+      // Written Euler angles are as continuous as the file's own: no joint's angles jump from
+      // frame to frame more than the file's did (the writer picks the nearest solution). Judged
+      // per joint, over its three rotation channels together: near gimbal lock (a middle angle
+      // near 90 degrees) the nearest triple may step a middle angle slightly past 90 to save
+      // the outer two a jump of 180 or more (walk-back_feminine_001, Hips, frame 270).
       if (path != "small.bvh") {
         const auto original = motion_rows(read_text_file(path));
         const auto written = motion_rows(text);
         QCOMPARE(written.size(), original.size());
-        for (size_t ch = 0; ch < original[0].size(); ++ch) {
-          double jump_o = 0, jump_w = 0;
-          for (size_t f = 1; f < original.size(); ++f) {
-            jump_o = std::max(jump_o, std::abs(original[f][ch] - original[f - 1][ch]));
-            jump_w = std::max(jump_w, std::abs(written[f][ch] - written[f - 1][ch]));
+        size_t ch = 0;
+        for (const Joint& joint : a.skeleton.joints) {
+          double jump_o = 0, jump_w = 0;  // of the joint's rotation channels
+          for (const Channel c : joint.channels) {
+            const bool rotation = is_rotation(c);
+            double channel_o = 0, channel_w = 0;
+            for (size_t f = 1; f < original.size(); ++f) {
+              channel_o = std::max(channel_o, std::abs(original[f][ch] - original[f - 1][ch]));
+              channel_w = std::max(channel_w, std::abs(written[f][ch] - written[f - 1][ch]));
+            }
+            if (rotation) {
+              jump_o = std::max(jump_o, channel_o), jump_w = std::max(jump_w, channel_w);
+            } else {  // a position channel on its own; 1e-3: the files' 4 decimals and ours
+              QVERIFY2(channel_w <= channel_o + 1e-3, (path + ": " + joint.name).c_str());
+            }
+            ++ch;
           }
-          QVERIFY2(jump_w <= jump_o + 1e-3, path.c_str());
+          QVERIFY2(jump_w <= jump_o + 1e-3, (path + ": " + joint.name).c_str());
         }
+        QCOMPARE(ch, original[0].size());
       }
     }
   }
