@@ -38,7 +38,11 @@ synergy_add_test(core/synthesis/test_propagation.cpp LABELS core)
 synergy_add_test(core/synthesis/test_pose_batch.cpp LABELS core)
 synergy_add_test(core/crowd/test_crowd.cpp LABELS core)
 synergy_add_test(app/test_cli.cpp LABELS app)
-synergy_add_test(app/test_golden.cpp LABELS app slow)
+synergy_add_test(app/test_golden.cpp LABELS app slow golden)
+# Each case runs a whole command (evaluate: 15 styles to steady state); on a loaded machine one
+# can take longer than QtTest's 5 minutes per function.
+set_tests_properties(test_golden PROPERTIES ENVIRONMENT "QTEST_FUNCTION_TIMEOUT=1200000"
+                                            TIMEOUT 1800)
 if(SYNERGY_BUILD_GUI)
   target_compile_definitions(test_cli PRIVATE SYNERGY_TEST_RENDER)  # synergy render is built
 endif()
