@@ -42,7 +42,7 @@ install(TARGETS synergy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Ru
 if(SYNERGY_BUILD_GUI)
   # synergy render / bench video run in synergy-render, the CLI with the VTK + OpenCV renderer
   # (no Qt), which `synergy` executes for them: `synergy` itself then loads no rendering
-  # libraries (0.43 s and 65 MB of them at every start before).
+  # libraries, which would cost every other command's start a few hundred shared libraries.
   add_executable(synergy-render ${synergy_cli_renderer_sources})
   find_package(X11 REQUIRED)  # to tell "no X display" before VTK aborts on it
   target_link_libraries(synergy-render PRIVATE synergy_cli_commands synergy_render X11::X11 synergy_warnings)

@@ -27,16 +27,15 @@ struct NavigationParams {
   double avoid_range_m = 4;     // h_avoid = 0 beyond (and for |Delta phi| >= pi/2)
   double pcoll_range_m = 8;     // h_pcoll = 0 for d_pc beyond (and for |Delta phi_pc| >= pi/2)
   // Weights of the three terms of eq. 11 (1/s; the paper adds them with weight 1). Eq. 13's is
-  // raised: with our straight-walking legs (no drift to break the symmetry) two walkers head-on
-  // swerve too late at 1 (closest 0.65 m exactly head-on; 0.90 m at 1.5). 2 since the played
-  // cycle no longer steps (maps_cycle), which took the last drift out of the straight walks:
-  // at 1.5 the four walkers of meeting-emotions then touched in 6 of 60 perturbed starts
-  // (synergy bench avoidance, jitter 0.3 m), at 2 in none (docs/scenarios.md).
+  // raised: our legs walk straight (no drift breaks the symmetry), and at weight 1 two walkers
+  // head-on swerve too late; at 2 the four walkers of meeting-emotions pass clear from
+  // perturbed starts (synergy bench avoidance, docs/scenarios.md).
   double goal_gain = 1, avoid_gain = 1, pcoll_gain = 2;
   // Room the repellers of eq. 12-13 keep (our addition, see h_avoid): another avatar is treated
   // as `avoid_clearance_m` wide, a circular obstacle as its radius plus that. 0: the paper's
-  // terms exactly as written, which vanish for anything dead ahead. (0.8 until session 12:
-  // docs/scenarios.md says why it grew.)
+  // terms exactly as written, which vanish for anything dead ahead. With less (0.8 m) the
+  // bundled model passes a pillar dead ahead within 0.1 m of its surface and the four walkers
+  // of meeting-emotions touch from some perturbed starts.
   double avoid_clearance_m = 1.0;
   // Of all the predicted collisions only the strongest term counts (our addition): eq. 13
   // summed over every avatar of a dense crowd outweighs the goal and keeps walkers from it.
