@@ -451,7 +451,8 @@ class TestCli : public QObject {
     QTemporaryDir dir;
     auto export_files = [&](const QString& name, const char* threads) {
       const QString out = dir.path() + "/" + name;
-      Run r = run_synergy({"simulate", scenario, "--avatars", "64", "--duration", "2", "--fps", "30", "--threads",
+      // 200 avatars: more than one chunk of 128, so two threads do split the crowd.
+      Run r = run_synergy({"simulate", scenario, "--avatars", "200", "--duration", "2", "--fps", "30", "--threads",
                            threads, "--out", out});
       if (r.code != 0) qWarning("%s", qPrintable(r.err));
       QMap<QString, QByteArray> files;
@@ -462,8 +463,8 @@ class TestCli : public QObject {
       return files;
     };
     const QMap<QString, QByteArray> one = export_files("one", "1");
-    QCOMPARE(one.size(), 65);  // avatar_0..63.bvh and paths.csv
-    QVERIFY(one["paths.csv"].count('\n') > 60 * 64);
+    QCOMPARE(one.size(), 201);  // avatar_0..199.bvh and paths.csv
+    QVERIFY(one["paths.csv"].count('\n') > 60 * 200);
     const QMap<QString, QByteArray> again = export_files("again", "1");
     const QMap<QString, QByteArray> two = export_files("two", "2");
     QCOMPARE(again.keys(), one.keys());
