@@ -612,8 +612,9 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
   std::vector<int> done;
   for (int slot = 0; slot < restarts; ++slot) {
     const int r = o.only_start >= 0 ? o.only_start : slot;
-    State st = r == 1 ? solver.harmonic_start() : solver.pca_start();
-    if (r > 1) {
+    const bool harmonic = r == 1 && o.harmonic_start;
+    State st = harmonic ? solver.harmonic_start() : solver.pca_start();
+    if (r > 0 && !harmonic) {
       std::mt19937 rng(o.seed * 7919u + static_cast<unsigned>(r));
       std::uniform_real_distribution<double> u(-0.5 * solver.window(), 0.5 * solver.window());
       for (Eigen::Index i = 0; i < st.tau.rows(); ++i)

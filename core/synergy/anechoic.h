@@ -9,9 +9,9 @@
 //
 // Algorithm (alternating least squares with restarts, then a joint refinement):
 //   1. starts: 0 from PCA (the first J temporal components, their signs fixed, delays 0); 1 from
-//      pure harmonics 1..J with each signal's best-aligned delay; further ones from PCA with
-//      random delays. Every restart runs 30 passes; the best quarter (at least two) are then run
-//      to convergence and refined, and the best kept.
+//      pure harmonics 1..J with each signal's best-aligned delay (unless `harmonic_start` is
+//      off); further ones from PCA with random delays. Every restart runs 30 passes; the best
+//      quarter (at least two) are then run to convergence and refined, and the best kept.
 //   2. each pass: for every signal and source, the delay that best fits the data — in the
 //      first passes, every 10th and before convergence is declared, by a scan over the whole
 //      window with all of that signal's weights re-optimised (which frees the other sources from
@@ -52,7 +52,10 @@ struct AnechoicOptions {
   unsigned seed = 1;
   int refine_steps = -1;    // joint Levenberg-Marquardt steps after the alternation (0: none,
                             // -1: the default, kDefaultRefineSteps in anechoic.cpp)
-  int only_start = -1;      // >= 0: run only this start (0: PCA, r > 0: the r-th random one)
+  int only_start = -1;      // >= 0: run only this start (0: PCA, 1: the harmonic start,
+                            // r > 1: PCA with the r-th random delays)
+  bool harmonic_start = true;  // false: start 1 is PCA with random delays too, so that no start
+                               // assumes the sources' shape (the synthetic recovery test)
 };
 
 struct AnechoicFit {
