@@ -141,7 +141,8 @@ class TestMonkey : public QObject {
           w.stopRecording();
         }
       } else {
-        // Let the scene and the event loop run a little.
+        // Let the scene and the event loop run a little (an action like the others: no check
+        // depends on what happens in that time).
         QTest::qWait(1 + pick(15));
       }
       if (k % 50 == 0) QApplication::processEvents();
@@ -154,11 +155,10 @@ class TestMonkey : public QObject {
     w.data()->cancel();
     w.data()->waitForLearning();
     QTRY_VERIFY_WITH_TIMEOUT(w.sceneReady(), 60000);
-    // Still alive: the scene steps when played.
+    // Still alive: the scene steps when played (however slowly a loaded machine draws).
     w.driver()->play();
     const double t0 = w.driver()->simulation()->time_s();
-    QTest::qWait(500);
-    QVERIFY(w.driver()->simulation()->time_s() > t0);
+    QTRY_VERIFY_WITH_TIMEOUT(w.driver()->simulation()->time_s() > t0, 60000);
     qInfo("%d random actions: %d learning runs started, %d video exports", actions, learned, exported);
   }
 };

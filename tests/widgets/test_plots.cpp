@@ -92,14 +92,21 @@ class TestPlots : public QObject {
     PhasePortraitPanel panel;
     panel.setModel(data_);
     QVERIFY(panel.csv().isEmpty());
-    const PhaseMaps& m = (*data_.maps)[0];
+    const std::vector<PhaseMaps>& maps = *data_.maps;
     const double w = 6.0;
-    panel.pushStates({m.cycle_state(0, w), m.cycle_state(10, w), m.cycle_state(20, w)}, {w, w, w});
-    QCOMPARE(panel.history(0).size(), size_t{1});
-    // On the cycle, the normalised state is the cycle's own input (near the unit circle).
-    QVERIFY((panel.history(1).back() - m.cycle_input(10)).norm() < 0.05 ||
-            std::abs(panel.history(1).back().norm() - 1) < 0.1);
-    QVERIFY(!panel.csv().isEmpty());
+    const int sample[3] = {0, 10, 20};
+    panel.pushStates({maps[0].cycle_state(sample[0], w), maps[1].cycle_state(sample[1], w),
+                      maps[2].cycle_state(sample[2], w)},
+                     {w, w, w});
+    // On the cycle, the normalised state is the cycle's own input: each oscillator's state at a
+    // cycle sample, normalised by its own map, is that sample's input (to rounding: the state is
+    // the input times the amplitude and omega0, divided by them again).
+    for (int j = 0; j < 3; ++j) {
+      QCOMPARE(panel.history(j).size(), size_t{1});
+      const double off = (panel.history(j).back() - maps[static_cast<size_t>(j)].cycle_input(sample[j])).norm();
+      QVERIFY2(off < 1e-12, qPrintable(QString("oscillator %1: %2 from the cycle's input").arg(j).arg(off)));
+    }
+    QVERIFY(panel.csv().startsWith("sample,y1,v1,y2,v2,y3,v3\n0,"));
   }
 
   void exportsPngSvgCsvAndNamesTheFileOnFailure() {

@@ -1,6 +1,7 @@
 // The studio end to end, on the xcb platform under xvfb-run: startup on the bundled default,
 // learning from shared clips, the live coupling slider, the rendered scene, video export and
-// bad files. Images of failed render checks are saved for a person to look at.
+// bad files. Images of failed render checks (and of the clip preview) are saved in
+// test_studio_images/ of the working directory for a person to look at.
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -8,6 +9,7 @@
 #include <QDir>
 #include <QImage>
 #include <QSet>
+#include <QSignalSpy>
 #include <QSlider>
 #include <QSurfaceFormat>
 #include <QTabWidget>
@@ -57,10 +59,25 @@ int count_frames(cv::VideoCapture& video) {
   return frames;
 }
 
+// Images for a person to look at go to test_studio_images/ in the working directory (ctest runs
+// the test in its build directory), so that checkouts running at once do not overwrite them.
 QString keep_image(const QImage& image, const QString& name) {
-  const QString path = QDir::temp().filePath(name);
+  QDir dir = QDir::current();
+  dir.mkpath(QStringLiteral("test_studio_images"));
+  const QString path = dir.absoluteFilePath(QStringLiteral("test_studio_images/") + name);
   image.save(path);
   return path;
+}
+
+// Generous: a loaded machine with a software renderer may take seconds per frame; a wait only
+// lasts as long as the condition needs.
+constexpr int kWaitMs = 60000;
+
+// Waits until `view` has painted a frame after this call (the scene as it is now).
+bool wait_for_frame(VtkView* view) {
+  QSignalSpy painted(view, &VtkView::framePainted);
+  view->update();
+  return painted.wait(kWaitMs);
 }
 
 }  // namespace
@@ -85,9 +102,18 @@ class TestStudio : public QObject {
     const Simulation* sim = w.driver()->simulation();
     QVERIFY(sim->size() >= 2);
     const Eigen::Vector2d start = sim->root_m(0);
-    QTest::qWait(1500);
-    QVERIFY2(sim->time_s() > 0.5, qPrintable(QString::number(sim->time_s())));
-    QVERIFY2((sim->root_m(0) - start).norm() > 0.3, "the first avatar walked less than 30 cm in 1.5 s");
+    const double t0 = sim->time_s();
+    // The playing scene steps by itself: a simulated second, however slow the frames are.
+    QTRY_VERIFY_WITH_TIMEOUT(sim->time_s() >= t0 + 1.0, kWaitMs);
+    // It walks at its style's captured speed on average over a cycle; the speed varies within
+    // a cycle and a second may be less than one, so at least half of that.
+    const Model& m = *w.modelData().model;
+    const double captured_m_s = m.styles[static_cast<size_t>(m.find_style(sim->style_from(0)))].speed /
+                                w.driver()->unitsPerMetre();
+    const double walked = (sim->root_m(0) - start).norm(), elapsed = sim->time_s() - t0;
+    QVERIFY2(walked > 0.5 * captured_m_s * elapsed,
+             qPrintable(QString("the first avatar walked %1 m in %2 s of simulated time (%3 captured %4 m/s)")
+                            .arg(walked).arg(elapsed).arg(QString::fromStdString(sim->style_from(0))).arg(captured_m_s)));
     // Every panel is filled.
     QCOMPARE(w.sources()->chart()->series().size(), 3);
     QVERIFY(w.delays()->matrix()->values().size() > 0);
@@ -105,15 +131,15 @@ class TestStudio : public QObject {
     QVERIFY2(w.waitUntilReady(60000), qPrintable(w.lastMessage()));
     w.driver()->pause();
     w.driver()->advance(1.0);
-    w.view()->update();
-    QTest::qWait(300);
+    QVERIFY(wait_for_frame(w.view()));
     const QImage image = w.view()->grabFramebuffer();
     QVERIFY(!image.isNull());
     QSet<QRgb> colours;
     for (int y = 0; y < image.height(); y += 3)
       for (int x = 0; x < image.width(); x += 3) colours.insert(image.pixel(x, y) & 0xffffff);
     // Sky gradient, floor, grid, shaded figures: a blank or single-colour frame has a handful.
-    QVERIFY2(colours.size() > 100, qPrintable(QString("%1 colours; image %2").arg(colours.size()).arg(keep_image(image, "test_studio_few_colours.png"))));
+    if (colours.size() <= 100)
+      QFAIL(qPrintable(QString("%1 colours; image %2").arg(colours.size()).arg(keep_image(image, "test_studio_few_colours.png"))));
     // Where an avatar's root projects, its colour is drawn (within a few pixels).
     const Simulation* sim = w.driver()->simulation();
     const double ratio = w.view()->devicePixelRatioF();
@@ -151,8 +177,10 @@ class TestStudio : public QObject {
     }
     qInfo("%lld distinct colours; %d of %d avatars seen in their colour", static_cast<long long>(colours.size()), found, tried);
     QVERIFY(tried >= 5);
-    QVERIFY2(found >= tried * 8 / 10, qPrintable(QString("%1 of %2 avatars seen in their colour; image %3")
-                                                     .arg(found).arg(tried).arg(keep_image(image, "test_studio_colours.png"))));
+    // Eight in ten: an avatar in front of another may hide it.
+    if (found < tried * 8 / 10)
+      QFAIL(qPrintable(QString("%1 of %2 avatars seen in their colour; image %3")
+                           .arg(found).arg(tried).arg(keep_image(image, "test_studio_colours.png"))));
   }
 
   void couplingSliderLocksThePhases() {
@@ -252,13 +280,18 @@ class TestStudio : public QObject {
     auto* balance = w.data()->findChild<QCheckBox*>("balance_styles");
     QVERIFY(balance && !balance->isChecked());
     balance->setChecked(true);
-    w.data()->learn();
-    QVERIFY(w.data()->learning());
     // The window stays responsive while learning: the scene keeps stepping.
-    const double t0 = w.driver()->simulation()->time_s();
-    QTest::qWait(500);
-    QVERIFY(w.driver()->simulation()->time_s() > t0);
-    QTRY_VERIFY_WITH_TIMEOUT(!w.data()->learning(), 120000);
+    int steps_while_learning = 0;
+    {
+      QObject counting;  // the connection ends with this scope, however the test leaves it
+      connect(w.driver(), &SceneDriver::stepped, &counting, [&] {
+        if (w.data()->learning()) ++steps_while_learning;
+      });
+      w.data()->learn();
+      QVERIFY(w.data()->learning());
+      QTRY_VERIFY_WITH_TIMEOUT(!w.data()->learning(), 120000);
+    }
+    QVERIFY2(steps_while_learning > 0, "the scene did not step while learning");
     QTRY_VERIFY_WITH_TIMEOUT(w.modelData().model && w.modelData().model->inputs.size() == static_cast<size_t>(files.size()), 60000);
     const Model& m = *w.modelData().model;
     QVERIFY(m.find_style("happy") >= 0 && m.find_style("sad") >= 0);
@@ -277,7 +310,6 @@ class TestStudio : public QObject {
     QCOMPARE(QString::fromStdString(preview->comparison().style), w.data()->labels()[0]);
     QVERIFY2(preview->comparison().vaf > 0.85, qPrintable(QString::number(preview->comparison().vaf)));
     qInfo("%s: model VAF on its averaged cycle %.3f", preview->comparison().style.c_str(), preview->comparison().vaf);
-    QTest::qWait(300);
     keep_image(preview->view()->grabFramebuffer(), "test_studio_clip_preview.png");
     keep_image(w.data()->grab().toImage(), "test_studio_data_panel.png");
   }
@@ -292,9 +324,10 @@ class TestStudio : public QObject {
     w.data()->addFiles(files);
     w.data()->learn();
     w.data()->cancel();
-    w.data()->waitForLearning();
-    QTRY_VERIFY_WITH_TIMEOUT(!w.data()->learning(), 10000);
-    QTest::qWait(100);
+    // The outcome reaches the window through the event loop: cancelled (a learned model would
+    // have said otherwise), and the model is the one before.
+    QTRY_COMPARE_WITH_TIMEOUT(w.lastMessage(), QString("Learning cancelled"), kWaitMs);
+    QVERIFY(!w.data()->learning());
     QCOMPARE(w.modelData().model, before);
   }
 
@@ -474,8 +507,7 @@ class TestStudio : public QObject {
     QCOMPARE(w.modelData().model, running.model);
     QVERIFY(w.sceneReady());
     const double t0 = w.driver()->simulation()->time_s();
-    QTest::qWait(400);
-    QVERIFY(w.driver()->simulation()->time_s() > t0);
+    QTRY_VERIFY_WITH_TIMEOUT(w.driver()->simulation()->time_s() > t0, kWaitMs);
   }
 
   void badFilesAreReportedAndTheWindowCarriesOn() {
@@ -503,13 +535,12 @@ class TestStudio : public QObject {
     const auto before = w.modelData().model;
     w.data()->addFiles({junk});
     w.data()->learn();
-    QTRY_VERIFY_WITH_TIMEOUT(!w.data()->learning(), 30000);
-    QTRY_VERIFY_WITH_TIMEOUT(w.lastMessage().contains("junk.bvh"), 5000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastMessage().contains("junk.bvh"), kWaitMs);
+    QVERIFY(!w.data()->learning());
     QCOMPARE(w.modelData().model, before);
     // Still running.
     const double t0 = w.driver()->simulation()->time_s();
-    QTest::qWait(400);
-    QVERIFY(w.driver()->simulation()->time_s() > t0);
+    QTRY_VERIFY_WITH_TIMEOUT(w.driver()->simulation()->time_s() > t0, kWaitMs);
   }
 };
 
