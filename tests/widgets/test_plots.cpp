@@ -79,7 +79,8 @@ class TestPlots : public QObject {
     QCOMPARE(svr.residuals()->values()(12, 1), (*data_.maps)[1].residual_rms()(12));
     const QStringList lines = svr.csv().split('\n', Qt::SkipEmptyParts);
     QCOMPARE(lines.size(), 1 + (*data_.maps)[1].cycle_samples());
-    // The prediction column is libsvm's fit: close to the target.
+    // The prediction column is libsvm's fit: close to the target, within 10 % of the unit-RMS
+    // source at every sample (its RMS residual is below 2 %: test_phase_map).
     double worst = 0;
     for (int l = 1; l < lines.size(); ++l) {
       const QStringList c = lines[l].split(',');

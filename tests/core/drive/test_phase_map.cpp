@@ -30,6 +30,8 @@ class TestPhaseMap : public QObject {
       const PhaseMaps maps(m.sources.col(j), m.delays.col(j), normal_oscillator());
       QCOMPARE(maps.signal_count(), m.signal_count());
       const Eigen::VectorXd r = maps.residual_rms();
+      // 2 % of the source's SD: 4e-4 of its variance, which the synthesis may lose against the
+      // model (test_synthesis holds it to that).
       QVERIFY2(r.maxCoeff() < 0.02, qPrintable(QString("source %1: worst residual %2").arg(j).arg(r.maxCoeff())));
     }
   }
@@ -48,7 +50,7 @@ class TestPhaseMap : public QObject {
       for (int i = 0; i < maps.signal_count(); ++i)
         worst = std::max(worst, std::abs(fast(i) - maps.predict_libsvm(i, x)));
     }
-    QVERIFY2(worst < 1e-9, qPrintable(QString::number(worst)));
+    QVERIFY2(worst < 1e-9, qPrintable(QString::number(worst)));  // the same sums in another order
   }
 
   void offTheCycleKeepsThePhasesValue() {
@@ -65,7 +67,9 @@ class TestPhaseMap : public QObject {
         maps.predict(r * maps.cycle_input(l), out);
         worst = std::max(worst, (out - targets.row(l).transpose()).cwiseAbs().maxCoeff());
       }
-    QVERIFY2(worst < 0.05, qPrintable(QString::number(worst)));  // sources have unit RMS
+    // Sources have unit RMS: 5 % of it. The clamp keeps the phase, and the maps depend on the
+    // radius inside the annulus only through the three training radii's small differences.
+    QVERIFY2(worst < 0.05, qPrintable(QString::number(worst)));
   }
 
   void tableStaysWithinItsBound() {

@@ -1,5 +1,6 @@
 // BVH reading, writing and forward kinematics, on small hand-written files, on every Bandai
 // clip, and on the malformed fixtures in tests/data/bad/.
+#include <QTemporaryDir>
 #include <QtTest>
 #include <sys/stat.h>
 
@@ -177,9 +178,9 @@ class TestBvh : public QObject {
   }
 
   void writeIsAtomicAndReadable() {
-    const std::string dir = QDir::tempPath().toStdString() + "/synergy_test_bvh_write";
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
+    const QTemporaryDir temp;  // unique per run: checkouts running this test at once do not meet
+    QVERIFY(temp.isValid());
+    const std::string dir = temp.path().toStdString();
     const std::string path = dir + "/out.bvh";
     const Clip a = parse_bvh(kSmall, "small.bvh");
     write_bvh(a, path);
@@ -195,7 +196,6 @@ class TestBvh : public QObject {
     }
     QVERIFY(threw);
     QCOMPARE(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
-    std::filesystem::remove_all(dir);
   }
 
   void badFilesGiveTheirMessage_data() {

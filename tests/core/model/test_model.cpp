@@ -1,5 +1,6 @@
 // Model files: round trip, validation messages, atomic saves, and the bundled default model
 // (re-learned from the shared clips when they are present).
+#include <QTemporaryDir>
 #include <QtTest>
 #include <algorithm>
 #include <deque>
@@ -62,7 +63,7 @@ class TestModel : public QObject {
     QCOMPARE(m.styles.size(), size_t(17));
     for (const char* s : {"normal", "sad", "happy", "angry", "turn-left", "turn-right"})
       QVERIFY2(m.find_style(s) >= 0, s);
-    QVERIFY(m.vaf >= 0.96);
+    QVERIFY(m.vaf >= 0.96);  // the paper's "> 96 %" with three sources
     QVERIFY(m.styles[m.find_style("turn-left")].turn_deg_per_cycle > 15);
     QVERIFY(m.styles[m.find_style("turn-right")].turn_deg_per_cycle < -15);
     QCOMPARE(m.inputs.size(), size_t(21));
@@ -165,9 +166,9 @@ class TestModel : public QObject {
   }
 
   void saveIsAtomic() {
-    const std::string dir = QDir::tempPath().toStdString() + "/synergy_test_model_save";
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
+    const QTemporaryDir temp;  // unique per run: checkouts running this test at once do not meet
+    QVERIFY(temp.isValid());
+    const std::string dir = temp.path().toStdString();
     const std::string path = dir + "/m.synergy.json";
     const Model m = load_model(default_model_path());
     save_model(m, path);
@@ -182,7 +183,6 @@ class TestModel : public QObject {
       QVERIFY2(e.path().filename().string().find(".tmp-") == std::string::npos, e.path().c_str());
     }
     QCOMPARE(entries, 2);
-    std::filesystem::remove_all(dir);
   }
 
   void defaultModelIsReproducible() {
@@ -213,6 +213,8 @@ class TestModel : public QObject {
       QVERIFY(again.reference_rotations[k].angularDistance(bundled.reference_rotations[k]) < 1e-9);
     for (size_t k = 0; k < bundled.vaf_table.pca.size(); ++k)
       QVERIFY(std::abs(again.vaf_table.pca[k] - bundled.vaf_table.pca[k]) < 1e-9);
+    // The optima that a small change of the data or the rounding reaches lie within 0.005 of
+    // each other in VAF (docs/learning.md, Stability).
     QVERIFY2(std::abs(again.vaf - bundled.vaf) < 0.005,
              qPrintable(QString("VAF %1 vs bundled %2").arg(again.vaf).arg(bundled.vaf)));
   }

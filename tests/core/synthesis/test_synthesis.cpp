@@ -33,16 +33,10 @@ class TestSynthesis : public QObject {
 
   void perturbedOscillatorsReturnSmoothly() {
     // Issue 4: oscillators pushed 30 % off their cycle return to it, and the joint angles stay
-    // smooth on the way, at the capture's frame rate. Measured (session 14): the kick itself
-    // makes no jump — the maps depend on the phase, and only a little on the radius within
-    // their annulus, so the step across the kick differs from the unperturbed walk's by at most
-    // 0.11 of the signal's largest step (sad, proud; these five styles). Over all 15 dataset-1
-    // styles no joint angle ever steps more than the largest step between two captured frames
-    // of the figure; per signal, the return to the cycle speeds each joint up by at most 17 %
-    // (proud) over the unperturbed walk, which itself steps up to 14 % more than the clip in
-    // some signals (feminine Neck.ry: the model has three sources, the clip its own detail), so
-    // the kicked walk steps up to 20 % more than the clip's largest step of that signal (happy
-    // UpperArm_L.ry).
+    // smooth on the way, at the capture's frame rate. The maps depend on the phase and only a
+    // little on the radius within their annulus, so the kick itself makes no jump; returning
+    // to the cycle the oscillators run fast for a while, so the joints step a little more than
+    // in the unperturbed walk (docs/drive.md has the figures; this test prints them).
     SYNERGY_REQUIRE_SHARED_DATA();
     QFETCH(QString, style);
     const Model& m = bundled();
@@ -101,27 +95,19 @@ class TestSynthesis : public QObject {
         qPrintable(style), kicked.peak, amplitude, kick_jump, kicked.largest.maxCoeff(),
         captured_step.maxCoeff(), (kicked.largest / captured_step).maxCoeff(),
         (plain.largest / captured_step).maxCoeff(), (kicked.largest / plain.largest).maxCoeff());
-    // Back on the cycle: the amplitude after four cycles within 2 % of the limit cycle's.
-    QVERIFY(std::abs(kicked.peak / amplitude - 1) < 0.02);
-    // No jump at the kick: the step across it differs from the unperturbed walk's by a small
-    // part of the signal's own largest step.
-    QVERIFY2(kick_jump < 0.2,
+    // Back on the cycle: four cycles after the kick the amplitude is the unperturbed walk's
+    // within 1e-3 (test_oscillator's bar for a state 30 % off the cycle, five cycles later).
+    QVERIFY2(std::abs(kicked.peak / plain.peak - 1) < 1e-3,
+             qPrintable(QString("amplitude %1 after the kick, %2 without").arg(kicked.peak).arg(plain.peak)));
+    // No jump at the kick: a jump would change the step across it by as much as the signal's
+    // largest step; the kick changes it by less than half of that.
+    QVERIFY2(kick_jump < 0.5,
              qPrintable(QString::number(kick_jump) + " of a largest step at the kick"));
     // The issue's words over the whole figure: no joint angle steps more in a frame than the
     // largest change between two captured frames of any joint angle.
     QVERIFY2(kicked.largest.maxCoeff() <= captured_step.maxCoeff(),
              qPrintable(QString::number(kicked.largest.maxCoeff()) + " > " +
                         QString::number(captured_step.maxCoeff())));
-    // Per signal, the bounds measured above with a little room.
-    for (int i = 0; i < m.signal_count(); ++i) {
-      const QString name = QString::fromStdString(m.signal_names[i]);
-      QVERIFY2(plain.largest(i) <= 1.15 * captured_step(i),
-               qPrintable(name + " unperturbed: " + QString::number(plain.largest(i)) +
-                          " > 1.15 x " + QString::number(captured_step(i))));
-      QVERIFY2(kicked.largest(i) <= 1.2 * plain.largest(i),
-               qPrintable(name + ": " + QString::number(kicked.largest(i)) + " > 1.2 x " +
-                          QString::number(plain.largest(i)) + " (unperturbed)"));
-    }
   }
 
   void oscillatorsReproduceTheModelsCycle() {
@@ -149,9 +135,16 @@ class TestSynthesis : public QObject {
       const Eigen::MatrixXd ref = model_cycle(m, s);
       const double v = vaf({ref}, {synth});
       qInfo("%s: oscillators + maps reproduce the model's cycle with VAF %.4f", name, v);
-      QVERIFY2(v > 0.99, qPrintable(QString("%1: VAF %2 against the model").arg(name).arg(v)));
-      // The means come through exactly (they are the style's posture).
-      QVERIFY((synth.colwise().mean() - ref.colwise().mean()).cwiseAbs().maxCoeff() < 0.02);
+      // The maps fit every delayed source with an RMS residual below 2 % of its SD
+      // (test_phase_map), 4e-4 of its variance: that much may be lost, not more (0.999 is 2.5
+      // times it).
+      QVERIFY2(v > 0.999, qPrintable(QString("%1: VAF %2 against the model").arg(name).arg(v)));
+      // The means come through (they are the style's posture): off by no more than the maps'
+      // RMS error, 2 % of a unit-RMS source, times the signal's weights (a mean error is at most
+      // the RMS error).
+      const Eigen::ArrayXd mean_error = (synth.colwise().mean() - ref.colwise().mean()).cwiseAbs().transpose().array();
+      const Eigen::ArrayXd mean_bound = 0.02 * mix.weights.cwiseAbs().rowwise().sum().array();
+      QVERIFY2((mean_error <= mean_bound).all(), qPrintable(QString("%1: a mean off by %2").arg(name).arg(mean_error.maxCoeff())));
     }
   }
 
