@@ -145,7 +145,9 @@ class TestBvh : public QObject {
             jump_o = std::max(jump_o, std::abs(original[f][ch] - original[f - 1][ch]));
             jump_w = std::max(jump_w, std::abs(written[f][ch] - written[f - 1][ch]));
           }
-          QVERIFY2(jump_w <= jump_o + 1e-3, path.c_str());
+          QVERIFY2(jump_w <= jump_o + 1e-3,  // degrees: far above the rounding of 9 digits
+                   qPrintable(QString("%1: channel %2 jumps %3 written, %4 in the file")
+                                  .arg(path.c_str()).arg(ch).arg(jump_w).arg(jump_o)));
         }
       }
     }
