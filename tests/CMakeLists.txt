@@ -22,7 +22,11 @@ function(synergy_add_test source)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   add_dependencies(${name} synergy)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${SYNERGY_TEST_TIMEOUT})
+  # One overall limit, ctest's: QtTest's own watchdog (300 s per test function by default)
+  # would abort a long function, e.g. the GUI monkey test on a loaded machine, before it.
+  math(EXPR timeout_ms "${SYNERGY_TEST_TIMEOUT} * 1000")
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${SYNERGY_TEST_TIMEOUT}
+    ENVIRONMENT_MODIFICATION "QTEST_FUNCTION_TIMEOUT=set:${timeout_ms}")
 endfunction()
 
 synergy_add_test(core/mocap/test_rotation.cpp LABELS core)
