@@ -131,9 +131,16 @@ class TestGait : public QObject {
 
   void everyClipAnalyses() {
     SYNERGY_REQUIRE_SHARED_DATA();
+    // The shared data's README names two short backward clips: walk-back_normal_001 is one
+    // step (31 frames, no complete cycle), walk-back_happy_001 yields few clean cycles.
     for (const auto& path : test::bandai_clips()) {
       const ClipAnalysis a = analyse_clip(read_bvh(path));
-      QVERIFY2(a.accepted_cycles() >= 2, path.c_str());
+      if (path.find("walk-back_normal_001") != std::string::npos) {
+        QCOMPARE(a.accepted_cycles(), 0);
+        continue;
+      }
+      const int least = path.find("walk-back_happy_001") != std::string::npos ? 1 : 2;
+      QVERIFY2(a.accepted_cycles() >= least, path.c_str());
       QVERIFY2(a.frequency_hz > 0.5 && a.frequency_hz < 1.4, path.c_str());
     }
   }
