@@ -2,7 +2,8 @@
 # them. Eigen, libsvm and small libraries only — no Qt, VTK or OpenCV.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
-# JSON for model and scenario files: Debian's nlohmann-json3 (header-only, well kept).
+# JSON for model and scenario files: Debian's nlohmann-json3 (header-only, well kept), read
+# through util's field walker (util/json_fields.h), written by model.cpp.
 find_package(nlohmann_json 3.10 REQUIRED)
 # Support vector regression for the phase-space maps: Debian's libsvm (3.24).
 find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
@@ -25,11 +26,13 @@ endfunction()
 synergy_core_module(util
   util/error.cpp
   util/file_io.cpp
+  util/json_fields.cpp
   util/worker_pool.cpp
   util/sha256.cpp
   util/resources.cpp
 )
-target_link_libraries(synergy_util PUBLIC Threads::Threads)
+# The JSON field walker (util/json_fields.h) hides nlohmann_json behind its own classes.
+target_link_libraries(synergy_util PUBLIC Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 
 synergy_core_module(mocap
   mocap/clip.cpp
@@ -50,8 +53,9 @@ synergy_core_module(mocap
 target_link_libraries(synergy_mocap PUBLIC synergy_util Eigen3::Eigen)
 
 synergy_core_module(model model/model.cpp)
-target_link_libraries(synergy_model PUBLIC synergy_mocap Eigen3::Eigen
-                                    PRIVATE synergy_util nlohmann_json::nlohmann_json)
+# model.h names util's FieldError; model.cpp writes its JSON with nlohmann_json.
+target_link_libraries(synergy_model PUBLIC synergy_mocap synergy_util Eigen3::Eigen
+                                    PRIVATE nlohmann_json::nlohmann_json)
 
 # The program version, for the provenance of learned models (and the front ends' --version).
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/synergy_version.h @ONLY)
@@ -101,8 +105,7 @@ synergy_core_module(crowd
   crowd/simulation.cpp
 )
 target_link_libraries(synergy_crowd
-  PUBLIC synergy_drive synergy_mocap synergy_model synergy_synthesis synergy_util Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json)
+  PUBLIC synergy_drive synergy_mocap synergy_model synergy_synthesis synergy_util Eigen3::Eigen)
 
 # The whole method, for the front ends and the tests.
 add_library(synergy_core INTERFACE)

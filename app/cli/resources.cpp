@@ -17,7 +17,8 @@ Model load_crowd_model(const std::string& path) {
   Model m = load_model(path);
   if (m.source_count() != 3)
     throw ModelError(path, "sources",
-                     "the crowd runtime needs a 3-source model, this one has " + std::to_string(m.source_count()));
+                     "expected 3 sources (the crowd runtime drives three oscillators), found " +
+                         std::to_string(m.source_count()));
   return m;
 }
 

@@ -22,7 +22,7 @@ std::string scenario_path(const std::string& file_name);
 
 // load_model for the crowd runtime (simulate, render), which drives exactly three oscillators:
 // a model with another number of sources fails here with ModelError
-// "PATH: sources: the crowd runtime needs a 3-source model, this one has N".
+// "PATH: sources: expected 3 sources (the crowd runtime drives three oscillators), found N".
 Model load_crowd_model(const std::string& path);
 
 }  // namespace synergy::cli

@@ -2,243 +2,164 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 
 #include "mocap/error.h"
 #include "util/file_io.h"
+#include "util/json_fields.h"
 
 namespace synergy {
 
-ScenarioError::ScenarioError(const std::string& file, const std::string& field, const std::string& reason)
-    : std::runtime_error(file + ": " + (field.empty() ? "" : field + ": ") + reason) {}
-
 namespace {
 
-using nlohmann::json;
 const char* kFormat = "synergy-scenario";
 constexpr int kVersion = 1;
 
 // A plaza's avatars x goals: 10 million goals are 160 MB; more would let a small file exhaust memory.
 constexpr long long kMaxPlazaGoals = 10'000'000;
-std::string plaza_goals_message(int avatars, int goals) {
-  return std::to_string(avatars) + " avatars x " + std::to_string(goals) + " goals is more than " +
-         std::to_string(kMaxPlazaGoals) + " goals in all";
+std::string plaza_goals_expected() {
+  return "at most " + std::to_string(kMaxPlazaGoals) + " goals in all (avatars x goals)";
+}
+std::string plaza_goals_found(int avatars, int goals) {
+  return std::to_string(avatars) + " x " + std::to_string(goals) + " = " +
+         std::to_string(static_cast<long long>(avatars) * goals);
 }
 
-// Walks the document with a path for messages ("avatars[3].goal").
-class Field {
- public:
-  Field(const json* j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {}
+// A point [x, y] in metres.
+Eigen::Vector2d read_point(const JsonField& f) {
+  if (!f.is_array() || f.size() != 2 || !f.at(0).is_number() || !f.at(1).is_number()) f.reject("[x, y]");
+  const Eigen::Vector2d p(f.at(0).number(), f.at(1).number());
+  if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e6) f.reject("[x, y] within 1e6 m");
+  return p;
+}
 
-  [[noreturn]] void fail(const std::string& reason) const { throw ScenarioError(file_, path_, reason); }
-  bool present() const { return j_ != nullptr; }
-
-  // A member (absent members are not present(); reading one fails with "missing").
-  Field operator[](const char* key) const {
-    if (!j_->is_object()) fail("expected an object");
-    const std::string p = path_.empty() ? key : path_ + "." + key;
-    auto it = j_->find(key);
-    return Field(it == j_->end() ? nullptr : &*it, p, file_);
-  }
-  Field at(size_t i) const { return Field(&(*j_)[i], path_ + "[" + std::to_string(i) + "]", file_); }
-  size_t size() const {
-    need();
-    if (!j_->is_array()) fail("expected an array");
-    return j_->size();
-  }
-  double number(double lo, double hi) const {
-    need();
-    if (!j_->is_number()) fail("expected a number");
-    const double v = j_->get<double>();
-    if (!std::isfinite(v) || v < lo || v > hi) fail("expected a number in " + fmt(lo) + " .. " + fmt(hi) + ", found " + fmt(v));
-    return v;
-  }
-  double number(double fallback, double lo, double hi) const { return present() ? number(lo, hi) : fallback; }
-  long long integer(long long lo, long long hi) const {
-    need();
-    if (!j_->is_number_integer()) fail("expected an integer");
-    const long long v = j_->get<long long>();
-    if (v < lo || v > hi) fail("expected an integer in " + std::to_string(lo) + " .. " + std::to_string(hi) + ", found " + std::to_string(v));
-    return v;
-  }
-  long long integer(long long fallback, long long lo, long long hi) const { return present() ? integer(lo, hi) : fallback; }
-  std::string string() const {
-    need();
-    if (!j_->is_string() || j_->get<std::string>().empty()) fail("expected a non-empty string");
-    return j_->get<std::string>();
-  }
-  std::string string(const std::string& fallback) const { return present() ? string() : fallback; }
-  bool is_string() const { return present() && j_->is_string(); }
-  bool boolean(bool fallback) const {
-    if (!present()) return fallback;
-    if (!j_->is_boolean()) fail("expected true or false");
-    return j_->get<bool>();
-  }
-  // A point [x, y] in metres.
-  Eigen::Vector2d point() const {
-    need();
-    if (!j_->is_array() || j_->size() != 2 || !(*j_)[0].is_number() || !(*j_)[1].is_number()) fail("expected [x, y]");
-    const Eigen::Vector2d p((*j_)[0].get<double>(), (*j_)[1].get<double>());
-    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e6) fail("expected [x, y] within 1e6 m");
-    return p;
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  void need() const {
-    if (!j_) fail("missing");
-  }
-  static std::string fmt(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return b;
-  }
-  const json* j_;
-  std::string path_;
-  const std::string& file_;
-};
-
-void read_avatar(const Field& f, ScenarioAvatar& a) {
-  if (!f.present()) f.fail("missing");
-  a.start_m = f["start"].point();
+void read_avatar(const JsonField& f, ScenarioAvatar& a) {
+  a.start_m = read_point(f["start"]);
   if (f["heading_deg"].present()) a.heading_rad = f["heading_deg"].number(-3600, 3600) * std::numbers::pi / 180;
-  if (f["goal"].present() && f["goals"].present()) f.fail("give either goal or goals, not both");
-  if (f["goal"].present()) a.goals_m.push_back(f["goal"].point());
+  if (f["goal"].present() && f["goals"].present()) f["goals"].fail("no \"goals\" beside a \"goal\"", f["goals"].found());
+  if (f["goal"].present()) a.goals_m.push_back(read_point(f["goal"]));
   if (f["goals"].present())
-    for (size_t i = 0, n = f["goals"].size(); i < n; ++i) a.goals_m.push_back(f["goals"].at(i).point());
-  a.style = f["style"].string("normal");
-  a.scale = f["scale"].number(1, 0.2, 5);
-  a.group = static_cast<int>(f["group"].integer(0, 0, 1000000));
-  a.speed = f["speed"].number(1, 0.2, 5);
+    for (size_t i = 0, n = f["goals"].size(); i < n; ++i) a.goals_m.push_back(read_point(f["goals"].at(i)));
+  a.style = f["style"].nonempty_string_or("normal");
+  a.scale = f["scale"].number_or(1, 0.2, 5);
+  a.group = static_cast<int>(f["group"].integer_or(0, 0, 1000000));
+  a.speed = f["speed"].number_or(1, 0.2, 5);
   if (f["phase"].present()) a.phase_cycles = f["phase"].number(0, 1);
-  const Field follow = f["follow"];
+  const JsonField follow = f["follow"];
   if (follow.present()) {
     a.follow = static_cast<int>(follow["leader"].integer(0, 10000000));
-    a.follow_distance_m = follow["distance_m"].number(2, 0.5, 100);
+    a.follow_distance_m = follow["distance_m"].number_or(2, 0.5, 100);
   }
 }
 
-void read_coupling(const Field& f, Coupling& c) {
-  c.group = static_cast<int>(f["group"].integer(0, 0, 1000000));
-  const std::string mode = f["mode"].string("symmetric");
-  if (mode == "symmetric")
-    c.mode = Coupling::Mode::symmetric;
-  else if (mode == "leader")
-    c.mode = Coupling::Mode::leader;
-  else
-    f["mode"].fail("expected \"symmetric\" or \"leader\", found \"" + mode + "\"");
+void read_coupling(const JsonField& f, Coupling& c) {
+  c.group = static_cast<int>(f["group"].integer_or(0, 0, 1000000));
+  c.mode = f["mode"].choice_or("symmetric", {"symmetric", "leader"}) == "leader" ? Coupling::Mode::leader
+                                                                                 : Coupling::Mode::symmetric;
   if (c.mode == Coupling::Mode::leader) c.leader = static_cast<int>(f["leader"].integer(0, 10000000));
-  c.strength = f["strength"].number(2, 0, 100);
-  c.phase_gain = f["phase_gain"].number(0, 0, 0.5);
-  c.start_s = f["start_s"].number(0, 0, 1e6);
+  c.strength = f["strength"].number_or(2, 0, 100);
+  c.phase_gain = f["phase_gain"].number_or(0, 0, 0.5);
+  c.start_s = f["start_s"].number_or(0, 0, 1e6);
 }
 
-void read_emotion(const Field& f, EmotionRule& e) {
-  e.from = f["from"].string();
-  e.to = f["to"].string();
-  e.threshold_m = f["threshold_m"].number(2.5, 0, 100);
-  e.ramp_m = f["ramp_m"].number(1.5, 0, 100);
-  e.latch = f["latch"].boolean(true);
-  const std::string among = f["among"].string("other-groups");
-  if (among != "other-groups" && among != "all") f["among"].fail("expected \"other-groups\" or \"all\", found \"" + among + "\"");
-  e.other_groups_only = among == "other-groups";
+void read_emotion(const JsonField& f, EmotionRule& e) {
+  e.from = f["from"].nonempty_string();
+  e.to = f["to"].nonempty_string();
+  e.threshold_m = f["threshold_m"].number_or(2.5, 0, 100);
+  e.ramp_m = f["ramp_m"].number_or(1.5, 0, 100);
+  e.latch = f["latch"].boolean_or(true);
+  e.other_groups_only = f["among"].choice_or("other-groups", {"other-groups", "all"}) == "other-groups";
 }
 
-void read_generator(const Field& f, ScenarioGenerator& g) {
-  g.type = f["type"].string();
-  if (g.type != "circle-swap" && g.type != "plaza")
-    f["type"].fail("expected \"circle-swap\" or \"plaza\", found \"" + g.type + "\"");
-  g.avatars = static_cast<int>(f["avatars"].integer(16, 1, 1000000));
-  g.spacing_m = f["spacing_m"].number(1.5, 0.5, 100);
-  g.size_m = f["size_m"].number(40, 2, 1e5);
-  g.goals = static_cast<int>(f["goals"].integer(3, 1, 1000));
+void read_generator(const JsonField& f, ScenarioGenerator& g) {
+  g.type = f["type"].choice({"circle-swap", "plaza"});
+  g.avatars = static_cast<int>(f["avatars"].integer_or(16, 1, 1000000));
+  g.spacing_m = f["spacing_m"].number_or(1.5, 0.5, 100);
+  g.size_m = f["size_m"].number_or(40, 2, 1e5);
+  g.goals = static_cast<int>(f["goals"].integer_or(3, 1, 1000));
   if (g.type == "plaza" && static_cast<long long>(g.avatars) * g.goals > kMaxPlazaGoals)
-    f["goals"].fail(plaza_goals_message(g.avatars, g.goals));
+    f["goals"].fail(plaza_goals_expected(), plaza_goals_found(g.avatars, g.goals));
   if (f["styles"].present()) {
     g.styles.clear();
-    for (size_t i = 0, n = f["styles"].size(); i < n; ++i) g.styles.push_back(f["styles"].at(i).string());
-    if (g.styles.empty()) f["styles"].fail("expected at least one style");
+    for (size_t i = 0, n = f["styles"].size(); i < n; ++i) g.styles.push_back(f["styles"].at(i).nonempty_string());
+    if (g.styles.empty()) f["styles"].fail("at least one style", "[]");
   }
 }
 
 // Cross-references: leaders and followers exist, coupled groups have members.
-void check_references(const Scenario& s, const Field& root) {
+void check_references(const Scenario& s, const JsonField& root) {
   const int n = static_cast<int>(s.avatars.size());
+  const std::string avatars = "an avatar's index (0 .. " + std::to_string(n - 1) + ")";
   for (int i = 0; i < n; ++i) {
     const int l = s.avatars[i].follow;
-    if (l >= n || l == i)
-      root["avatars"].at(static_cast<size_t>(i))["follow"]["leader"].fail(
-          l == i ? "an avatar cannot follow itself" : "no avatar " + std::to_string(l) + " (there are " + std::to_string(n) + ")");
+    if (l != i && l < n) continue;
+    const JsonField leader = root["avatars"].at(static_cast<size_t>(i))["follow"]["leader"];
+    if (l == i) leader.fail("another avatar's index", std::to_string(l) + ", the avatar itself");
+    leader.fail(avatars, std::to_string(l));
   }
   for (size_t c = 0; c < s.couplings.size(); ++c) {
     const Coupling& k = s.couplings[c];
-    if (k.mode == Coupling::Mode::leader && k.leader >= n)
-      root["couplings"].at(c)["leader"].fail("no avatar " + std::to_string(k.leader) + " (there are " + std::to_string(n) + ")");
-    if (k.mode == Coupling::Mode::leader && s.avatars[static_cast<size_t>(k.leader)].group != k.group)
-      root["couplings"].at(c)["leader"].fail("avatar " + std::to_string(k.leader) + " is not in group " + std::to_string(k.group));
+    if (k.mode != Coupling::Mode::leader) continue;
+    const JsonField leader = root["couplings"].at(c)["leader"];
+    if (k.leader >= n) leader.fail(avatars, std::to_string(k.leader));
+    const int group = s.avatars[static_cast<size_t>(k.leader)].group;
+    if (group != k.group)
+      leader.fail("an avatar of group " + std::to_string(k.group),
+                  std::to_string(k.leader) + ", an avatar of group " + std::to_string(group));
   }
 }
 
 }  // namespace
 
 Scenario scenario_from_json(const std::string& text, const std::string& file) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {  // parse errors, and numbers too large for a double (406)
-    throw ScenarioError(file, "", std::string("not valid JSON (") + e.what() + ")");
-  }
-  const Field root(&doc, "", file);
-  if (!doc.is_object()) root.fail("expected a JSON object");
-  if (root["format"].string() != kFormat) root["format"].fail("not a scenario (expected \"synergy-scenario\")");
-  const long long version = root["version"].integer(1, 1000000);
-  if (version > kVersion) root["version"].fail("version " + std::to_string(version) + " is newer than this program reads (1)");
+  const JsonDocument doc(text, file, throw_field_error<ScenarioError>);
+  const JsonField root = doc.root();
+  read_format_version(root, kFormat, kVersion);
   Scenario s;
   s.source = file;
-  s.name = root["name"].string(file_name_of(file));
-  s.duration_s = root["duration_s"].number(20, 0.01, 1e6);
-  s.seed = static_cast<std::uint64_t>(root["seed"].integer(1, 0, 1ll << 53));
-  s.dt_s = root["dt_s"].number(1.0 / 120, 1e-4, 0.1);
-  s.left_style = root["turn_left_style"].string("turn-left");
-  s.right_style = root["turn_right_style"].string("turn-right");
+  s.name = root["name"].nonempty_string_or(file_name_of(file));
+  s.duration_s = root["duration_s"].number_or(20, 0.01, 1e6);
+  s.seed = static_cast<std::uint64_t>(root["seed"].integer_or(1, 0, 1ll << 53));
+  s.dt_s = root["dt_s"].number_or(1.0 / 120, 1e-4, 0.1);
+  s.left_style = root["turn_left_style"].nonempty_string_or("turn-left");
+  s.right_style = root["turn_right_style"].nonempty_string_or("turn-right");
   // "auto" (the default): each style's own straight_beta.
-  if (root["beta"].is_string()) {
-    if (root["beta"].string() != "auto") root["beta"].fail("expected a number in -1 .. 1 or \"auto\"");
-  } else if (root["beta"].present()) {
-    s.beta = root["beta"].number(-1, 1);
+  const JsonField beta = root["beta"];
+  if (beta.is_string()) {
+    if (beta.string() != "auto") beta.reject("a number in -1 .. 1 or \"auto\"");
+  } else if (beta.present()) {
+    s.beta = beta.number(-1, 1);
     s.beta_auto = false;
   }
   if (root["alpha"].present()) s.alpha = root["alpha"].number(0, 100);
-  if (root["speed_control"].present()) s.speed_control = root["speed_control"].boolean(true);
+  if (root["speed_control"].present()) s.speed_control = root["speed_control"].boolean();
   if (root["speed_min"].present()) s.speed_min = root["speed_min"].number(0.1, 1);
-  if (root["give_way"].present()) s.give_way = root["give_way"].boolean(true);
-  if (root["reciprocal_sides"].present()) s.reciprocal_sides = root["reciprocal_sides"].boolean(true);
+  if (root["give_way"].present()) s.give_way = root["give_way"].boolean();
+  if (root["reciprocal_sides"].present()) s.reciprocal_sides = root["reciprocal_sides"].boolean();
   if (root["generator"].present()) {
-    if (root["avatars"].present()) root["avatars"].fail("give either avatars or a generator, not both");
+    if (root["avatars"].present()) root["avatars"].fail("no \"avatars\" beside a \"generator\"", root["avatars"].found());
     ScenarioGenerator g;
     read_generator(root["generator"], g);
     s.avatars = generate_avatars(g, s.seed);
     s.generator = g;
   } else {
-    const Field avatars = root["avatars"];
+    const JsonField avatars = root["avatars"];
     const size_t n = avatars.size();
-    if (n == 0) avatars.fail("expected at least one avatar");
+    if (n == 0) avatars.fail("at least one avatar", "[]");
     s.avatars.resize(n);
     for (size_t i = 0; i < n; ++i) read_avatar(avatars.at(i), s.avatars[i]);
   }
-  if (root["obstacles"].present())
-    for (size_t i = 0, n = root["obstacles"].size(); i < n; ++i) {
-      const Field o = root["obstacles"].at(i);
-      s.obstacles.push_back({o["center"].point(), o["radius_m"].number(0.01, 1000)});
+  if (const JsonField obstacles = root["obstacles"]; obstacles.present())
+    for (size_t i = 0, n = obstacles.size(); i < n; ++i) {
+      const JsonField o = obstacles.at(i);
+      s.obstacles.push_back({read_point(o["center"]), o["radius_m"].number(0.01, 1000)});
     }
-  if (root["couplings"].present())
-    for (size_t i = 0, n = root["couplings"].size(); i < n; ++i) read_coupling(root["couplings"].at(i), s.couplings.emplace_back());
-  if (root["emotions"].present())
-    for (size_t i = 0, n = root["emotions"].size(); i < n; ++i) read_emotion(root["emotions"].at(i), s.emotions.emplace_back());
+  if (const JsonField couplings = root["couplings"]; couplings.present())
+    for (size_t i = 0, n = couplings.size(); i < n; ++i) read_coupling(couplings.at(i), s.couplings.emplace_back());
+  if (const JsonField emotions = root["emotions"]; emotions.present())
+    for (size_t i = 0, n = emotions.size(); i < n; ++i) read_emotion(emotions.at(i), s.emotions.emplace_back());
   check_references(s, root);
   return s;
 }
@@ -265,10 +186,12 @@ double uniform(std::uint64_t seed, std::uint64_t k) {
 }  // namespace
 
 std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::uint64_t seed) {
-  if (g.avatars < 1 || g.avatars > 1000000) throw std::invalid_argument("generate_avatars: 1..1000000 avatars");
-  if (g.styles.empty()) throw std::invalid_argument("generate_avatars: no styles");
+  if (g.avatars < 1 || g.avatars > 1000000)
+    throw std::invalid_argument("generate_avatars: expected 1 .. 1000000 avatars, found " + std::to_string(g.avatars));
+  if (g.styles.empty()) throw std::invalid_argument("generate_avatars: expected at least one style, found none");
   if (g.type == "plaza" && static_cast<long long>(g.avatars) * g.goals > kMaxPlazaGoals)
-    throw std::invalid_argument("generate_avatars: " + plaza_goals_message(g.avatars, g.goals));
+    throw std::invalid_argument("generate_avatars: expected " + plaza_goals_expected() + ", found " +
+                                plaza_goals_found(g.avatars, g.goals));
   std::vector<ScenarioAvatar> out(static_cast<size_t>(g.avatars));
   const double pi = std::numbers::pi;
   if (g.type == "circle-swap") {
@@ -294,15 +217,17 @@ std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::ui
       v.group = i;
     }
   } else {
-    throw std::invalid_argument("generate_avatars: unknown generator '" + g.type + "'");
+    throw std::invalid_argument("generate_avatars: expected the generator \"circle-swap\" or \"plaza\", found \"" +
+                                g.type + "\"");
   }
   return out;
 }
 
 Scenario walking_grid_scenario(const std::vector<std::string>& styles, int avatars, double spacing_m,
                                std::uint64_t seed) {
-  if (avatars < 0 || avatars > 1000000) throw std::invalid_argument("walking_grid_scenario: 0..1000000 avatars");
-  if (styles.empty()) throw std::invalid_argument("walking_grid_scenario: no styles");
+  if (avatars < 0 || avatars > 1000000)
+    throw std::invalid_argument("walking_grid_scenario: expected 0 .. 1000000 avatars, found " + std::to_string(avatars));
+  if (styles.empty()) throw std::invalid_argument("walking_grid_scenario: expected at least one style, found none");
   Scenario s;
   s.name = "walking-grid";
   s.seed = seed;
@@ -340,10 +265,15 @@ double circle_swap_duration_s(int avatars, double spacing_m) {
 }
 
 Scenario with_avatar_count(const Scenario& s, int avatars, const std::string& file) {
-  if (!s.generator) throw ScenarioError(file, "generator", "this scenario lists its avatars; --avatars needs a generated scenario (circle-swap, plaza)");
-  if (avatars < 1 || avatars > 1000000) throw ScenarioError(file, "generator.avatars", "expected 1 .. 1000000 avatars");
+  if (!s.generator)
+    throw ScenarioError(file, "generator",
+                        "expected a generator (\"circle-swap\" or \"plaza\") to change the avatar count, found "
+                        "nothing (the scenario lists its " + std::to_string(s.avatars.size()) + " avatars)");
+  if (avatars < 1 || avatars > 1000000)
+    throw ScenarioError(file, "generator.avatars", "expected 1 .. 1000000 avatars, found " + std::to_string(avatars));
   if (s.generator->type == "plaza" && static_cast<long long>(avatars) * s.generator->goals > kMaxPlazaGoals)
-    throw ScenarioError(file, "generator.goals", plaza_goals_message(avatars, s.generator->goals));
+    throw ScenarioError(file, "generator.goals",
+                        "expected " + plaza_goals_expected() + ", found " + plaza_goals_found(avatars, s.generator->goals));
   Scenario out = s;
   if (out.generator->type == "circle-swap" && avatars != s.generator->avatars)
     out.duration_s = circle_swap_duration_s(avatars, out.generator->spacing_m);
@@ -356,8 +286,9 @@ Scenario with_avatar_count(const Scenario& s, int avatars, const std::string& fi
 }
 
 Scenario perturbed_scenario(const Scenario& s, int run, double jitter_m) {
-  if (run < 0) throw std::invalid_argument("perturbed_scenario: run must be >= 0");
-  if (!(jitter_m >= 0) || !std::isfinite(jitter_m)) throw std::invalid_argument("perturbed_scenario: jitter must be >= 0");
+  if (run < 0) throw std::invalid_argument("perturbed_scenario: expected a run >= 0, found " + std::to_string(run));
+  if (!(jitter_m >= 0) || !std::isfinite(jitter_m))
+    throw std::invalid_argument("perturbed_scenario: expected a finite jitter >= 0 m, found " + number_text(jitter_m));
   Scenario out = s;
   if (run == 0) return out;
   out.seed = s.seed + static_cast<std::uint64_t>(run);

@@ -10,13 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "util/error.h"
+
 namespace synergy {
 
-// A scenario could not be read. what() is "file: field: reason", e.g.
-// "crossing.json: avatars[3].goal: expected [x, y]".
-class ScenarioError : public std::runtime_error {
+// A scenario could not be read, or does not fit the model: a FieldError (util/error.h). what()
+// is "file: field: expected E, found F", e.g.
+// "crossing.json: avatars[3].goal: expected [x, y], found [5]".
+class ScenarioError : public FieldError {
  public:
-  ScenarioError(const std::string& file, const std::string& field, const std::string& reason);
+  using FieldError::FieldError;
 };
 
 struct ScenarioAvatar {

@@ -26,7 +26,7 @@ void add_styles(CrowdState& s, const StyleSource& src) {
     if (k < 0) {
       std::string have;
       for (const auto& st : src.model.styles) have += (have.empty() ? "" : ", ") + st.name;
-      throw ScenarioError(file, field, "no style '" + name + "' in the model (it has " + have + ")");
+      throw ScenarioError(file, field, "expected a style of the model (" + have + "), found \"" + name + "\"");
     }
     return k;
   };

@@ -6,20 +6,20 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "mocap/clip.h"
 #include "mocap/feet.h"
+#include "util/error.h"
 
 namespace synergy {
 
-// A model file could not be read. what() is "file: field: reason", e.g.
-// "walk.synergy.json: styles[3].weights: expected 64 rows, found 63".
-class ModelError : public std::runtime_error {
+// A model file could not be read: a FieldError (util/error.h). what() is "file: field: expected
+// E, found F", e.g. "walk.synergy.json: styles[3].weights: expected 64 rows, found 63".
+class ModelError : public FieldError {
  public:
-  ModelError(const std::string& file, const std::string& field, const std::string& reason);
+  using FieldError::FieldError;
 };
 
 struct StyleModel {
@@ -101,6 +101,7 @@ int neutral_style(const Model& model);
 
 std::string model_to_json(const Model& model);
 // Parses and validates (format, version, types, sizes, ranges). `file` names it in errors.
+// Throws ModelError.
 Model model_from_json(const std::string& text, const std::string& file);
 
 // Atomic save (temporary file, fsync, rename). Throws std::runtime_error on I/O failure, leaving

@@ -430,7 +430,7 @@ class TestCli : public QObject {
 
     Run bad = run_synergy({"simulate", QString::fromStdString(synergy::test::test_data_dir() + "/bad/scenarios/crossing.json")});
     QCOMPARE(bad.code, 1);
-    QVERIFY2(bad.err.trimmed().endsWith("crossing.json: avatars[3].goal: expected [x, y]"), qPrintable(bad.err));
+    QVERIFY2(bad.err.trimmed().endsWith("crossing.json: avatars[3].goal: expected [x, y], found [5]"), qPrintable(bad.err));
     // Out-of-range settings are refused with the range.
     Run zero = run_synergy({"simulate", QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/plaza.json"), "--avatars", "0"});
     QCOMPARE(zero.code, 2);
@@ -440,7 +440,9 @@ class TestCli : public QObject {
     QVERIFY2(soak.err.contains("--simulated-seconds: 0 is outside 1..1000000"), qPrintable(soak.err));
     Run count = run_synergy({"simulate", scenario, "--avatars", "10"});
     QCOMPARE(count.code, 1);
-    QVERIFY2(count.err.contains("generator: this scenario lists its avatars"), qPrintable(count.err));
+    QVERIFY2(count.err.contains("generator: expected a generator (\"circle-swap\" or \"plaza\") to change the avatar "
+                                "count, found nothing (the scenario lists its "),
+             qPrintable(count.err));
   }
 
   // The same scenario, model and seed give bit-identical exported files (avatar BVHs and
@@ -507,14 +509,15 @@ class TestCli : public QObject {
       QVERIFY2(r.out.isEmpty(), qPrintable(r.out));
     };
     const std::pair<const char*, const char*> models[] = {
-        {"samples_absurd.json", "samples: value 2000000000 outside 8..100000"},
+        {"samples_absurd.json", "samples: expected an integer in 8 .. 100000, found 2000000000"},
         {"sources_mismatch.json", "sources[0]: expected 8 values, found 7"},
-        {"delay_out_of_range.json", "delays[1][0]: value 3.500000 outside -0.500000..0.500000"},
-        {"frequency_zero.json", "styles[0].frequency_hz: value 0.000000 outside 0.050000..20.000000"},
-        {"parent_forward.json", "skeleton.joints[1].parent: value 2 outside 0..0"},
-        {"weights_null.json", "styles[0].weights[2]: expected an array"},
-        {"too_many_sources.json", "sources: expected 1 to 64 sources"},
-        {"newer_version.json", "version: version 2 is newer than this program reads (1); update Synergy Studio"},
+        {"delay_out_of_range.json", "delays[1][0]: expected a number in -0.500000001 .. 0.500000001, found 3.5"},
+        {"frequency_zero.json", "styles[0].frequency_hz: expected a number in 0.05 .. 20, found 0"},
+        {"parent_forward.json", "skeleton.joints[1].parent: expected the index of an earlier joint (0), found 2"},
+        {"weights_null.json", "styles[0].weights[2]: expected 1 value, found null"},
+        {"too_many_sources.json", "sources: expected 1 to 64 sources, found 65"},
+        {"newer_version.json",
+         "version: expected at most 1 (the newest version this program reads), found 2; update Synergy Studio"},
     };
     for (const auto& [name, reason] : models) {
       const QString model = bad("models/") + name;
@@ -525,11 +528,12 @@ class TestCli : public QObject {
     // Valid, but one source: the crowd runtime needs three (it used to fail with no file named).
     const QString tiny = bad("models/tiny.synergy.json");
     expect(run_synergy({"simulate", scenario, "--model", tiny, "--duration", "0.1"}), "simulate",
-           tiny + ": sources: the crowd runtime needs a 3-source model, this one has 1");
+           tiny + ": sources: expected 3 sources (the crowd runtime drives three oscillators), found 1");
     // Not JSON, a directory, absent.
     Run trunc = run_synergy({"evaluate", "--model", bad("models/truncated_styles.json"), clip});
     QCOMPARE(trunc.code, 1);
-    QVERIFY2(trunc.err.startsWith("synergy evaluate: " + bad("models/truncated_styles.json") + ": not valid JSON ("),
+    QVERIFY2(trunc.err.startsWith("synergy evaluate: " + bad("models/truncated_styles.json") + ":") &&
+                 trunc.err.contains(": not valid JSON: ") && trunc.err.count('\n') == 1,
              qPrintable(trunc.err));
     expect(run_synergy({"simulate", scenario, "--model", bad("models")}), "simulate",
            bad("models") + ": is a directory, not a file");
@@ -543,11 +547,11 @@ class TestCli : public QObject {
         {"bad_alpha.json", "alpha: expected a number in 0 .. 100, found 1000"},
         {"bad_dt.json", "dt_s: expected a number in 0.0001 .. 0.1, found 0.5"},
         {"bad_speed.json", "avatars[0].speed: expected a number in 0.2 .. 5, found 0"},
-        {"bad_leader.json", "avatars[0].follow.leader: no avatar 4 (there are 1)"},
+        {"bad_leader.json", "avatars[0].follow.leader: expected an avatar's index (0 .. 0), found 4"},
         {"bad_mode.json", "couplings[0].mode: expected \"symmetric\" or \"leader\", found \"sideways\""},
-        {"not_scenario.json", "format: not a scenario (expected \"synergy-scenario\")"},
+        {"not_scenario.json", "format: expected \"synergy-scenario\", found \"synergy-model\""},
         {"plaza_goals_absurd.json",
-         "generator.goals: 1000000 avatars x 1000 goals is more than 10000000 goals in all"},
+         "generator.goals: expected at most 10000000 goals in all (avatars x goals), found 1000000 x 1000 = 1000000000"},
     };
     for (const auto& [name, reason] : scenarios) {
       const QString file = bad("scenarios/") + name;
@@ -555,12 +559,14 @@ class TestCli : public QObject {
     }
     Run overflow = run_synergy({"simulate", bad("scenarios/number_overflow.json")});
     QCOMPARE(overflow.code, 1);
-    QVERIFY2(overflow.err.startsWith("synergy simulate: " + bad("scenarios/number_overflow.json") + ": not valid JSON ("),
+    QVERIFY2(overflow.err.startsWith("synergy simulate: " + bad("scenarios/number_overflow.json") +
+                                     ":1: not valid JSON: number overflow parsing '1e99999'"),
              qPrintable(overflow.err));
     Run style = run_synergy({"simulate", bad("scenarios/unknown_style.json")});
     QCOMPARE(style.code, 1);
     QVERIFY2(style.err.startsWith("synergy simulate: " + bad("scenarios/unknown_style.json") +
-                                  ": avatars[0].style: no style 'moonwalk' in the model (it has "),
+                                  ": avatars[0].style: expected a style of the model (") &&
+                 style.err.endsWith("), found \"moonwalk\"\n"),
              qPrintable(style.err));
   }
 

@@ -41,6 +41,24 @@ std::string replace_once(std::string s, const std::string& from, const std::stri
   return s.replace(k, from.size(), to);
 }
 
+// The 1-based line of the first `what` in `text`.
+int line_of(const std::string& text, const std::string& what) {
+  const size_t k = text.find(what);
+  if (k == std::string::npos) throw std::runtime_error("fixture: '" + what + "' not found");
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(k), '\n'));
+}
+
+std::string tiny_model_path() { return test::test_data_dir() + "/bad/models/tiny.synergy.json"; }
+
+std::string model_message(const std::string& text) {
+  try {
+    model_from_json(text, "t.json");
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
 }  // namespace
 
 class TestModel : public QObject {
@@ -85,19 +103,23 @@ class TestModel : public QObject {
     QTest::addColumn<QString>("to");
     QTest::addColumn<QString>("message");
     QTest::newRow("format") << "\"format\": \"synergy-model\"" << "\"format\": \"other\""
-                            << "m.json: format: not a Synergy Studio model";
+                            << "m.json: format: expected \"synergy-model\", found \"other\"";
     QTest::newRow("newer") << "\"version\": 1," << "\"version\": 7,"
-                           << "m.json: version: version 7 is newer than this program reads (1)";
-    QTest::newRow("missing") << "\"styles\":" << "\"stiles\":" << "m.json: styles: missing";
+                           << "m.json: version: expected at most 1 (the newest version this program reads), "
+                              "found 7; update Synergy Studio";
+    QTest::newRow("missing") << "\"styles\":" << "\"stiles\":" << "m.json: styles: expected an array, found nothing";
     QTest::newRow("type") << "\"samples\": 100" << "\"samples\": \"many\""
-                          << "m.json: samples: expected an integer";
+                          << "m.json: samples: expected an integer in 8 .. 100000, found \"many\"";
     QTest::newRow("joint") << "\"joint\": \"Spine\"" << "\"joint\": \"Tail\""
-                           << "m.json: signals[3].joint: no joint named 'Tail' in the skeleton";
+                           << "m.json: signals[3].joint: expected the name of a joint of the skeleton, found \"Tail\"";
+    // The value is the file's first frequency with 99 before it.
     QTest::newRow("range") << "\"frequency_hz\": " << "\"frequency_hz\": 99"
-                           << "m.json: styles[0].frequency_hz: value 99";
-    QTest::newRow("json") << "{" << "[" << "m.json: not valid JSON";
+                           << "m.json: styles[0].frequency_hz: expected a number in 0.05 .. 20, found 99";
+    QTest::newRow("json") << "{" << "[" << "m.json:2: not valid JSON: syntax error while parsing array";
     // Found by fuzz_model in CI: a number too large for a double threw past the parser's catch.
-    QTest::newRow("overflow") << "\"frequency_hz\": " << "\"frequency_hz\": 1e99999" << "m.json: not valid JSON";
+    // The line is found from the number.
+    QTest::newRow("overflow") << "\"frequency_hz\": " << "\"frequency_hz\": 1e99999"
+                              << "m.json:LINE: not valid JSON: number overflow parsing '1e99999";
   }
 
   void validationNamesTheField() {
@@ -106,11 +128,13 @@ class TestModel : public QObject {
     QFETCH(QString, message);
     const std::string text = read_text_file(default_model_path());
     const std::string bad = replace_once(text, from.toStdString(), to.toStdString());
+    const std::string expected =
+        message.replace("LINE", QString::number(line_of(text, from.toStdString()))).toStdString();
     try {
       model_from_json(bad, "m.json");
       QFAIL("no error");
     } catch (const ModelError& e) {
-      QVERIFY2(std::string(e.what()).rfind(message.toStdString(), 0) == 0, e.what());
+      QVERIFY2(std::string(e.what()).rfind(expected, 0) == 0, e.what());
     }
   }
 
@@ -141,27 +165,116 @@ class TestModel : public QObject {
       return "(no error)";
     };
     const std::pair<const char*, const char*> cases[] = {
-        {"wrong_format.json", "wrong_format.json: format: not a Synergy Studio model (expected \"synergy-model\")"},
+        {"wrong_format.json", "wrong_format.json: format: expected \"synergy-model\", found \"synergy-scenario\""},
         {"newer_version.json",
-         "newer_version.json: version: version 2 is newer than this program reads (1); update Synergy Studio"},
-        {"samples_string.json", "samples_string.json: samples: expected an integer"},
-        {"samples_absurd.json", "samples_absurd.json: samples: value 2000000000 outside 8..100000"},
+         "newer_version.json: version: expected at most 1 (the newest version this program reads), found 2; "
+         "update Synergy Studio"},
+        {"samples_string.json", "samples_string.json: samples: expected an integer in 8 .. 100000, found \"8\""},
+        {"samples_absurd.json", "samples_absurd.json: samples: expected an integer in 8 .. 100000, found 2000000000"},
         {"sources_mismatch.json", "sources_mismatch.json: sources[0]: expected 8 values, found 7"},
-        {"delay_out_of_range.json", "delay_out_of_range.json: delays[1][0]: value 3.500000 outside -0.500000..0.500000"},
-        {"frequency_zero.json", "frequency_zero.json: styles[0].frequency_hz: value 0.000000 outside 0.050000..20.000000"},
-        {"unknown_pelvis.json", "unknown_pelvis.json: skeleton.pelvis: no joint named 'chest' in the skeleton"},
-        {"parent_forward.json", "parent_forward.json: skeleton.joints[1].parent: value 2 outside 0..0"},
-        {"not_unit_quaternion.json", "not_unit_quaternion.json: reference_rotations[0]: not a unit quaternion"},
-        {"no_styles.json", "no_styles.json: styles: expected at least one style"},
-        {"weights_null.json", "weights_null.json: styles[0].weights[2]: expected an array"},
-        {"too_many_sources.json", "too_many_sources.json: sources: expected 1 to 64 sources"},
+        // The delays' range allows 1e-9 of rounding either side.
+        {"delay_out_of_range.json",
+         "delay_out_of_range.json: delays[1][0]: expected a number in -0.500000001 .. 0.500000001, found 3.5"},
+        {"frequency_zero.json", "frequency_zero.json: styles[0].frequency_hz: expected a number in 0.05 .. 20, found 0"},
+        {"unknown_pelvis.json",
+         "unknown_pelvis.json: skeleton.pelvis: expected the name of a joint of the skeleton, found \"chest\""},
+        {"parent_forward.json",
+         "parent_forward.json: skeleton.joints[1].parent: expected the index of an earlier joint (0), found 2"},
+        {"not_unit_quaternion.json",
+         "not_unit_quaternion.json: reference_rotations[0]: expected a unit quaternion [w, x, y, z], found one of "
+         "length 0.5"},
+        {"no_styles.json", "no_styles.json: styles: expected at least one style, found none"},
+        {"weights_null.json", "weights_null.json: styles[0].weights[2]: expected 1 value, found null"},
+        {"too_many_sources.json", "too_many_sources.json: sources: expected 1 to 64 sources, found 65"},
         {"absent.json", "absent.json: cannot open: No such file or directory"},
     };
     for (const auto& [name, expected] : cases) QCOMPARE(message(name), std::string(expected));
-    for (const char* name : {"truncated_skeleton.json", "truncated_styles.json", "non_utf8_name.json"})
-      QVERIFY2(message(name).rfind(std::string(name) + ": not valid JSON (", 0) == 0, message(name).c_str());
+    // Not JSON: "file:line: not valid JSON: " and the parser's words; the line is where it stopped
+    // (the end of the truncated files, their last line).
+    const auto last_line = [&](const char* name) {
+      const std::string text = read_text_file(dir + name);
+      return 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+    };
+    const std::pair<const char*, int> not_json[] = {
+        {"truncated_skeleton.json", last_line("truncated_skeleton.json")},
+        {"truncated_styles.json", last_line("truncated_styles.json")},
+        {"non_utf8_name.json", line_of(read_text_file(dir + "non_utf8_name.json"), "\"lf\xff")},
+    };
+    for (const auto& [name, line] : not_json) {
+      const std::string prefix = std::string(name) + ":" + std::to_string(line) + ": not valid JSON: ";
+      QVERIFY2(message(name).rfind(prefix, 0) == 0, (message(name) + " does not start with " + prefix).c_str());
+    }
     // A directory where the file should be.
     QCOMPARE(message(""), std::string(": is a directory, not a file"));
+  }
+
+  // One message style (util/json_fields.h), each rule on the tiny model: "file: field: expected
+  // E, found F", the field's path, numbers as a person writes them, the value found as JSON
+  // writes it (strings quoted, 8.0 where an integer was expected), "nothing" for a missing field.
+  void fieldMessagesSayWhatWasExpectedAndFound_data() {
+    QTest::addColumn<QString>("from");
+    QTest::addColumn<QString>("to");
+    QTest::addColumn<QString>("message");
+    QTest::newRow("number out of range") << "\"frequency_hz\": 1.0" << "\"frequency_hz\": 7000"
+                                         << "t.json: styles[0].frequency_hz: expected a number in 0.05 .. 20, found 7000";
+    QTest::newRow("fraction out of range") << "\"delay_window\": 0.5" << "\"delay_window\": 0.75"
+                                           << "t.json: provenance.parameters.delay_window: expected a number in 0 .. "
+                                              "0.5, found 0.75";
+    QTest::newRow("integer out of range") << "\"up_axis\": 1" << "\"up_axis\": 3"
+                                          << "t.json: skeleton.up_axis: expected an integer in 0 .. 2, found 3";
+    QTest::newRow("string for a number") << "\"samples\": 8" << "\"samples\": \"8\""
+                                         << "t.json: samples: expected an integer in 8 .. 100000, found \"8\"";
+    QTest::newRow("fraction for an integer") << "\"samples\": 8" << "\"samples\": 8.0"
+                                             << "t.json: samples: expected an integer in 8 .. 100000, found 8.0";
+    QTest::newRow("null for a number") << "\"hip_height\": 90.0" << "\"hip_height\": null"
+                                       << "t.json: skeleton.hip_height: expected a number in 1e-9 .. 1e9, found null";
+    QTest::newRow("array for an integer") << "\"up_axis\": 1" << "\"up_axis\": [1, 2]"
+                                          << "t.json: skeleton.up_axis: expected an integer in 0 .. 2, found [1, 2]";
+    QTest::newRow("number for a string") << "\"pelvis\": \"hips\"" << "\"pelvis\": 3"
+                                         << "t.json: skeleton.pelvis: expected a string, found 3";
+    QTest::newRow("string for a boolean") << "\"per_cycle\": false" << "\"per_cycle\": \"no\""
+                                          << "t.json: provenance.parameters.per_cycle: expected true or false, found \"no\"";
+    QTest::newRow("missing number") << "\"speed\": 100.0," << ""
+                                    << "t.json: styles[0].speed: expected a number in 0 .. 1e9, found nothing";
+    QTest::newRow("missing object") << "\"provenance\":" << "\"origin\":"
+                                    << "t.json: provenance: expected an object, found nothing";
+    QTest::newRow("not one of the names") << "\"Xrotation\"" << "\"Wrotation\""
+                                          << "t.json: skeleton.joints[0].channels[4]: expected \"Xposition\", "
+                                             "\"Yposition\", \"Zposition\", \"Xrotation\", \"Yrotation\" or "
+                                             "\"Zrotation\", found \"Wrotation\"";
+    QTest::newRow("wrong count") << "\"reference_rotations\": [" << "\"reference_rotations\": [[1, 0, 0, 0],"
+                                 << "t.json: reference_rotations: expected 1 rotation (one per rotating joint), found 2";
+    QTest::newRow("duplicate name") << "\"name\": \"rfoot\"" << "\"name\": \"lfoot\""
+                                    << "t.json: skeleton.joints[2].name: expected a name no other joint has, found "
+                                       "\"lfoot\", the name of joints[1]";
+  }
+
+  void fieldMessagesSayWhatWasExpectedAndFound() {
+    QFETCH(QString, from);
+    QFETCH(QString, to);
+    QFETCH(QString, message);
+    const std::string text = read_text_file(tiny_model_path());
+    QCOMPARE(model_message(replace_once(text, from.toStdString(), to.toStdString())), message.toStdString());
+  }
+
+  // Text that is not JSON is named with the line the parser stopped on; a top level that is no
+  // object is described.
+  void notJsonGivesTheLine() {
+    const std::string text = read_text_file(tiny_model_path());
+    const std::string prefix = "t.json:" + std::to_string(line_of(text, "\"samples\": 8,")) + ": not valid JSON: ";
+    const std::string m = model_message(replace_once(text, "\"samples\": 8,", "\"samples\": 8,,"));
+    QVERIFY2(m.rfind(prefix, 0) == 0, m.c_str());
+    QCOMPARE(model_message("[1, 2, 3]"), std::string("t.json: expected a JSON object, found [1, 2, 3]"));
+    QVERIFY2(model_message("").rfind("t.json:1: not valid JSON: ", 0) == 0, model_message("").c_str());
+  }
+
+  // The walker does not refuse members it does not know: a file of a later program that adds
+  // one (as "balance_styles" was added to format version 1) still loads here.
+  void unknownMembersAreIgnored() {
+    const std::string text = read_text_file(tiny_model_path());
+    const Model with = model_from_json(
+        replace_once(text, "\"samples\": 8,", "\"samples\": 8, \"comment\": {\"by\": \"hand\"},"), "t.json");
+    QCOMPARE(model_to_json(with), model_to_json(model_from_json(text, "t.json")));
   }
 
   void saveIsAtomic() {
