@@ -20,6 +20,7 @@
 #include "clip_preview.h"
 #include "mocap/style_label.h"
 #include "synthesis/evaluate.h"
+#include "util/error.h"
 
 namespace synergy {
 
@@ -210,9 +211,10 @@ void DataPanel::learn() {
         return !flag->load();
       };
       out.model = std::make_shared<const Model>(learn_model(files, options, progress));
+    } catch (const Cancelled&) {
+      out.cancelled = true;
     } catch (const std::exception& e) {
-      if (flag->load()) out.cancelled = true;
-      else out.error = QString::fromStdString(e.what());
+      out.error = QString::fromStdString(e.what());
     }
     return out;
   }));

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "synergy/vaf.h"
+#include "util/error.h"
 
 namespace synergy {
 
@@ -598,7 +599,7 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
       const double change = std::abs(previous - e) / std::max(solver.data_energy(), 1e-300);
       previous = e;
       if (progress && !progress(std::min(1.0, (base + it - first + 1.0) / total_passes)))
-        throw std::runtime_error("cancelled");
+        throw Cancelled();
       if (change < o.tolerance) {
         if (scan) return it + 1;
         force_scan = true;

@@ -70,7 +70,7 @@ struct AnechoicFit {
 };
 
 // Called with the fraction done (0..1); returning false cancels (fit_anechoic then throws
-// std::runtime_error("cancelled")).
+// Cancelled, util/error.h).
 using Progress = std::function<bool(double)>;
 
 // Fits the model to `trials` (each N samples x I signals; the mean of every column is removed

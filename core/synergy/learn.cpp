@@ -6,6 +6,7 @@
 #include "synergy/baselines.h"
 #include "synergy/vaf.h"
 #include "synergy_version.h"
+#include "util/error.h"
 #include "util/file_io.h"
 #include "util/sha256.h"
 
@@ -83,7 +84,7 @@ Model learn_model(const std::vector<std::string>& paths, const LearnOptions& o, 
   std::vector<InputFile> inputs;
   for (const auto& p : paths) inputs.push_back({file_name_of(p), sha256_hex(read_text_file(p))});
   const std::vector<LabelledClip> clips = load_clips(paths, o);
-  if (progress && !progress(0.05)) throw std::runtime_error("cancelled");
+  if (progress && !progress(0.05)) throw Cancelled();
   return learn_model(build_trials(clips), inputs, o, part(progress, 0.05, 1.0));
 }
 
@@ -143,7 +144,7 @@ Model learn_model(const TrialSet& set, const std::vector<InputFile>& inputs, con
   m.parameters = p;
   m.inputs = inputs;
   m.software_version = SYNERGY_VERSION;
-  if (progress && !progress(1.0)) throw std::runtime_error("cancelled");
+  if (progress && !progress(1.0)) throw Cancelled();
   return m;
 }
 

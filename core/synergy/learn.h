@@ -27,7 +27,7 @@ std::vector<LabelledClip> load_clips(const std::vector<std::string>& paths, cons
 // Learns the model: trials from the clips, anechoic demixing with the options' parameters,
 // per-style weights and means, the VAF table (anechoic for 1..J sources; PCA, ICA, Fourier for
 // 1..baseline_components) and provenance (file names with SHA-256 of their bytes).
-// `progress` gets the fraction done; returning false cancels (std::runtime_error("cancelled")).
+// `progress` gets the fraction done; returning false cancels (Cancelled, util/error.h).
 Model learn_model(const std::vector<std::string>& paths, const LearnOptions& options,
                   const Progress& progress = {});
 Model learn_model(const TrialSet& trials, const std::vector<InputFile>& inputs,

@@ -1,7 +1,7 @@
 // The typed errors every module shares: FileError for a file that cannot be read or parsed
-// (read_text_file, the motion-capture parsers: mocap/error.h names it MocapError) and FieldError
-// for a field of a JSON file that holds what it must not (model and scenario files,
-// util/json_fields.h). number_text prints numbers for messages.
+// (read_text_file, the motion-capture parsers: mocap/error.h names it MocapError), FieldError for
+// a field of a JSON file that holds what it must not (model and scenario files, util/json_fields.h),
+// and Cancelled for work its progress callback stopped. number_text prints numbers for messages.
 #pragma once
 
 #include <stdexcept>
@@ -45,6 +45,13 @@ class FieldError : public std::runtime_error {
   int line_;
   std::string field_;
   std::string reason_;
+};
+
+// Long work (learning, fitting) stopped because its progress callback returned false. what() is
+// "cancelled". Not an error: front ends catch it by type and say the work was cancelled.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("cancelled") {}
 };
 
 // A number as a person writes it, for messages: the shortest text that reads back as the same

@@ -277,6 +277,18 @@ class TestModel : public QObject {
     QCOMPARE(model_to_json(with), model_to_json(model_from_json(text, "t.json")));
   }
 
+  // A progress callback returning false stops learning with Cancelled (util/error.h), at once
+  // or from inside the fit.
+  void learningIsCancelledByType() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    const std::vector<std::string> files = test::bandai_clips("dataset-1_walk_normal_00");
+    QVERIFY(!files.empty());
+    QVERIFY_THROWS_EXCEPTION(Cancelled, learn_model(files, {}, [](double) { return false; }));
+    int calls = 0;
+    QVERIFY_THROWS_EXCEPTION(Cancelled, learn_model(files, {}, [&](double) { return ++calls < 3; }));
+    QCOMPARE(calls, 3);
+  }
+
   void saveIsAtomic() {
     const std::string dir = QDir::tempPath().toStdString() + "/synergy_test_model_save";
     std::filesystem::remove_all(dir);
