@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include "util/error.h"
 
 namespace synergy {
 
 void UniformGrid::build(const std::vector<Eigen::Vector2d>& positions, double radius_m) {
-  if (!(radius_m > 0)) throw std::invalid_argument("UniformGrid: the radius must be positive");
+  if (!(radius_m > 0)) throw std::invalid_argument("UniformGrid: expected a radius > 0 m, found " + number_text(radius_m));
   positions_ = &positions;
   const int n = static_cast<int>(positions.size());
   double x1 = 0, y1 = 0;

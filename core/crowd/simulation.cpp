@@ -44,7 +44,9 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
       maps_(maps),
       options_(options) {
   if (maps_.size() != 3 || model.source_count() != 3)
-    throw std::invalid_argument("Simulation: needs a 3-source model and its 3 oscillators' maps");
+    throw std::invalid_argument("Simulation: expected a 3-source model and its 3 oscillators' maps, found " +
+                                std::to_string(model.source_count()) + " sources and " + std::to_string(maps_.size()) +
+                                " maps");
   NavigationParams& nav = options_.navigation;
   if (scenario_.speed_control) nav.speed_control = *scenario_.speed_control;
   if (scenario_.speed_min) nav.min_speed = *scenario_.speed_min;
@@ -163,7 +165,11 @@ void Simulation::set_styles(const std::string& from, const std::string& to) {
 void Simulation::set_styles(int a, const std::string& from, const std::string& to) {
   const StyleSource source{model_, feet_, maps_, scenario_, options_.drive};
   const int f = add_style(s_.styles, source, from), t = add_style(s_.styles, source, to);
-  if (f < 0 || t < 0) throw std::invalid_argument("no style '" + (f < 0 ? from : to) + "' in the model");
+  if (f < 0 || t < 0) {
+    std::string have;
+    for (const auto& st : model_.styles) have += (have.empty() ? "" : ", ") + st.name;
+    throw std::invalid_argument("expected a style of the model (" + have + "), found \"" + (f < 0 ? from : to) + "\"");
+  }
   s_.style_a.at(idx(a)) = f;
   s_.style_b.at(idx(a)) = t;
   s_.social.rule.at(idx(a)) = -1;

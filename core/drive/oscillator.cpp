@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include "util/error.h"
 
 namespace synergy {
 
@@ -12,9 +13,9 @@ namespace {
 void check(const VdpParams& p) {
   if (!(p.lambda > 0 && std::isfinite(p.lambda)) || !(p.k > 0 && std::isfinite(p.k)) ||
       !(p.omega0 > 0 && std::isfinite(p.omega0)))
-    throw std::invalid_argument("Van der Pol parameters must be positive and finite (lambda " +
-                                std::to_string(p.lambda) + ", k " + std::to_string(p.k) +
-                                ", omega0 " + std::to_string(p.omega0) + ")");
+    throw std::invalid_argument("Van der Pol parameters: expected lambda, k and omega0 positive and finite, found lambda " +
+                                number_text(p.lambda) + ", k " + number_text(p.k) + ", omega0 " +
+                                number_text(p.omega0));
 }
 
 }  // namespace
@@ -62,7 +63,7 @@ Triple step_triple(const Triple& s, const TripleParams& p, double alpha, double 
 
 LimitCycle limit_cycle(const VdpParams& p, double dt) {
   check(p);
-  if (!(dt > 0)) throw std::invalid_argument("limit_cycle: dt must be positive");
+  if (!(dt > 0)) throw std::invalid_argument("limit_cycle: expected a time step dt > 0 s, found " + number_text(dt));
   // Time scale: the slower of the harmonic period and the relaxation time.
   const double harmonic = 2 * std::numbers::pi / p.omega0;
   const double scale = std::max(harmonic, p.lambda * p.k / (p.omega0 * p.omega0) * 4);
@@ -91,14 +92,17 @@ LimitCycle limit_cycle(const VdpParams& p, double dt) {
     s = next;
     t += h;
   }
-  if (crossings < 2) throw std::runtime_error("limit_cycle: no oscillation found");
+  if (crossings < 2)
+    throw std::runtime_error("limit_cycle: expected an oscillation (2 upward zero crossings or more), found " +
+                             std::to_string(crossings) + " in " + number_text(t) + " s (lambda " + number_text(p.lambda) +
+                             ", k " + number_text(p.k) + ", omega0 " + number_text(p.omega0) + ")");
   c.period_s = (last - first) / (crossings - 1);
   return c;
 }
 
 double omega0_for_period(double period_s, double lambda, double k) {
   if (!(period_s > 0 && std::isfinite(period_s)))
-    throw std::invalid_argument("omega0_for_period: period must be positive");
+    throw std::invalid_argument("omega0_for_period: expected a finite period > 0 s, found " + number_text(period_s));
   // Bracket: T(omega0) * omega0 is a function of lambda k / omega0 only, and T falls with omega0.
   auto period = [&](double w) { return limit_cycle({lambda, k, w}, period_s / 2000).period_s; };
   double lo = 2 * std::numbers::pi / period_s, hi = lo;

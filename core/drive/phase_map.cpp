@@ -123,9 +123,15 @@ struct PhaseMaps::Impl {
 PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delays,
                      const VdpParams& osc, const PhaseMapOptions& o)
     : impl_(std::make_unique<Impl>()) {
-  if (source.size() < 8 || !source.allFinite()) throw std::invalid_argument("PhaseMaps: bad source");
-  if (delays.size() < 1 || !delays.allFinite()) throw std::invalid_argument("PhaseMaps: bad delays");
-  if (o.samples < 8 || o.radii.empty()) throw std::invalid_argument("PhaseMaps: bad options");
+  if (source.size() < 8 || !source.allFinite())
+    throw std::invalid_argument("PhaseMaps: expected a finite source of 8 samples or more, found " +
+                                std::to_string(source.size()) + " samples" + (source.allFinite() ? "" : ", not all finite"));
+  if (delays.size() < 1 || !delays.allFinite())
+    throw std::invalid_argument("PhaseMaps: expected one finite delay or more, found " + std::to_string(delays.size()) +
+                                " delays" + (delays.allFinite() ? "" : ", not all finite"));
+  if (o.samples < 8 || o.radii.empty())
+    throw std::invalid_argument("PhaseMaps: expected 8 training samples per cycle or more and one radius or more, found " +
+                                std::to_string(o.samples) + " samples and " + std::to_string(o.radii.size()) + " radii");
   Impl& d = *impl_;
   d.osc = osc;
   d.m = o.samples;
@@ -246,7 +252,9 @@ PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delay
   }
   for (int i = 0; i < d.signals; ++i) {
     const svm_model* model = d.models[static_cast<size_t>(i)];
-    if (!model) throw std::runtime_error("libsvm: training failed");
+    if (!model)
+      throw std::runtime_error("libsvm: expected a trained model for signal " + std::to_string(i) + " of " +
+                               std::to_string(d.signals) + ", found none (svm_train failed)");
     // Dual coefficients by training index, for the shared-kernel evaluator.
     const int nsv = svm_get_nr_sv(model);
     std::vector<int> idx(static_cast<size_t>(nsv));
@@ -259,7 +267,8 @@ PhaseMaps::PhaseMaps(const Eigen::VectorXd& source, const Eigen::VectorXd& delay
   // The table: predict at the nodes, and its derivative along the direction by a central
   // difference (step 1e-7 turns: truncation ~1e-14, rounding ~1e-9 of a unit source).
   if (o.table_phases < kRadiusTable || o.table_phases % kRadiusTable != 0 || o.table_radii < 2 || o.table_radii > 16)
-    throw std::invalid_argument("PhaseMaps: table_phases must be a multiple of 256, table_radii 2..16");
+    throw std::invalid_argument("PhaseMaps: expected table_phases a multiple of 256 and table_radii 2 .. 16, found " +
+                                std::to_string(o.table_phases) + " and " + std::to_string(o.table_radii));
   d.tp = o.table_phases;
   d.tr = o.table_radii;
   const size_t I = static_cast<size_t>(d.signals);
@@ -484,7 +493,9 @@ void PhaseMaps::predict_tables(const std::vector<PhaseMaps>& maps, const Eigen::
 }
 
 void PhaseMaps::predict_table(const Eigen::Vector2d& input, Eigen::Ref<Eigen::VectorXd> out) const {
-  if (out.size() != impl_->signals) throw std::invalid_argument("PhaseMaps::predict_table: wrong output size");
+  if (out.size() != impl_->signals)
+    throw std::invalid_argument("PhaseMaps::predict_table: expected an output of " + std::to_string(impl_->signals) +
+                                " signals, found " + std::to_string(out.size()));
   predict_table(input, out.data());
 }
 

@@ -536,7 +536,10 @@ std::vector<Eigen::MatrixXd> fit_weights(const AnechoicFit& fit,
   const int n = fit.sample_count(), I = fit.signal_count(), J = fit.source_count();
   std::vector<Eigen::MatrixXd> out;
   for (const auto& raw : trials) {
-    if (raw.rows() != n || raw.cols() != I) throw std::invalid_argument("fit_weights: trial shape differs from the model");
+    if (raw.rows() != n || raw.cols() != I)
+      throw std::invalid_argument("fit_weights: expected trials of " + std::to_string(n) + " samples x " + std::to_string(I) +
+                                  " signals (the model's), found " + std::to_string(raw.rows()) + " x " +
+                                  std::to_string(raw.cols()));
     const Eigen::MatrixXd x = raw.rowwise() - raw.colwise().mean();
     Eigen::MatrixXd w(I, J);
     for (int i = 0; i < I; ++i) {
@@ -551,15 +554,25 @@ std::vector<Eigen::MatrixXd> fit_weights(const AnechoicFit& fit,
 
 AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const AnechoicOptions& o,
                          const Progress& progress) {
-  if (trials_in.empty()) throw std::invalid_argument("fit_anechoic: no trials");
-  if (o.sources < 1) throw std::invalid_argument("fit_anechoic: need at least one source");
+  if (trials_in.empty()) throw std::invalid_argument("fit_anechoic: expected one trial or more, found none");
+  if (o.sources < 1)
+    throw std::invalid_argument("fit_anechoic: expected one source or more, found " + std::to_string(o.sources));
   if (!(o.delay_window >= 0 && o.delay_window <= 0.5))
-    throw std::invalid_argument("fit_anechoic: delay window must be within 0..0.5 cycles");
+    throw std::invalid_argument("fit_anechoic: expected a delay window in 0 .. 0.5 cycles, found " +
+                                number_text(o.delay_window));
   const Eigen::Index n = trials_in[0].rows(), I = trials_in[0].cols();
-  if (n < 8) throw std::invalid_argument("fit_anechoic: need at least 8 samples per cycle");
-  for (const auto& t : trials_in) {
-    if (t.rows() != n || t.cols() != I) throw std::invalid_argument("fit_anechoic: trials differ in shape");
-    if (!t.allFinite()) throw std::invalid_argument("fit_anechoic: non-finite data");
+  if (n < 8)
+    throw std::invalid_argument("fit_anechoic: expected 8 samples per cycle or more, found " + std::to_string(n));
+  for (size_t s = 0; s < trials_in.size(); ++s) {
+    const Eigen::MatrixXd& t = trials_in[s];
+    if (t.rows() != n || t.cols() != I)
+      throw std::invalid_argument("fit_anechoic: expected every trial " + std::to_string(n) + " x " + std::to_string(I) +
+                                  " (the first one's shape), found trial " + std::to_string(s) + " " +
+                                  std::to_string(t.rows()) + " x " + std::to_string(t.cols()));
+    if (!t.allFinite())
+      throw std::invalid_argument("fit_anechoic: expected finite data, found " +
+                                  std::to_string((!t.array().isFinite()).count()) + " values not finite in trial " +
+                                  std::to_string(s));
   }
   const std::vector<Eigen::MatrixXd> trials = remove_means(trials_in);
   Solver solver(trials, o);

@@ -17,12 +17,15 @@ namespace {
 
 // Rows: one mean-free series per (trial, signal); columns: samples.
 Eigen::MatrixXd series_matrix(const std::vector<Eigen::MatrixXd>& trials) {
-  if (trials.empty()) throw std::invalid_argument("baselines: no trials");
+  if (trials.empty()) throw std::invalid_argument("baselines: expected one trial or more, found none");
   const std::vector<Eigen::MatrixXd> x = remove_means(trials);
   const Eigen::Index n = x[0].rows(), I = x[0].cols();
   Eigen::MatrixXd m(static_cast<Eigen::Index>(x.size()) * I, n);
   for (size_t s = 0; s < x.size(); ++s) {
-    if (x[s].rows() != n || x[s].cols() != I) throw std::invalid_argument("baselines: trials differ in shape");
+    if (x[s].rows() != n || x[s].cols() != I)
+      throw std::invalid_argument("baselines: expected every trial " + std::to_string(n) + " x " + std::to_string(I) +
+                                  " (the first one's shape), found trial " + std::to_string(s) + " " +
+                                  std::to_string(x[s].rows()) + " x " + std::to_string(x[s].cols()));
     m.middleRows(static_cast<Eigen::Index>(s) * I, I) = x[s].transpose();
   }
   return m;

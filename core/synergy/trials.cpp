@@ -40,7 +40,7 @@ Eigen::MatrixXd to_reference(const Eigen::MatrixXd& cyc, const Signals& sig,
 
 TrialSet build_trials(const std::vector<LabelledClip>& clips,
                       const std::vector<Eigen::Quaterniond>* reference) {
-  if (clips.empty()) throw AnalysisError("no clips to learn from");
+  if (clips.empty()) throw AnalysisError("expected a clip to learn from, found none");
   TrialSet set;
   const LabelledClip& first = clips.front();
   set.skeleton = first.clip.skeleton;
@@ -59,9 +59,14 @@ TrialSet build_trials(const std::vector<LabelledClip>& clips,
     if (c.analysis.accepted_cycles() == 0)
       throw AnalysisError(c.clip.source + ": no accepted gait cycle to learn from");
     if (c.analysis.average_cycle.rows() != samples)
-      throw AnalysisError(c.clip.source + ": analysed with a different number of samples");
+      throw AnalysisError(c.clip.source + ": expected " + std::to_string(samples) + " samples per cycle (the first clip's), found " +
+                          std::to_string(c.analysis.average_cycle.rows()));
     if (c.analysis.signals.joints != set.joints)
-      throw AnalysisError(c.clip.source + ": different rotating joints than the first clip");
+      throw AnalysisError(c.clip.source + ": expected the rotating joints of the first clip (" +
+                          std::to_string(set.joints.size()) + "), found " +
+                          (c.analysis.signals.joints.size() == set.joints.size()
+                               ? "others"
+                               : std::to_string(c.analysis.signals.joints.size())));
   }
   // Reference rotation per joint: the mean of the clips' mean rotations (or the one given).
   if (reference && static_cast<int>(reference->size()) != nr)

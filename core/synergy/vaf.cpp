@@ -6,12 +6,17 @@ namespace synergy {
 
 double weighted_vaf(const std::vector<Eigen::MatrixXd>& data,
                     const std::vector<Eigen::MatrixXd>& model, const Eigen::VectorXd& weights) {
-  if (data.size() != model.size()) throw std::invalid_argument("vaf: trial counts differ");
+  if (data.size() != model.size())
+    throw std::invalid_argument("vaf: expected as many model trials as data trials (" + std::to_string(data.size()) +
+                                "), found " + std::to_string(model.size()));
   double err = 0, var = 0;
   for (size_t s = 0; s < data.size(); ++s) {
     const Eigen::MatrixXd& x = data[s];
     if (x.rows() != model[s].rows() || x.cols() != model[s].cols() || x.cols() != weights.size())
-      throw std::invalid_argument("vaf: sizes differ");
+      throw std::invalid_argument("vaf: expected trial " + std::to_string(s) + "'s model of " + std::to_string(x.rows()) +
+                                  " x " + std::to_string(x.cols()) + " (the data's) and " + std::to_string(x.cols()) +
+                                  " weights, found " + std::to_string(model[s].rows()) + " x " +
+                                  std::to_string(model[s].cols()) + " and " + std::to_string(weights.size()) + " weights");
     const Eigen::RowVectorXd mean = x.colwise().mean();
     const Eigen::RowVectorXd w2 = weights.array().square().matrix().transpose();
     err += ((x - model[s]).array().square().rowwise() * w2.array()).sum();

@@ -1,6 +1,7 @@
 #include "synthesis/blend.h"
 
 #include <stdexcept>
+#include <string>
 
 namespace synergy {
 
@@ -14,6 +15,11 @@ void blend4(const double* a, const double* b, const double* l, const double* r, 
   for (long e = 0; e < n; ++e) out[e] = ca * a[e] + cb * b[e] + cl * l[e] + cr * r[e];
 }
 
+std::string size_text(const StyleMix& m) {
+  return std::to_string(m.weights.rows()) + " x " + std::to_string(m.weights.cols()) + " weights with " +
+         std::to_string(m.means.size()) + " means";
+}
+
 }  // namespace
 
 void blend_mixes(const StyleMix& a, const StyleMix& b, const StyleMix& l, const StyleMix& r,
@@ -23,7 +29,9 @@ void blend_mixes(const StyleMix& a, const StyleMix& b, const StyleMix& l, const 
            x.means.size() == y.means.size();
   };
   if (!same_size(a, b) || !same_size(a, l) || !same_size(a, r) || !same_size(a, out))
-    throw std::invalid_argument("blend_mixes: the mixes differ in size");
+    throw std::invalid_argument("blend_mixes: expected four mixes and an output of one size, found " + size_text(a) +
+                                ", " + size_text(b) + ", " + size_text(l) + ", " + size_text(r) + " and " +
+                                size_text(out));
   blend4(a.weights.data(), b.weights.data(), l.weights.data(), r.weights.data(), c[0], c[1], c[2], c[3],
          out.weights.data(), a.weights.size());
   blend4(a.means.data(), b.means.data(), l.means.data(), r.means.data(), c[0], c[1], c[2], c[3], out.means.data(),

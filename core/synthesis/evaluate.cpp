@@ -132,9 +132,15 @@ PropagatedWalk propagate_walk(const Model& m, const FootContacts& fc, double per
 // The model's style of the trial's name, checked against the trial's shape.
 int style_of_trial(const Model& m, const Trial& trial) {
   const int s = m.find_style(trial.name);
-  if (s < 0) throw std::invalid_argument("the model has no style '" + trial.name + "'");
+  if (s < 0) {
+    std::string have;
+    for (const auto& st : m.styles) have += (have.empty() ? "" : ", ") + st.name;
+    throw std::invalid_argument("expected a style of the model (" + have + "), found \"" + trial.name + "\"");
+  }
   if (trial.cycle.rows() != m.sample_count() || trial.cycle.cols() != m.signal_count())
-    throw std::invalid_argument(trial.name + ": the clips' cycles do not match the model's shape");
+    throw std::invalid_argument(trial.name + ": expected cycles of " + std::to_string(m.sample_count()) + " samples x " +
+                                std::to_string(m.signal_count()) + " signals (the model's), found " +
+                                std::to_string(trial.cycle.rows()) + " x " + std::to_string(trial.cycle.cols()));
   return s;
 }
 
@@ -212,7 +218,7 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
 
 CycleComparison compare_cycle(const Model& m, const std::vector<LabelledClip>& clips) {
   const TrialSet set = build_trials(clips, &m.reference_rotations);
-  if (set.trials.empty()) throw std::invalid_argument("no clips to compare");
+  if (set.trials.empty()) throw std::invalid_argument("compare_cycle: expected a clip to compare, found none");
   const Trial& trial = set.trials.front();
   const int s = style_of_trial(m, trial);
   CycleComparison out;

@@ -173,7 +173,9 @@ void pose_frames(const Model& model, std::span<const PoseRequest> requests, Clip
   const Eigen::Index needed = static_cast<Eigen::Index>(3 * model.joints.size() + 1);
   for (const PoseRequest& r : requests)
     if (!r.signals || r.signals->size() < needed)
-      throw std::invalid_argument("pose_frame: fewer joint signals than the model's joints need");
+      throw std::invalid_argument("pose_frames: expected " + std::to_string(needed) +
+                                  " signals or more (3 per rotating joint and the pelvis height), found " +
+                                  (r.signals ? std::to_string(r.signals->size()) : std::string("none")));
   const int n = clip.joint_count();
   if (n == 0 || n > kMaxJoints || model.pelvis < 0) {
     for (const PoseRequest& r : requests) {

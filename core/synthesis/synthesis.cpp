@@ -44,7 +44,8 @@ Eigen::MatrixXd maps_cycle(const std::vector<PhaseMaps>& maps, const StyleMix& m
 
 StyleMix style_mix(const Model& model, int style, const DriveParameters& drive) {
   if (style < 0 || style >= static_cast<int>(model.styles.size()))
-    throw std::out_of_range("style_mix: no style " + std::to_string(style));
+    throw std::out_of_range("style_mix: expected a style index below " + std::to_string(model.styles.size()) +
+                            " (the model's style count), found " + std::to_string(style));
   const StyleModel& s = model.styles[static_cast<size_t>(style)];
   return {s.weights, s.means, omega0_for_period(1.0 / s.frequency_hz, drive.lambda, drive.k)};
 }
@@ -118,7 +119,9 @@ void pose_frame(const Model& model, const Eigen::VectorXd& x, const Eigen::Vecto
   const int up = model.up_axis;
   const int n = clip.joint_count();
   if (x.size() < static_cast<Eigen::Index>(3 * model.joints.size() + 1))
-    throw std::invalid_argument("pose_frame: fewer joint signals than the model's joints need");
+    throw std::invalid_argument("pose_frame: expected " + std::to_string(3 * model.joints.size() + 1) +
+                                " signals or more (3 per rotating joint and the pelvis height), found " +
+                                std::to_string(x.size()));
   if (n == 0) return;
   Eigen::Quaterniond* R = &clip.rotation(frame, 0);
   Eigen::Vector3d* T = &clip.translation(frame, 0);
