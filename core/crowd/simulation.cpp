@@ -59,7 +59,8 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
 
 Simulation::~Simulation() = default;
 
-void Simulation::for_chunks(int threads, const std::function<void(int, int, int)>& part) {
+template <class Part>
+void Simulation::for_chunks(int threads, const Part& part) {
   // The threads take chunks of avatars in turn: on a shared machine one thread may be slowed
   // for a while, and the other then steps more chunks instead of waiting for it. No more threads
   // than chunks: a thread with nothing to step would only cost its wake-up.

@@ -23,7 +23,6 @@
 
 #include <Eigen/Core>
 #include <array>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -136,8 +135,10 @@ class Simulation {
 
  private:
   static size_t idx(int a) { return static_cast<size_t>(a); }
-  // Calls part(begin, end, thread) over the avatars in chunks that `threads` threads take in turn.
-  void for_chunks(int threads, const std::function<void(int, int, int)>& part);
+  // Calls part(begin, end, thread) over the avatars in chunks that `threads` threads take in turn
+  // (a template, so the stages' lambdas are not wrapped in a std::function every step).
+  template <class Part>
+  void for_chunks(int threads, const Part& part);
 
   const Model& model_;
   FootContacts feet_;       // foot_contacts(model_): eq. 14's beta
