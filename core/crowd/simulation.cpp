@@ -53,7 +53,6 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
   if (scenario_.give_way) nav.give_way = *scenario_.give_way;
   if (scenario_.reciprocal_sides) nav.reciprocal_sides = *scenario_.reciprocal_sides;
   s_ = make_crowd_state({model_, feet_, maps_, scenario_, options_.drive}, options_);
-  scratch_.resize(1);
   measure(s_, options_.sync_threshold_rad, false);
 }
 
@@ -68,14 +67,23 @@ void Simulation::for_chunks(int threads, const Part& part) {
   const int chunks = (n + kChunk - 1) / kChunk;
   threads = std::max(1, std::min(threads, chunks));
   if (static_cast<int>(scratch_.size()) < threads) scratch_.resize(static_cast<size_t>(threads));
-  for (SynthesisScratch& sc : scratch_) sc.fit(model_, s_.styles.mixes.front());
+  // Each thread's scratch is allocated by that thread, so the buffers two threads write for
+  // every avatar are not neighbours on one heap (where they would share cache lines at their
+  // edges) and live in memory that thread touched first.
+  const auto own_scratch = [&](int t) {
+    std::unique_ptr<SynthesisScratch>& sc = scratch_[static_cast<size_t>(t)];
+    if (!sc) sc = std::make_unique<SynthesisScratch>();
+    sc->fit(model_, s_.styles.mixes.front());
+  };
   if (threads == 1) {
+    own_scratch(0);
     part(0, n, 0);
     return;
   }
   if (!pool_) pool_ = std::make_unique<WorkerPool>();
   std::atomic<int> next{0};
   pool_->run(threads, [&](int t) {
+    own_scratch(t);
     for (int c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
       part(c * kChunk, std::min(n, (c + 1) * kChunk), t);
   });
@@ -102,7 +110,7 @@ void Simulation::step(int threads) {
   t0 = std::chrono::steady_clock::now();
   const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_};
   for_chunks(threads, [&](int begin, int end, int t) {
-    synthesize(s_, context, scratch_[static_cast<size_t>(t)], begin, end);
+    synthesize(s_, context, *scratch_[static_cast<size_t>(t)], begin, end);
   });
   timing_.synthesis_s += seconds_since(t0);
 

@@ -148,7 +148,7 @@ class Simulation {
   SimulationOptions options_;
   CrowdState s_;
   NeighbourGrid grid_;
-  std::vector<SynthesisScratch> scratch_;  // one per thread
+  std::vector<std::unique_ptr<SynthesisScratch>> scratch_;  // one per thread, allocated by it
   std::unique_ptr<WorkerPool> pool_;       // persistent workers for the steps
   SimulationTiming timing_;
   OscillatorGuard guard_;                  // every oscillator step goes through it (drive/guard.h)

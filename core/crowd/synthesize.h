@@ -41,7 +41,7 @@ struct SynthesisContext {
 // A thread's working memory: its last blends of the style mixes (blend.h), the joint signals
 // and pose requests of a group of avatars posed at once (pose_batch.h), the maps' outputs. No
 // allocation once sized.
-struct SynthesisScratch {
+struct alignas(64) SynthesisScratch {
   BlendCache blends;
   std::array<Eigen::VectorXd, kPoseLanes> signals;
   std::array<PoseRequest, kPoseLanes> group;
