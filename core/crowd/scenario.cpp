@@ -258,8 +258,7 @@ Scenario circle_swap_scenario(int avatars, double spacing_m) {
 
 double circle_swap_duration_s(int avatars, double spacing_m) {
   // Crossing the diameter at about 1 m/s, with half as much again for the detours and 30 s for
-  // the jam in the middle. Measured (docs/scenarios.md): 95 % of 50, 100 and 200 avatars arrive
-  // after 50, 85 and 139 s, where the earlier 2 r 1.35 + 10 s gave 43, 75 and 139 s.
+  // the jam in the middle (docs/scenarios.md has the measured arrival times).
   const double r = std::max(5.0, spacing_m * avatars / (2 * std::numbers::pi));
   return std::ceil(2 * r * 1.5 + 30);
 }

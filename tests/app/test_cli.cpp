@@ -255,7 +255,7 @@ class TestCli : public QObject {
       // The oscillators and maps add almost nothing to the model's own error.
       QVERIFY(std::abs(s["synthesis_vaf"].toDouble() - s["model_vaf"].toDouble()) < 0.01);
       QVERIFY(s["svr_rms_max"].toDouble() < 0.02);
-      // Issue 4's fidelity targets: the captured speed within 10 %, no more foot skate than the
+      // The fidelity targets (docs/drive.md): the captured speed within 10 %, no more foot skate than the
       // capture's own + 1 cm/s.
       const QString name = s["name"].toString();
       QVERIFY2(std::abs(s["speed_ratio"].toDouble() - 1) <= 0.1, qPrintable(name + " speed_ratio"));
@@ -526,7 +526,7 @@ class TestCli : public QObject {
              model + ": " + reason);
       expect(run_synergy({"evaluate", "--model", model, clip}), "evaluate", model + ": " + reason);
     }
-    // Valid, but one source: the crowd runtime needs three (it used to fail with no file named).
+    // Valid, but one source: the crowd runtime needs three, and the message names the file.
     const QString tiny = bad("models/tiny.synergy.json");
     expect(run_synergy({"simulate", scenario, "--model", tiny, "--duration", "0.1"}), "simulate",
            tiny + ": sources: expected 3 sources (the crowd runtime drives three oscillators), found 1");
@@ -540,7 +540,7 @@ class TestCli : public QObject {
            bad("models") + ": is a directory, not a file");
     expect(run_synergy({"evaluate", "--model", bad("models/absent.json"), clip}), "evaluate",
            bad("models/absent.json") + ": cannot open: No such file or directory");
-    // A clip too short for gait cycles is named once (it used to be named twice).
+    // A clip too short for gait cycles is named once.
     expect(run_synergy({"evaluate", clip}), "evaluate",
            clip + ": 2 frames; at least 3 are needed to find gait cycles");
 
@@ -572,8 +572,8 @@ class TestCli : public QObject {
   }
 
   // `synergy` starts without the rendering libraries: render and bench video run in the
-  // synergy-render helper beside it, which says clearly when there is no X display (VTK used to
-  // abort the process).
+  // synergy-render helper beside it, which says clearly when there is no X display (rather than
+  // VTK aborting the process).
   void renderWithoutDisplaySaysSo() {
 #ifndef SYNERGY_TEST_RENDER
     QSKIP("this build has no renderer (SYNERGY_BUILD_GUI=OFF)");

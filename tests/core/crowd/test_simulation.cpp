@@ -50,6 +50,9 @@ class TestSimulation : public QObject {
     s.avatars = {walker({0, 0}, 0, {{0, 12}}, 0)};
     Simulation sim(*model_, s, *maps_);
     run(sim, 2);
+    // After 2 s (about two gait cycles) the turn morph leans well to the left (a third of the
+    // full turn: more than the steady swing of a straight walk, straightWalkerNeedsNoStandingTurn)
+    // and the heading has come round by more than 0.3 of the 1.57 rad it needs.
     QVERIFY2(sim.turn(0) > 0.3, qPrintable(QString::number(sim.turn(0))));
     QVERIFY(sim.heading_rad(0) > 0.3);
     run(sim, 18);
@@ -75,9 +78,8 @@ class TestSimulation : public QObject {
 
   void straightWalkerNeedsNoStandingTurn() {
     // Eq. 14's beta (straight_beta on the cycle the maps play) makes the balanced mix walk
-    // straight, so a walker toward a far goal straight ahead holds a turn morph near 0. While
-    // maps_cycle played a stepped cycle, beta missed the drift and the controller held +0.17
-    // (docs/drive.md).
+    // straight, so a walker toward a far goal straight ahead holds a turn morph near 0: on
+    // average within 5 % of the full turn (about 1.6 deg a cycle of the bundled model's 32).
     Scenario s;
     s.avatars = {walker({0, 0}, 0, {{40, 0}}, 0)};
     Simulation sim(*model_, s, *maps_);
@@ -109,18 +111,18 @@ class TestSimulation : public QObject {
       });
       qInfo("pillar on %s: y %.2f m at the pillar, closest %.2f m", side < 0 ? "right" : "left", y_at_pillar, closest);
       QVERIFY(y_at_pillar * side < 0);  // on the other side of the line than the pillar
-      // The root stays 0.15 m clear of the surface (release build 0.80 / 0.83 m from the centre;
-      // the ci-asan build, other rounding in a sensitive closed loop, 0.59 to 0.68 m).
+      // The root stays 0.15 m clear of the surface (about the pelvis's half-width: the body does
+      // not touch the pillar). The distance depends on rounding in a sensitive closed loop, so
+      // builds differ (the -O1 sanitizer build passes closer than the release build).
       QVERIFY(closest > 0.4 + 0.15);
       QVERIFY(sim.goal_reached(0));
     }
   }
 
   void pillarDeadAheadIsPassed() {
-    // The same pillar exactly on the line: eq. 12 alone vanishes there and the avatar ran into
-    // it (root 0.22 m from the centre); the clearance floor makes it pass. It may pass close: the
-    // root 0.15 m outside the pillar in the release build, 0.35 m in the ci-asan build (where the
-    // sway breaks the tie differently; docs/scenarios.md, known limits).
+    // The same pillar exactly on the line: eq. 12 alone vanishes there (the avatar would walk
+    // into it); the clearance floor makes it pass. It may pass close, the gait's sway breaking
+    // the tie (docs/scenarios.md, known limits): the root at least 0.1 m outside the pillar.
     Scenario s;
     s.avatars = {walker({0, 0}, 0, {{16, 0}}, 0)};
     s.obstacles = {{{8, 0}, 0.4}};
@@ -151,8 +153,10 @@ class TestSimulation : public QObject {
       });
       const SimulationMetrics m = sim.metrics();
       qInfo("offset %.1f m: lateral deviations %+.2f m and %+.2f m, closest %.2f m", offset, y0, y1, *m.min_distance_m);
+      // Each steps at least half a metre aside (more than a body's width), opposite ways, and
+      // they pass with room: roots 0.8 m apart, 0.3 m more than a contact (collision_m 0.5).
       QVERIFY(dev0 > 0.5 && dev1 > 0.5);
-      QVERIFY(y0 * y1 < 0);  // opposite ways, so they pass
+      QVERIFY(y0 * y1 < 0);
       QCOMPARE(m.collisions, 0LL);
       QVERIFY(*m.min_distance_m > 0.8);
     }
@@ -179,14 +183,16 @@ class TestSimulation : public QObject {
     QCOMPARE(hz0, 120.0);
     QCOMPARE(coll30, 0LL);
     QCOMPARE(coll0, 0LL);
+    // "About as much": within 0.15 m, a tenth of the distance walked between two senses of
+    // one avatar and less than a fifth of either deviation.
     QVERIFY(std::abs(dev30 - dev0) < 0.15);
     QVERIFY(std::abs(min30 - min0) < 0.15);
   }
 
   void fasterWalkerSlowsBehindASlowerOne() {
     // Same lane, the one behind three times as fast: heading avoidance alone swerves late and
-    // passes 0.87 m from the other's root; with the speed modulation it slows while the other is
-    // in its path ahead and keeps more room (1.03 m).
+    // passes close; with the speed modulation it slows (by at least 10 %) while the other is in
+    // its path ahead, stays clear (0.8 m, as the head-on pair) and keeps at least 0.1 m more room.
     auto queue = [](bool speed_control) {
       Scenario s;
       s.avatars = {walker({3, 0}, 0, {{30, 0}}, 0), walker({0, 0}, 0, {{30, 0}}, 1)};
@@ -218,6 +224,8 @@ class TestSimulation : public QObject {
     const SimulationMetrics m = on.metrics();
     qInfo("spread %.3f rad with coupling, %.3f without; sync after %.2f cycles", on.phase_spread(0), off.phase_spread(0),
           m.sync_cycles.value_or(-1));
+    // Locked: below the simulation's sync threshold (0.1 rad); uncoupled, the random start
+    // phases stay apart (more than five times that).
     QVERIFY(on.phase_spread(0) < 0.1);
     QVERIFY(off.phase_spread(0) > 0.5);
     QVERIFY(m.sync_cycles && *m.sync_cycles <= 6);
@@ -226,13 +234,12 @@ class TestSimulation : public QObject {
 
   void followerCatchesUpAndKeepsItsDistance() {
     // The bundled Figure 5 scenario, whole (40 s, the leader turns a corner at 23 s): after
-    // catching up the distance stays within +-20 % of the set 2.5 m (the issue's target). The
-    // PI law before the PD law with feed-forward missed it (0.22-0.24: the integral wound up
-    // during the catch-up and the follower overshot).
+    // catching up the distance stays within +-20 % of the set 2.5 m (docs/scenarios.md's target
+    // for Figure 5). While far behind, the follower runs at least 30 % faster than the leader.
     const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/follow-the-leader.json");
     Simulation sim(*model_, s, *maps_);
     run(sim, 4);
-    QVERIFY(sim.omega0(1) > 1.3 * sim.omega0(0));  // far behind: the small one speeds up
+    QVERIFY(sim.omega0(1) > 1.3 * sim.omega0(0));
     run(sim, 36);
     const double d = (sim.root_m(0) - sim.root_m(1)).norm();
     const SimulationMetrics m = sim.metrics();
@@ -245,8 +252,10 @@ class TestSimulation : public QObject {
   void lockStepCrowdSynchronisesWithinThreeCycles() {
     // The bundled lock-step crowd (20 avatars, coupling on at 5 s): the Oc1 phases lock within
     // three gait cycles, no collisions, and every avatar keeps walking forward through the
-    // transition (the phase term moves the whole gait; eq. 8's velocity pull on Oc1 alone,
-    // strong enough to lock that fast, set Oc1 against Oc2/Oc3 and made avatars step back).
+    // transition: every avatar covers more than 0.3 m in each second (a quarter of the walking
+    // pace; an avatar stepping back or stopping would not). The phase term moves the whole gait;
+    // eq. 8's velocity pull on Oc1 alone, strong enough to lock that fast, sets Oc1 against
+    // Oc2/Oc3.
     const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/lockstep-crowd.json");
     Simulation sim(*model_, s, *maps_);
     run(sim, 5);
@@ -263,7 +272,8 @@ class TestSimulation : public QObject {
     QVERIFY(m.sync_cycles && *m.sync_cycles <= 3);
     QCOMPARE(m.collisions, 0LL);
     QVERIFY(slowest > 0.3);
-    // The velocity coupling alone at the old strength (6/s, no phase term) takes longer.
+    // The velocity coupling alone (6/s, no phase term) takes longer than the 3 cycles above, or
+    // does not synchronise within the 12 s at all.
     Scenario v = s;
     v.couplings[0].strength = 6;
     v.couplings[0].phase_gain = 0;
@@ -277,7 +287,7 @@ class TestSimulation : public QObject {
     // Figures 6 and 7 as bundled, whole: no collision, every goal reached, and every avatar with
     // an emotion rule has switched by the end (meeting-emotions latches sad -> happy on meeting
     // another group; in crossing-groups happy and sad swap while the groups pass, and switch back
-    // once apart, so there the switch is looked for during the run). Closest 0.89 and 0.80 m;
+    // once apart, so there the switch is looked for during the run: mu above 0.9 at some time).
     // perturbedStartsStillAvoid checks that this is not luck of the last bits.
     for (const char* name : {"meeting-emotions", "crossing-groups"}) {
       const Scenario s = load_scenario(std::string(SYNERGY_RESOURCES_DIR "/scenarios/") + name + ".json");
@@ -299,9 +309,8 @@ class TestSimulation : public QObject {
   void perturbedStartsStillAvoid() {
     // The same two scenarios started slightly differently (synergy bench avoidance: new random
     // start phases, every start moved by up to 0.3 m along x and y): still no collision and
-    // every goal. Without the give-way and reciprocal-side rules, 13 and 7 of 60 such runs
-    // collided (docs/scenarios.md); a rounding difference between builds was enough to make
-    // meeting-emotions collide.
+    // every goal (docs/scenarios.md has synergy bench avoidance's figures with and without the
+    // give-way and reciprocal-side rules).
     for (const char* name : {"meeting-emotions", "crossing-groups"}) {
       const Scenario base = load_scenario(std::string(SYNERGY_RESOURCES_DIR "/scenarios/") + name + ".json");
       double worst = 1e9;
@@ -328,14 +337,14 @@ class TestSimulation : public QObject {
       QVERIFY(d.cwiseAbs().maxCoeff() <= 0.3);
       largest = std::max(largest, d.cwiseAbs().maxCoeff());
     }
-    QVERIFY(largest > 0.01);
+    QVERIFY(largest > 0.01);  // and does move them (draws up to 0.3 m: some exceed 1 cm)
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, perturbed_scenario(base, 1, -0.1));
   }
 
   void pairingRulesCanBeSwitchedOff() {
     // "give_way": false and "reciprocal_sides": false in the scenario file do what the
-    // NavigationParams flags do: the navigation without the two rules (bundled meeting-emotions:
-    // closest 0.81 m without them, 1.00 m with).
+    // NavigationParams flags do: the same run either way, and one that differs from the run
+    // with the rules (the closest distance by more than 5 cm, so the rules did act).
     Scenario file = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
     const Scenario with_rules = file;
     file.give_way = false;
@@ -358,7 +367,7 @@ class TestSimulation : public QObject {
   void circleSwapOfAHundredArrives() {
     // The bundled circle-swap with 100 avatars (synergy simulate circle-swap.json --avatars 100:
     // 1.5 m apart on the circle, the generated duration): at least 95 % reach the opposite
-    // point, as the issue asks of 1,000 (docs/scenarios.md: 1000/1000).
+    // point within it (circle_swap_duration_s sizes it for that).
     const std::string file = SYNERGY_RESOURCES_DIR "/scenarios/circle-swap.json";
     const Scenario s = with_avatar_count(load_scenario(file), 100, file);
     Simulation sim(*model_, s, *maps_);
@@ -378,6 +387,8 @@ class TestSimulation : public QObject {
     QCOMPARE(sim.style_from(0), std::string("sad"));
     QCOMPARE(sim.style_to(0), std::string("happy"));
     run(sim, 14);
+    // mu follows g(d) through a low-pass of a few gait cycles: within 10 % of the switched style
+    // after 14 s, and within 5 % of the override 6 s after it.
     QVERIFY2(sim.emotion(0) > 0.9 && sim.emotion(1) > 0.9, qPrintable(QString::number(sim.emotion(0))));
     sim.set_emotion_override(0, 0.0);
     run(sim, 6);
@@ -400,7 +411,8 @@ class TestSimulation : public QObject {
     sim.set_emotion_override(0, 1.0);
     run(sim, 6);
     QVERIFY(sim.emotion(0) > 0.95);
-    // The gait period follows the morph: sad walks slower (1.66 s captured) than happy.
+    // The gait period follows the morph: sad's captured cycle is longer than happy's (by more
+    // than 0.1 s in the bundled model).
     QVERIFY2(sim.cycle_s(0) > happy_cycle + 0.1, qPrintable(QString("%1 vs %2").arg(sim.cycle_s(0)).arg(happy_cycle)));
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, sim.set_styles(0, "happy", "no-such-style"));
     QCOMPARE(sim.style_to(0), std::string("sad"));
@@ -428,9 +440,13 @@ class TestSimulation : public QObject {
     s.avatars[1].scale = 0.8;
     Simulation sim(*model_, s, *maps_);
     CrowdRecorder rec(sim, 4, 100);
+    std::vector<Eigen::Vector3d> last_recorded(2);
     for (int k = 0; k < 120; ++k) {
       sim.step(1);
       rec.record(sim);
+      // Every 4th call is recorded: the 30th and last frame is the call after step 117.
+      if (k == 116)
+        for (int a = 0; a < 2; ++a) last_recorded[static_cast<size_t>(a)] = sim.pose(a).positions[static_cast<size_t>(model_->pelvis)];
     }
     QTemporaryDir dir;
     rec.write(sim, dir.path().toStdString() + "/out");
@@ -440,8 +456,10 @@ class TestSimulation : public QObject {
       QCOMPARE(c.joint_count(), static_cast<int>(model_->skeleton.joints.size()));
       Pose p;
       forward_kinematics(c, c.frame_count() - 1, p);
-      // The last recorded frame is step 117; compare its root with the path the figure walked.
-      QVERIFY(p.positions[static_cast<size_t>(model_->pelvis)].norm() > 0);
+      // The file's last frame puts the pelvis where the simulation had it after step 117, to
+      // the BVH text's precision (as the single-frame check below).
+      const double off = (p.positions[static_cast<size_t>(model_->pelvis)] - last_recorded[static_cast<size_t>(a)]).norm();
+      QVERIFY2(off < 0.01, qPrintable(QString("avatar %1: pelvis %2 units off").arg(a).arg(off)));
     }
     // The last frame of a re-imported clip equals the simulation's pose (recorded after the
     // final step when the step count is a multiple of the recording interval plus one).

@@ -285,8 +285,8 @@ class TestBvh : public QObject {
     } catch (const MocapError& e) {
       QVERIFY(std::string(e.what()).find("is a directory") != std::string::npos);
     }
-    // A named pipe nobody writes to: refused at once, not waited on (it used to hang every
-    // loader in open()).
+    // A named pipe nobody writes to: refused at once, not waited on (open() on a FIFO would
+    // block every loader).
     QTemporaryDir dir;
     const std::string fifo = dir.filePath("pipe.bvh").toStdString();
     QCOMPARE(::mkfifo(fifo.c_str(), 0600), 0);

@@ -142,7 +142,7 @@ class TestPropagation : public QObject {
     const Walk w = walk("sad", 4);
     QVERIFY2(w.worst_slide < 0.05, qPrintable(QString::number(w.worst_slide)));
     // The figure's lowest point is on the floor. The bundled skeleton has a ROOT at the origin
-    // above the hips; it is not part of the figure and used to hold it up (7 cm for giant).
+    // above the hips; it is not part of the figure and must not hold it up.
     QVERIFY2(plain.worst_floor < 1e-6, qPrintable(QString::number(plain.worst_floor)));
     QVERIFY2(w.worst_floor < 1e-6, qPrintable(QString::number(w.worst_floor)));
     QVERIFY2(walk("giant", 3).worst_floor < 1e-6, "giant floats");
@@ -154,7 +154,7 @@ class TestPropagation : public QObject {
   }
 
   void lockedFeetDoNotSlide() {
-    // Issue 4's foot skate: in double support the foot that is not held slid wherever the
+    // Foot skate: without the lock, in double support the foot that is not held slides wherever the
     // 3-source legs do not keep the captured distance between the feet. Locked by IK, the
     // feet on the floor stay put, and the legs move no faster than without the lock. Some styles
     // hardly slide without the lock (sad: 0.00 cm/s); the lock must halve the slide of those

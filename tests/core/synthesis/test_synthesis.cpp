@@ -32,7 +32,7 @@ class TestSynthesis : public QObject {
   }
 
   void perturbedOscillatorsReturnSmoothly() {
-    // Issue 4: oscillators pushed 30 % off their cycle return to it, and the joint angles stay
+    // Oscillators pushed 30 % off their cycle return to it, and the joint angles stay
     // smooth on the way, at the capture's frame rate. The maps depend on the phase and only a
     // little on the radius within their annulus, so the kick itself makes no jump; returning
     // to the cycle the oscillators run fast for a while, so the joints step a little more than
