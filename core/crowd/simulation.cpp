@@ -53,6 +53,11 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
   if (scenario_.give_way) nav.give_way = *scenario_.give_way;
   if (scenario_.reciprocal_sides) nav.reciprocal_sides = *scenario_.reciprocal_sides;
   s_ = make_crowd_state({model_, feet_, maps_, scenario_, options_.drive}, options_);
+  // The start is drawn posed (a pose at the start state, not a step).
+  const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_};
+  for_chunks(1, [&](int begin, int end, int t) {
+    pose_in_place(s_, context, *scratch_[static_cast<size_t>(t)], begin, end);
+  });
   measure(s_, options_.sync_threshold_rad, false);
 }
 

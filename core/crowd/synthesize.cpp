@@ -27,36 +27,53 @@ void SynthesisScratch::fit(const Model& model, const StyleMix& any_mix) {
   blends.fit(any_mix);
 }
 
-void synthesize(CrowdState& s, const SynthesisContext& c, SynthesisScratch& sc, int begin, int end) {
+namespace {
+
+// The joint signals of avatars [g, g + count) into the scratch and their pose requests; writes
+// omega0 and cycle_s only when `step` (the start pose leaves the state as it is).
+void group_signals(CrowdState& s, const SynthesisContext& c, SynthesisScratch& sc, int g, int count, bool step) {
   const StyleTable& st = s.styles;
   const auto at = [](int k) { return static_cast<size_t>(k); };
   const StyleMix& L = st.mixes[at(st.left)];
   const StyleMix& R = st.mixes[at(st.right)];
-  for (int g = begin; g < end; g += kPoseLanes) {
-    const int count = std::min(kPoseLanes, end - g);
-    // The group's mixes and joint signals.
-    for (int l = 0; l < count; ++l) {
-      const size_t i = at(g + l);
-      const size_t ia = at(s.style_a[i]), ib = at(s.style_b[i]);
-      const StyleMix& A = st.mixes[ia];
-      const StyleMix& B = st.mixes[ib];
-      const double mu = s.mu[i];
-      const double beta = (1 - mu) * st.beta[ia] + mu * st.beta[ib];
-      const std::array<double, 4> k = mix_coefficients(mu, beta, s.turn[i]);
-      StyleMix& mix = sc.blends.get(static_cast<int>(ia), static_cast<int>(ib), k,
-                                    [&](StyleMix& out) { blend_mixes(A, B, L, R, k, out); });
-      const double omega_mix = k[0] * A.omega0 + k[1] * B.omega0 + k[2] * L.omega0 + k[3] * R.omega0;
-      const double period_mix = k[0] * st.period_s[ia] + k[1] * st.period_s[ib] + k[2] * st.period_s[at(st.left)] +
-                                k[3] * st.period_s[at(st.right)];
-      const double omega =
-          omega_mix * s.speed[i] * s.social.follow_scale[i] * s.social.phase_scale[i] * s.speed_scale[i];
-      mix.omega0 = omega;  // the maps' input scale for this avatar (not part of the blend's key)
+  for (int l = 0; l < count; ++l) {
+    const size_t i = at(g + l);
+    const size_t ia = at(s.style_a[i]), ib = at(s.style_b[i]);
+    const StyleMix& A = st.mixes[ia];
+    const StyleMix& B = st.mixes[ib];
+    const double mu = s.mu[i];
+    const double beta = (1 - mu) * st.beta[ia] + mu * st.beta[ib];
+    const std::array<double, 4> k = mix_coefficients(mu, beta, s.turn[i]);
+    StyleMix& mix = sc.blends.get(static_cast<int>(ia), static_cast<int>(ib), k,
+                                  [&](StyleMix& out) { blend_mixes(A, B, L, R, k, out); });
+    const double omega_mix = k[0] * A.omega0 + k[1] * B.omega0 + k[2] * L.omega0 + k[3] * R.omega0;
+    const double period_mix = k[0] * st.period_s[ia] + k[1] * st.period_s[ib] + k[2] * st.period_s[at(st.left)] +
+                              k[3] * st.period_s[at(st.right)];
+    const double omega =
+        omega_mix * s.speed[i] * s.social.follow_scale[i] * s.social.phase_scale[i] * s.speed_scale[i];
+    mix.omega0 = omega;  // the maps' input scale for this avatar (not part of the blend's key)
+    if (step) {
       s.omega0[i] = omega;
       s.cycle_s[i] = period_mix * omega_mix / omega;
-      for (size_t j = 0; j < 3; ++j) sc.states[j] = s.oscillators[i][j];
-      joint_signals_table(c.maps, mix, sc.states, sc.signals[at(l)], sc.maps);
-      sc.group[at(l)] = {&sc.signals[at(l)], s.propagation[i].ground, s.propagation[i].heading_rad, g + l, &s.poses[i]};
     }
+    for (size_t j = 0; j < 3; ++j) sc.states[j] = s.oscillators[i][j];
+    joint_signals_table(c.maps, mix, sc.states, sc.signals[at(l)], sc.maps);
+    sc.group[at(l)] = {&sc.signals[at(l)], s.propagation[i].ground, s.propagation[i].heading_rad, g + l, &s.poses[i]};
+  }
+}
+
+void scale_pose(Pose& pose, double k) {
+  if (k != 1)
+    for (auto& q : pose.positions) q *= k;
+}
+
+}  // namespace
+
+void synthesize(CrowdState& s, const SynthesisContext& c, SynthesisScratch& sc, int begin, int end) {
+  const auto at = [](int k) { return static_cast<size_t>(k); };
+  for (int g = begin; g < end; g += kPoseLanes) {
+    const int count = std::min(kPoseLanes, end - g);
+    group_signals(s, c, sc, g, count, true);
     // Their poses at once (the same numbers as one at a time: synthesis/pose_batch.h).
     pose_frames(c.model, std::span(sc.group.data(), at(count)), s.frames);
     // Each one's propagation, oscillators and motion.
@@ -64,8 +81,7 @@ void synthesize(CrowdState& s, const SynthesisContext& c, SynthesisScratch& sc, 
       const size_t i = at(a);
       propagate_posed(c.model, c.feet, s.propagation[i], s.frames, a, s.poses[i]);
       const double k = s.scale[i];
-      if (k != 1)
-        for (auto& q : s.poses[i].positions) q *= k;
+      scale_pose(s.poses[i], k);
       const VdpParams vp{c.drive.lambda, c.drive.k, s.omega0[i]};
       s.oscillators[i] = c.guard.step(s.oscillators[i], {vp, vp, vp}, s.alpha[i], s.dt_s, {s.social.oc1_force[i], 0, 0});
       // Root on the floor in metres, and its velocity low-passed over half a cycle (eq. 13 uses
@@ -74,6 +90,20 @@ void synthesize(CrowdState& s, const SynthesisContext& c, SynthesisScratch& sc, 
       const Eigen::Vector2d v = (next - s.position_m[i]) / s.dt_s;
       s.next_position_m[i] = next;
       s.velocity_m_s[i] = low_pass<Eigen::Vector2d>(s.velocity_m_s[i], v, 0.5 * s.cycle_s[i], s.dt_s);
+    }
+  }
+}
+
+void pose_in_place(CrowdState& s, const SynthesisContext& c, SynthesisScratch& sc, int begin, int end) {
+  for (int g = begin; g < end; g += kPoseLanes) {
+    const int count = std::min(kPoseLanes, end - g);
+    group_signals(s, c, sc, g, count, false);
+    pose_frames(c.model, std::span(sc.group.data(), static_cast<size_t>(count)), s.frames);
+    for (int a = g; a < g + count; ++a) {
+      const size_t i = static_cast<size_t>(a);
+      PropagationState copy = s.propagation[i];
+      propagate_posed(c.model, c.feet, copy, s.frames, a, s.poses[i]);
+      scale_pose(s.poses[i], s.scale[i]);
     }
   }
 }

@@ -54,4 +54,10 @@ struct alignas(64) SynthesisScratch {
 // One step of the avatars in [begin, end), in groups of kPoseLanes.
 void synthesize(CrowdState& s, const SynthesisContext& c, SynthesisScratch& scratch, int begin, int end);
 
+// The poses of the avatars in [begin, end) at their present state, without a step: each figure
+// posed from its oscillators' present phase and placed at its floor position and heading as
+// its next step would place it. Only poses and frames change (the propagation runs on a copy),
+// so the steps after it are exactly as without it. Simulation poses the start this way.
+void pose_in_place(CrowdState& s, const SynthesisContext& c, SynthesisScratch& scratch, int begin, int end);
+
 }  // namespace synergy

@@ -84,6 +84,32 @@ class TestCrowd : public QObject {
     QVERIFY(different_phase > 250);
   }
 
+  void startIsPosedWhereTheAvatarStands() {
+    // Before any step every figure stands posed at its start (what the studio and a video's
+    // first frame show): the pose its first step draws, to the bit, when nothing steers it
+    // (interaction off: the first step changes no morph before posing). 7 avatars: a whole
+    // group of poses and a partial one.
+    const Model m = load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json");
+    const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style("normal")));
+    SimulationOptions options;
+    options.interaction = false;
+    const Scenario grid = walking_grid_scenario({"happy", "sad", "normal"}, 7, 1.5, 11);
+    Simulation crowd(m, grid, maps, options);
+    std::vector<Pose> start;
+    for (int a = 0; a < crowd.size(); ++a) start.push_back(crowd.pose(a));
+    crowd.step(1);
+    for (int a = 0; a < crowd.size(); ++a) {
+      QVERIFY2(start[static_cast<size_t>(a)].positions == crowd.pose(a).positions, qPrintable(QString::number(a)));
+      // Posed where it stands: the pelvis above its start on the floor (the two floor axes of
+      // the model, which is Y up), not at the origin.
+      const Eigen::Vector3d pelvis = start[static_cast<size_t>(a)].positions[static_cast<size_t>(m.pelvis)];
+      QVERIFY(pelvis.allFinite());
+      QVERIFY(pelvis(m.up_axis) > 0.5 * m.hip_height);
+    }
+    // That the start pose leaves the steps as they were is test_golden's: its outputs were
+    // recorded without it.
+  }
+
   void avatarsWalkAsOneFigureStepsAlone() {
     // Without interaction each avatar of the runtime (posed four at a time, synthesis/
     // pose_batch.h) walks exactly as one figure stepped alone through propagate_frame with its
