@@ -60,6 +60,9 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   buttons->addWidget(play_);
   buttons->addWidget(step_);
   buttons->addWidget(reset_);
+  auto* loop = new QCheckBox(tr("loop"), scene_box);
+  loop->setToolTip(tr("Start the scenario over at its duration (otherwise the scene pauses there)"));
+  buttons->addWidget(loop);
   scene_form->addRow(buttons);
   sim_speed_ = make_slider(scene_box);
   sim_speed_label_ = new QLabel(scene_box);
@@ -152,6 +155,7 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   connect(trails, &QCheckBox::toggled, this, &ControlPanel::trailsToggled);
   connect(aa, &QCheckBox::toggled, this, &ControlPanel::antiAliasingToggled);
   connect(follow, &QCheckBox::toggled, this, &ControlPanel::followToggled);
+  connect(loop, &QCheckBox::toggled, this, &ControlPanel::loopToggled);
   connect(camera, &QPushButton::clicked, this, &ControlPanel::resetCameraRequested);
   connect(emotion_on_, &QCheckBox::toggled, this, &ControlPanel::applyEmotion);
   connect(emotion_, &QSlider::valueChanged, this, [this] {

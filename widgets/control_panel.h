@@ -53,6 +53,7 @@ class ControlPanel : public QWidget {
   void trailsToggled(bool on);
   void antiAliasingToggled(bool on);
   void followToggled(bool on);
+  void loopToggled(bool on);
   void resetCameraRequested();
 
  private:

@@ -33,8 +33,13 @@ void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
   if (selected_ >= sim_->size()) selected_ = 0;
   coupling_on_ = sim_->coupling_on();
   applySettings();
-  if (scene_) setup_scene(*scene_, *sim_, skeleton_);
+  if (scene_) {
+    setup_scene(*scene_, *sim_, skeleton_);
+    scene_->clearTrails();
+  }
   backlog_s_ = 0;
+  ran_past_end_ = false;
+  view_time_s_ = -1;
   pushFrame();
   Q_EMIT started();
 }
@@ -48,8 +53,13 @@ void SceneDriver::applySettings() {
   if (coupling_touched_) sim_->set_coupling(coupling_on_);
 }
 
+bool SceneDriver::atEnd() const {
+  return sim_ && sim_->time_s() >= scenario_.duration_s - 0.5 * sim_->dt_s();
+}
+
 void SceneDriver::play() {
   if (!sim_) return;
+  if (atEnd()) ran_past_end_ = true;
   clock_.restart();
   backlog_s_ = 0;
   timer_.start();
@@ -153,10 +163,26 @@ void SceneDriver::advance(double seconds) {
   backlog_s_ += seconds;
   const double dt = sim_->dt_s();
   int steps = 0;
+  bool ended = false;
   while (backlog_s_ >= dt * 0.999) {
     sim_->step(threads_);
     backlog_s_ -= dt;
     ++steps;
+    if (!ran_past_end_ && atEnd()) {
+      ended = true;
+      break;
+    }
+  }
+  if (ended) {
+    backlog_s_ = 0;
+    if (looping_) {
+      const bool was_playing = playing();
+      reset();
+      if (was_playing && !playing()) play();
+      return;
+    }
+    pause();
+    ran_past_end_ = true;  // a step or Play from here runs on
   }
   rate_steps_ += steps;
   if (rate_clock_.elapsed() >= 1000) {
@@ -167,12 +193,16 @@ void SceneDriver::advance(double seconds) {
   if (steps == 0) return;
   pushFrame();
   Q_EMIT stepped();
+  if (ended) Q_EMIT finished();
 }
 
 void SceneDriver::pushFrame() {
   if (!sim_ || !scene_) return;
   fill_figures(*sim_, *data_.model, skeleton_, units_per_m_, positions_, colours_);
   scene_->setFigures(positions_, colours_);
+  const double now = sim_->time_s();
+  scene_->updateView(view_time_s_ < 0 ? 0 : now - view_time_s_);
+  view_time_s_ = now;
 }
 
 }  // namespace synergy

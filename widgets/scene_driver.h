@@ -43,6 +43,11 @@ class SceneDriver : public QObject {
   bool playing() const { return timer_.isActive(); }
   void stepOnce();  // one simulation step (while paused)
   void reset();     // the scenario from its start, keeping the live settings
+  // At the scenario's duration the scene pauses (finished()); with looping it starts over
+  // instead. Play after the end runs on past it.
+  void setLooping(bool on) { looping_ = on; }
+  bool looping() const { return looping_; }
+  bool atEnd() const;
   // Simulated seconds per wall-clock second.
   void setSpeedFactor(double factor);
   double speedFactor() const { return speed_factor_; }
@@ -76,6 +81,7 @@ class SceneDriver : public QObject {
  Q_SIGNALS:
   void started();
   void stepped();  // after every tick that advanced the simulation
+  void finished();  // the scenario's duration was reached and the scene paused
   void error(const QString& message);
 
  private:
@@ -92,6 +98,9 @@ class SceneDriver : public QObject {
   QTimer timer_;
   QElapsedTimer clock_;
   double backlog_s_ = 0;
+  bool looping_ = false;
+  bool ran_past_end_ = false;  // played on after the end: do not pause there again
+  double view_time_s_ = -1;    // simulated time of the last camera update (< 0: jump to it)
   double speed_factor_ = 1;
   int threads_ = 2;
   int selected_ = 0;

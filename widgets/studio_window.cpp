@@ -218,8 +218,22 @@ void StudioWindow::buildDocks() {
     scene_->setSelected(driver_->selected());
   });
   connect(controls_, &ControlPanel::resetCameraRequested, this, [this] {
+    scene_->setFramingCrowd(true);
     scene_->resetCamera();
+    scene_->updateView(0);
     view_->requestRender();
+  });
+  // The camera frames the crowd until the user moves it; Reset view frames it again.
+  connect(view_, &VtkView::cameraMoved, this, [this] {
+    if (scene_->framingCrowd() && scene_->followed() < 0)
+      report(tr("Camera moved by hand: it stays where you put it (Reset view frames the crowd again)"));
+    scene_->setFramingCrowd(false);
+  });
+  connect(controls_, &ControlPanel::loopToggled, this, [this](bool on) { driver_->setLooping(on); });
+  connect(driver_, &SceneDriver::finished, this, [this] {
+    controls_->refresh();
+    report(tr("Scenario ended at %1 s (its duration): Play runs on past it, Reset starts it over; tick loop to "
+              "repeat it").arg(driver_->scenario().duration_s));
   });
 }
 

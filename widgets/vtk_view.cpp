@@ -180,7 +180,11 @@ void VtkView::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void VtkView::mouseMoveEvent(QMouseEvent* event) {
-  if ((event->position().toPoint() - press_position_).manhattanLength() > 3) dragged_ = true;
+  if (event->buttons() != Qt::NoButton && !dragged_ &&
+      (event->position().toPoint() - press_position_).manhattanLength() > 3) {
+    dragged_ = true;
+    Q_EMIT cameraMoved();
+  }
   forwardMouse(event, vtkCommand::MouseMoveEvent);
 }
 
@@ -190,6 +194,7 @@ void VtkView::wheelEvent(QWheelEvent* event) {
   interactor_->SetEventInformation(static_cast<int>(p.x() * ratio),
                                    static_cast<int>((height() - p.y() - 1) * ratio));
   const int delta = event->angleDelta().y();
+  if (delta != 0) Q_EMIT cameraMoved();
   if (delta > 0) interactor_->InvokeEvent(vtkCommand::MouseWheelForwardEvent, event);
   if (delta < 0) interactor_->InvokeEvent(vtkCommand::MouseWheelBackwardEvent, event);
   event->accept();

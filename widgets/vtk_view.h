@@ -47,6 +47,8 @@ class VtkView : public QOpenGLWidget {
   void clicked(QPoint position);
   // Emitted after every painted frame.
   void framePainted();
+  // The user moved the camera (a drag with any button, or the wheel).
+  void cameraMoved();
 
  protected:
   void initializeGL() override;

@@ -1,5 +1,6 @@
 #include "render/crowd_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vtkActor.h>
@@ -200,6 +201,92 @@ void CrowdScene::setFigures(const std::vector<Eigen::Vector3f>& positions,
   }
 }
 
+void CrowdScene::setFollowed(int avatar) {
+  followed_ = (avatar >= 0 && avatar < avatars_) ? avatar : -1;
+  if (followed_ < 0) return;
+  // Bring the avatar into the centre of the view at once: it may be off screen.
+  const Eigen::Vector3f now = roots_[static_cast<size_t>(followed_)];
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  double p[3], f[3];
+  camera->GetPosition(p);
+  camera->GetFocalPoint(f);
+  const double dx = now.x() - f[0], dz = now.z() - f[2];
+  camera->SetPosition(p[0] + dx, p[1], p[2] + dz);
+  camera->SetFocalPoint(f[0] + dx, f[1], f[2] + dz);
+  renderer_->ResetCameraClippingRange();
+  last_followed_ = now;
+}
+
+void CrowdScene::updateView(double dt_s) {
+  if (!framing_ || followed_ >= 0 || avatars_ == 0) return;
+  // The roots' spread on the floor (non-finite roots are not drawn either).
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (const Eigen::Vector3f& r : roots_) {
+    if (!r.allFinite()) continue;
+    lo = lo.cwiseMin(Eigen::Vector2d(r.x(), r.z()));
+    hi = hi.cwiseMax(Eigen::Vector2d(r.x(), r.z()));
+  }
+  if (lo.x() > hi.x()) return;
+  const Eigen::Vector2d centre = 0.5 * (lo + hi);
+  double spread = 0;
+  for (const Eigen::Vector3f& r : roots_)
+    if (r.allFinite()) spread = std::max(spread, (Eigen::Vector2d(r.x(), r.z()) - centre).norm());
+  // A body's margin around every root: half a metre sideways, from the feet to the head.
+  constexpr double kFocusHeight = 0.8;
+  const double radius = std::hypot(spread + 0.5, 1.0);
+
+  // Floor under the crowd: grown (never shrunk) when someone comes within 2 m of its edge.
+  const double reach = (hi - floor_centre_).cwiseMax(floor_centre_ - lo).maxCoeff();
+  if (reach > floor_half_size_ - 2) {
+    const Eigen::Vector2d flo = lo.cwiseMin(floor_centre_ - Eigen::Vector2d::Constant(floor_half_size_));
+    const Eigen::Vector2d fhi = hi.cwiseMax(floor_centre_ + Eigen::Vector2d::Constant(floor_half_size_));
+    setFloor(0.5 * (flo + fhi), std::ceil(0.5 * (fhi - flo).maxCoeff() + 6), floor_cell_);
+  }
+
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  double p[3], f[3];
+  camera->GetPosition(p);
+  camera->GetFocalPoint(f);
+  Eigen::Vector3d focal(f[0], f[1], f[2]), back(p[0] - f[0], p[1] - f[1], p[2] - f[2]);
+  double distance = back.norm();
+  if (!(distance > 0)) return;
+  back /= distance;
+  // The narrower of the two view angles must hold the sphere.
+  const double half_v = 0.5 * camera->GetViewAngle() * M_PI / 180;
+  const double aspect = renderer_->GetTiledAspectRatio();
+  const double half = std::min(half_v, std::atan(std::tan(half_v) * (aspect > 0 ? aspect : 1)));
+  const Eigen::Vector3d sphere_centre(centre.x(), kFocusHeight, centre.y());
+  const auto ease = [dt_s](double tau) { return dt_s <= 0 ? 1.0 : 1 - std::exp(-dt_s / tau); };
+  focal += (sphere_centre - focal) * ease(0.3);
+  // Seen from the (lagging) focal point the sphere reaches out to radius + the lag; it must fit
+  // within 90 % of the view. Outward at once (nobody leaves the picture), inward over seconds.
+  const double wanted = 1.1 * (radius + (sphere_centre - focal).norm()) / std::sin(half);
+  distance = wanted > distance ? wanted : distance + (wanted - distance) * ease(2.0);
+  const Eigen::Vector3d position = focal + back * distance;
+  camera->SetFocalPoint(focal.data());
+  camera->SetPosition(position.data());
+  renderer_->ResetCameraClippingRange();
+}
+
+std::vector<Eigen::Vector3f> CrowdScene::trail(int avatar) const {
+  std::vector<Eigen::Vector3f> out;
+  if (avatar < 0 || avatar >= avatars_ || trail_length_ == 0) return out;
+  const size_t len = static_cast<size_t>(trail_length_);
+  for (int k = 0; k < trail_filled_; ++k) {
+    const int slot = (trail_head_ - trail_filled_ + k + 2 * trail_length_) % trail_length_;
+    out.push_back(trail_[static_cast<size_t>(avatar) * len + static_cast<size_t>(slot)]);
+  }
+  return out;
+}
+
+void CrowdScene::clearTrails() {
+  std::fill(trail_.begin(), trail_.end(), Eigen::Vector3f::Zero());
+  trail_head_ = 0;
+  trail_filled_ = 0;
+  vtk_->trails->Initialize();
+  vtk_->trails->Modified();
+}
+
 void CrowdScene::setSelected(int avatar) {
   selected_ = (avatar >= 0 && avatar < avatars_) ? avatar : -1;
   if (followed_ >= 0 && selected_ >= 0) {
@@ -270,6 +357,7 @@ void CrowdScene::setObstacles(const std::vector<SceneCircle>& obstacles) {
 void CrowdScene::setFloor(const Eigen::Vector2d& centre, double half_size_m, double cell_m) {
   floor_centre_ = centre;
   floor_half_size_ = half_size_m;
+  floor_cell_ = cell_m;
   const double x0 = centre.x() - half_size_m, x1 = centre.x() + half_size_m;
   const double z0 = centre.y() - half_size_m, z1 = centre.y() + half_size_m;
   vtkNew<vtkPoints> quad;

@@ -48,9 +48,13 @@ class CrowdScene {
   // Trails: the last `length` root positions of every avatar (0 = off).
   void setTrailLength(int length);
   int trailLength() const { return trail_length_; }
+  // Avatar a's trail, oldest point first (floor positions at the trail's height).
+  std::vector<Eigen::Vector3f> trail(int avatar) const;
 
   // Floor of +-half_size metres around the centre, grid lines every `cell` metres.
   void setFloor(const Eigen::Vector2d& centre, double half_size_m, double cell_m = 1.0);
+  Eigen::Vector2d floorCentre() const { return floor_centre_; }
+  double floorHalfSize() const { return floor_half_size_; }
 
   // Where the camera looks by default: a floor circle (the crowd's start), seen obliquely.
   void setHome(const Eigen::Vector2d& centre, double radius_m);
@@ -58,9 +62,24 @@ class CrowdScene {
   void resetCamera();
   // A fixed home view instead: camera at `position` looking at `focal` (metres, Y up).
   void setHomeView(const Eigen::Vector3d& position, const Eigen::Vector3d& focal);
-  // Follows an avatar (keeps the camera's offset to its root); -1 stops following.
-  void setFollowed(int avatar) { followed_ = avatar; }
+  // Follows an avatar: the camera first moves (keeping its direction and distance) so that the
+  // avatar's root is at the centre of the view, then keeps that offset as it walks; -1 stops
+  // following.
+  void setFollowed(int avatar);
   int followed() const { return followed_; }
+
+  // Framing the crowd (on by default): the camera keeps its direction of view (the user may
+  // orbit) while its focal point eases to the centre of the avatars' roots (over about 0.3 s)
+  // and its distance keeps a sphere around them (their floor spread plus a body's margin, plus
+  // the focal point's lag) within 90 % of the narrower view angle: outward at once, inward over
+  // a few seconds. The floor grows to stay under the crowd. Following an avatar takes
+  // precedence. `dt_s`: the time the scene moved on since the last call (0: straight to the
+  // framing).
+  void setFramingCrowd(bool on) { framing_ = on; }
+  bool framingCrowd() const { return framing_; }
+  void updateView(double dt_s);
+  // Clears every trail (after the avatars jumped, e.g. a restart of the scene).
+  void clearTrails();
 
   // The avatar whose root projects nearest to display point (x, y) (VTK display coordinates,
   // origin bottom-left), within `max_pixels`; -1 if none.
@@ -92,6 +111,8 @@ class CrowdScene {
   std::vector<Eigen::Vector2d> goals_;
   std::vector<SceneCircle> obstacles_;
 
+  bool framing_ = true;
+
   int trail_length_ = 0;
   int trail_head_ = 0;
   int trail_filled_ = 0;
@@ -103,6 +124,7 @@ class CrowdScene {
   Eigen::Vector3d home_position_{0, 0, 0}, home_focal_{0, 0, 0};
   Eigen::Vector2d floor_centre_{0, 0};
   double floor_half_size_ = 10;
+  double floor_cell_ = 1;
 };
 
 }  // namespace synergy

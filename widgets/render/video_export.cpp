@@ -103,6 +103,7 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
       }
       fill_figures(sim, *data.model, skeleton, units_per_m, positions, colours);
       scene.setFigures(positions, colours);
+      scene.updateView(f > 0 ? frame_s : 0);  // the crowd stays in frame
       window->Render();
       if (!window->GetPixelData(0, 0, settings.width - 1, settings.height - 1, 0, pixels))
         throw std::runtime_error(settings.path + ": cannot read the rendered frame back");
