@@ -4,6 +4,7 @@
 #include <QComboBox>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -47,6 +48,7 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
 
   auto* scene_box = new QGroupBox(tr("Scene"), this);
   auto* scene_form = new QFormLayout(scene_box);
+  scene_form->setRowWrapPolicy(QFormLayout::WrapLongRows);  // labels above their fields when narrow
   scenario_ = new QComboBox(scene_box);
   scene_form->addRow(tr("Scenario"), scenario_);
   avatars_ = new QSpinBox(scene_box);
@@ -68,21 +70,22 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   sim_speed_label_ = new QLabel(scene_box);
   sim_speed_->setValue(to_position(std::log2(1.0), -3, 2));
   scene_form->addRow(tr("Sim speed"), with_label(sim_speed_, sim_speed_label_, scene_box));
-  auto* view_row = new QHBoxLayout;
+  auto* view_row = new QGridLayout;  // two rows of two: fits a narrow dock
   auto* trails = new QCheckBox(tr("trails"), scene_box);
   auto* aa = new QCheckBox(tr("anti-aliasing"), scene_box);
   auto* follow = new QCheckBox(tr("follow"), scene_box);
   follow->setToolTip(tr("Camera follows the selected avatar"));
   auto* camera = new QPushButton(tr("Reset view"), scene_box);
-  view_row->addWidget(trails);
-  view_row->addWidget(aa);
-  view_row->addWidget(follow);
-  view_row->addWidget(camera);
+  view_row->addWidget(trails, 0, 0);
+  view_row->addWidget(follow, 0, 1);
+  view_row->addWidget(aa, 1, 0);
+  view_row->addWidget(camera, 1, 1);
   scene_form->addRow(view_row);
   layout->addWidget(scene_box);
 
   auto* method_box = new QGroupBox(tr("Synergies and oscillators"), this);
   auto* form = new QFormLayout(method_box);
+  form->setRowWrapPolicy(QFormLayout::WrapLongRows);
   auto* target_row = new QHBoxLayout;
   all_ = new QRadioButton(tr("all avatars"), method_box);
   selected_ = new QRadioButton(tr("selected"), method_box);
@@ -123,7 +126,8 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   alpha_->setValue(to_position(driver_->alpha(), 0, kAlphaMax));
   form->addRow(tr("α within avatar"), with_label(alpha_, alpha_label_, method_box));
 
-  lockstep_ = new QCheckBox(tr("lock-step (couple Oc1 between avatars)"), method_box);
+  lockstep_ = new QCheckBox(tr("lock-step (couple Oc1)"), method_box);
+  lockstep_->setToolTip(tr("Couple the Oc1 oscillators of the avatars of each group (section 3.3)"));
   form->addRow(tr("Between avatars"), lockstep_);
   coupling_ = make_slider(method_box);
   coupling_label_ = new QLabel(method_box);

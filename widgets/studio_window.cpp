@@ -1,5 +1,7 @@
 #include "studio_window.h"
 
+#include <algorithm>
+
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
@@ -22,6 +24,7 @@
 #include <QPushButton>
 #include <QHBoxLayout>
 #include <QVBoxLayout>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSpinBox>
 #include <QStatusBar>
@@ -106,7 +109,8 @@ StudioWindow::StudioWindow(const StudioOptions& options, QWidget* parent)
   QSettings settings;
   if (options_.restore_settings) {
     restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
-    restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+    // A saved layout is the user's: the docks keep it.
+    docks_sized_ = restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
   } else {
     resize(1280, 800);
   }
@@ -146,12 +150,49 @@ QStringList StudioWindow::bundledScenarios(QStringList* names) const {
   return paths;
 }
 
+namespace {
+
+// A side panel that scrolls when its dock is narrower (or lower) than the panel needs, so that
+// on a small screen nothing is clipped and the 3D view keeps its room.
+QScrollArea* scrolling(QWidget* panel, QWidget* parent) {
+  auto* area = new QScrollArea(parent);
+  area->setWidget(panel);
+  area->setWidgetResizable(true);
+  area->setFrameShape(QFrame::NoFrame);
+  area->setMinimumWidth(220);
+  area->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+  return area;
+}
+
+}  // namespace
+
+void StudioWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (docks_sized_) return;
+  docks_sized_ = true;
+  // Each side dock as wide as its panel needs (plus a scroll bar), at most 30 % of the window
+  // (the panel then scrolls), and the bottom row a quarter of its height: the 3D view keeps
+  // the middle at every size.
+  auto* inspect = findChild<QDockWidget*>(QStringLiteral("synergies"));
+  auto* controls = findChild<QDockWidget*>(QStringLiteral("controls"));
+  auto* portraits = findChild<QDockWidget*>(QStringLiteral("oscillators"));
+  const int w = width(), h = height();
+  const auto side = [w](QDockWidget* dock) {
+    const auto* area = qobject_cast<QScrollArea*>(dock->widget());
+    const int wanted = (area ? area->widget()->minimumSizeHint().width() : 300) + 24;
+    return std::clamp(wanted, 230, std::max(230, w * 3 / 10));
+  };
+  resizeDocks({inspect, controls}, {std::max(side(inspect), 430 * std::min(w, 1400) / 1400), side(controls)},
+              Qt::Horizontal);
+  resizeDocks({portraits}, {std::clamp(h / 4, 140, 210)}, Qt::Vertical);
+}
+
 void StudioWindow::buildDocks() {
   setDockNestingEnabled(true);
   controls_ = new ControlPanel(driver_, this);
   auto* controls_dock = new QDockWidget(tr("Controls"), this);
   controls_dock->setObjectName(QStringLiteral("controls"));
-  controls_dock->setWidget(controls_);
+  controls_dock->setWidget(scrolling(controls_, controls_dock));
   addDockWidget(Qt::RightDockWidgetArea, controls_dock);
 
   auto* tabs = new QTabWidget(this);
@@ -171,7 +212,7 @@ void StudioWindow::buildDocks() {
   tabs->setCurrentWidget(sources_);
   auto* inspect_dock = new QDockWidget(tr("Synergies"), this);
   inspect_dock->setObjectName(QStringLiteral("synergies"));
-  inspect_dock->setWidget(tabs);
+  inspect_dock->setWidget(scrolling(tabs, inspect_dock));
   addDockWidget(Qt::LeftDockWidgetArea, inspect_dock);
 
   portraits_ = new PhasePortraitPanel(this);
@@ -188,8 +229,7 @@ void StudioWindow::buildDocks() {
   message_dock->setWidget(messages_);
   addDockWidget(Qt::BottomDockWidgetArea, message_dock);
   splitDockWidget(portrait_dock, message_dock, Qt::Horizontal);
-  resizeDocks({inspect_dock, controls_dock}, {430, 330}, Qt::Horizontal);
-  resizeDocks({portrait_dock}, {210}, Qt::Vertical);
+
 
   for (PlotPanel* p : std::initializer_list<PlotPanel*>{sources_, delays_, weights_, vaf_, svr_, portraits_})
     connect(p, &PlotPanel::message, this, [this](const QString& m) { report(m); });

@@ -82,8 +82,10 @@ class StudioWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
 
  private:
+  bool docks_sized_ = false;  // the side docks sized to the window on first show
   void buildMenus();
   void buildDocks();
   void mapsTrained();
