@@ -232,9 +232,12 @@ void ControlPanel::showSelectedStyles() {
 }
 
 void ControlPanel::showRunningValues() {
-  const QSignalBlocker b1(alpha_), b2(coupling_);
+  const QSignalBlocker b1(alpha_), b2(coupling_), b3(omega_), b4(emotion_on_), b5(emotion_);
   alpha_->setValue(to_position(driver_->alpha(), 0, kAlphaMax));
   coupling_->setValue(to_position(driver_->couplingPhaseGain(), 0, kPhaseGainMax));
+  omega_->setValue(to_position(driver_->omegaScale(), kOmegaScaleMin, kOmegaScaleMax));
+  emotion_on_->setChecked(driver_->emotion().has_value());
+  if (driver_->emotion()) emotion_->setValue(to_position(*driver_->emotion(), 0, 1));
 }
 
 void ControlPanel::setScenarios(const QStringList& names, const QStringList& paths) {

@@ -31,7 +31,7 @@ void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
   sim_ = std::move(sim);
   skeleton_ = display_skeleton(*data_.model);
   if (selected_ >= sim_->size()) selected_ = 0;
-  coupling_on_ = sim_->coupling_on();
+  if (!coupling_touched_) coupling_on_ = sim_->coupling_on();
   applySettings();
   if (scene_) {
     setup_scene(*scene_, *sim_, skeleton_);
@@ -42,6 +42,24 @@ void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
   view_time_s_ = -1;
   pushFrame();
   Q_EMIT started();
+}
+
+void SceneDriver::forgetSettings() {
+  alpha_touched_ = false;
+  coupling_touched_ = false;
+  coupling_phase_gain_ = -1;
+  emotion_.reset();
+  omega_scale_ = 1;
+}
+
+void SceneDriver::restoreSettings(const Settings& s) {
+  alpha_ = s.alpha;
+  coupling_phase_gain_ = s.coupling_phase_gain;
+  omega_scale_ = s.omega_scale;
+  alpha_touched_ = s.alpha_touched;
+  coupling_on_ = s.coupling_on;
+  coupling_touched_ = s.coupling_touched;
+  emotion_ = s.emotion;
 }
 
 void SceneDriver::applySettings() {

@@ -31,7 +31,21 @@ class SceneDriver : public QObject {
 
   // Starts `scenario` with the model and maps (maps must be trained). Throws ScenarioError
   // (scenario does not fit the model) or std::exception from the simulation.
+  // The live settings the user changed (alpha, lock-step on/off, phase coupling gain, emotion
+  // override, omega0 scale) are applied to the new scene, as Reset and a new avatar count keep
+  // them; forgetSettings() first returns to the scenario's own (a different scenario).
   void start(const ModelData& data, const Scenario& scenario);
+  void forgetSettings();
+  // The remembered live settings, to put back (restoreSettings) if a new scenario fails.
+  struct Settings {
+    double alpha = 0.5, coupling_phase_gain = -1, omega_scale = 1;
+    bool alpha_touched = false, coupling_on = false, coupling_touched = false;
+    std::optional<double> emotion;
+  };
+  Settings settings() const {
+    return {alpha_, coupling_phase_gain_, omega_scale_, alpha_touched_, coupling_on_, coupling_touched_, emotion_};
+  }
+  void restoreSettings(const Settings& s);
   bool running() const { return sim_ != nullptr; }
   const Simulation* simulation() const { return sim_.get(); }
   const Scenario& scenario() const { return scenario_; }
@@ -108,7 +122,7 @@ class SceneDriver : public QObject {
   double coupling_phase_gain_ = -1;  // < 0: the scenario's own
   bool coupling_on_ = false;
   bool coupling_touched_ = false;
-  bool alpha_touched_ = false;  // the user set alpha: keep it over resets and scenarios  // the user switched coupling: keep it over resets
+  bool alpha_touched_ = false;  // the user set alpha: keep it until forgetSettings()
   std::optional<double> emotion_;
   double omega_scale_ = 1;
   std::vector<Eigen::Vector3f> positions_;

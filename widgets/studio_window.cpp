@@ -457,9 +457,17 @@ bool StudioWindow::openScenario(const QString& path) {
     report(QString::fromStdString(e.what()), true);
     return false;
   }
-  // A scenario the model cannot run (a style it does not have): its error, and the scene that
-  // was running goes on.
-  if (model_.maps && !startScenario(s)) return false;
+  // A different scenario starts with its own settings (docs/gui.md, the state rule). One the
+  // model cannot run (a style it does not have): its error, and the scene that was running
+  // goes on with the settings it had.
+  if (model_.maps) {
+    SceneDriver::Settings kept = driver_->settings();
+    if (path != scenario_path_) driver_->forgetSettings();
+    if (!startScenario(s)) {
+      driver_->restoreSettings(kept);
+      return false;
+    }
+  }
   scenario_ = std::move(s);
   scenario_path_ = path;
   scenario_loaded_ = true;

@@ -157,6 +157,36 @@ class TestCrowdView : public QObject {
     }
   }
 
+  // docs/gui.md's rule: Reset and a new avatar count keep what the user set; a different
+  // scenario starts with its own values.
+  void resetKeepsAndANewScenarioForgetsTheSettings() {
+    const Scenario lockstep = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/lockstep-crowd.json");
+    const Scenario plaza = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/plaza.json");
+    SceneDriver driver;
+    driver.start({model_, maps_}, lockstep);
+    const double own_alpha = driver.simulation()->alpha(0);
+    driver.setCoupling(false);
+    driver.setAlpha(own_alpha + 1);
+    driver.setOmegaScale(1.3);
+    driver.setEmotion(0.7);
+    driver.reset();
+    QVERIFY(!driver.simulation()->coupling_on());  // lock-step stays off
+    QCOMPARE(driver.simulation()->alpha(0), own_alpha + 1);
+    QCOMPARE(driver.omegaScale(), 1.3);
+    QCOMPARE(driver.emotion().value_or(-1), 0.7);
+    driver.start({model_, maps_}, with_avatar_count(plaza, 12, "plaza.json"));  // as a count change does
+    QCOMPARE(driver.simulation()->alpha(0), own_alpha + 1);
+    driver.forgetSettings();
+    driver.start({model_, maps_}, plaza);
+    SceneDriver fresh;
+    fresh.start({model_, maps_}, plaza);
+    QCOMPARE(driver.simulation()->alpha(0), fresh.simulation()->alpha(0));
+    QCOMPARE(driver.omegaScale(), 1.0);
+    QVERIFY(!driver.emotion());
+    driver.start({model_, maps_}, lockstep);
+    QVERIFY(driver.simulation()->coupling_on());  // the scenario's own again
+  }
+
   void sceneStopsOrLoopsAtItsDuration() {
     Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
     s.duration_s = 1.0;
