@@ -240,10 +240,17 @@ void StudioWindow::buildDocks() {
   });
   connect(controls_, &ControlPanel::scenarioChosen, this, [this](const QString& path) { openScenario(path); });
   connect(controls_, &ControlPanel::avatarCountChosen, this, [this](int n) {
-    if (!scenario_.generator) return;
+    // editingFinished comes on Return and again when the box loses focus: one restart per count.
+    if (!scenario_.generator || static_cast<int>(scenario_.avatars.size()) == n) return;
     try {
       Scenario s = with_avatar_count(scenario_, n, scenario_path_.toStdString());
-      if (!model_.maps || startScenario(s)) scenario_ = std::move(s);
+      if (!model_.maps || startScenario(s)) {
+        scenario_ = std::move(s);
+        report(tr("Scenario %1: %2 avatars, %3 s")
+                   .arg(QFileInfo(scenario_path_).completeBaseName())
+                   .arg(scenario_.avatars.size())
+                   .arg(scenario_.duration_s));
+      }
     } catch (const std::exception& e) {
       report(QString::fromStdString(e.what()), true);
     }
