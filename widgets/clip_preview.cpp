@@ -45,9 +45,10 @@ void ClipPreview::clear(const QString& why) {
   view_->requestRender();
 }
 
-void ClipPreview::show(std::shared_ptr<const Model> model, const CycleComparison& comparison) {
+void ClipPreview::show(std::shared_ptr<const Model> model, const CycleComparison& comparison, const StyleFit& fit) {
   model_ = std::move(model);
   comparison_ = comparison;
+  fit_ = fit;
   frames_ = Clip();
   frames_.skeleton = model_->skeleton;
   frames_.up_axis = model_->up_axis;
@@ -55,10 +56,15 @@ void ClipPreview::show(std::shared_ptr<const Model> model, const CycleComparison
   frames_.resize(2);
   skeleton_ = display_skeleton(*model_);
   scene_->setSkeleton(skeleton_.parents, 2);
-  caption_->setText(tr("<b>%1</b>: captured average cycle (left) and the model's reconstruction "
-                       "(right), VAF %2, period %3 s")
-                        .arg(QString::fromStdString(comparison_.style).toHtmlEscaped())
-                        .arg(comparison_.vaf, 0, 'f', 3)
+  // VAF below 0: the style's cycle is further from the capture than the capture's own mean.
+  const QString style_vaf = std::isnan(comparison_.vaf) ? tr("none: the model has no such style")
+                            : comparison_.vaf < 0 ? tr("%1, worse than the clip's mean posture").arg(comparison_.vaf, 0, 'f', 2)
+                                                : QString::number(comparison_.vaf, 'f', 3);
+  caption_->setText(tr("Captured average cycle (left) and the model's synergies fitted to it (right: its sources "
+                       "and delays, this clip's weights): VAF %1. With the weights of the model's style "
+                       "<b>%2</b>: VAF %3. Period %4 s.")
+                        .arg(fit_.vaf, 0, 'f', 3)
+                        .arg(QString::fromStdString(comparison_.style).toHtmlEscaped(), style_vaf)
                         .arg(comparison_.period_s, 0, 'f', 2));
   clock_.restart();
   tick();
@@ -78,7 +84,7 @@ void ClipPreview::tick() {
   std::vector<Eigen::Vector3f> positions;
   Pose pose;
   for (int which = 0; which < 2; ++which) {
-    const Eigen::MatrixXd& cycle = which == 0 ? comparison_.captured : comparison_.model;
+    const Eigen::MatrixXd& cycle = which == 0 ? comparison_.captured : fit_.cycle;
     const Eigen::VectorXd x = (1 - f) * cycle.row(k0).transpose() + f * cycle.row(k1).transpose();
     // Side by side along the scene's x axis: captured left, model right.
     const Eigen::Vector3d side = (which == 0 ? -0.6 : 0.6) * units_per_m * Eigen::Vector3d::UnitX();

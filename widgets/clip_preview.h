@@ -12,6 +12,7 @@
 #include "render/crowd_scene.h"
 #include "render/figures.h"
 #include "synthesis/evaluate.h"
+#include "synthesis/synthesis.h"
 
 class QLabel;
 
@@ -25,11 +26,14 @@ class ClipPreview : public QWidget {
   explicit ClipPreview(QWidget* parent = nullptr);
   ~ClipPreview() override;
 
-  // Shows `comparison` (of the model `model`); stops and clears with a null model.
-  void show(std::shared_ptr<const Model> model, const CycleComparison& comparison);
+  // Shows the captured cycle of `comparison` beside `fit`, the model's best fit of it on its
+  // sources and delays (fit_style_onto), with the VAF of both that fit and the model's own
+  // style of the clip's label (comparison.vaf); stops and clears with a null model.
+  void show(std::shared_ptr<const Model> model, const CycleComparison& comparison, const StyleFit& fit);
   void clear(const QString& why);
   bool showing() const { return model_ != nullptr; }
   const CycleComparison& comparison() const { return comparison_; }
+  const StyleFit& fit() const { return fit_; }
   VtkView* view() const { return view_; }
 
  private:
@@ -40,6 +44,7 @@ class ClipPreview : public QWidget {
   std::unique_ptr<CrowdScene> scene_;
   std::shared_ptr<const Model> model_;
   CycleComparison comparison_;
+  StyleFit fit_;
   Clip frames_;
   DisplaySkeleton skeleton_;
   QTimer timer_;

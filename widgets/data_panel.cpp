@@ -1,5 +1,8 @@
 #include "data_panel.h"
 
+#include <limits>
+#include <stdexcept>
+
 #include <QCheckBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -19,7 +22,9 @@
 
 #include "clip_preview.h"
 #include "mocap/style_label.h"
+#include "synergy/trials.h"
 #include "synthesis/evaluate.h"
+#include "synthesis/synthesis.h"
 #include "util/error.h"
 
 namespace synergy {
@@ -136,7 +141,19 @@ void DataPanel::preview(int row) {
     LearnOptions options;
     options.labels = {label.toStdString()};
     const std::vector<LabelledClip> clips = load_clips({path.toStdString()}, options);
-    preview_->show(model_, compare_cycle(*model_, clips));
+    // The clip's averaged cycle in the model's signals; beside it the model's synergies fitted
+    // to it, and, if the model has a style of the clip's label, how that style explains it.
+    const TrialSet set = build_trials(clips, &model_->reference_rotations);
+    if (set.trials.empty()) throw std::invalid_argument(path.toStdString() + ": no gait cycle to compare");
+    const Trial& trial = set.trials.front();
+    CycleComparison comparison;
+    comparison.style = trial.name;
+    comparison.captured = trial.cycle;
+    comparison.period_s = trial.frequency_hz > 0 ? 1.0 / trial.frequency_hz : 1.0;
+    comparison.vaf = std::numeric_limits<double>::quiet_NaN();
+    const StyleFit fit = fit_style_onto(*model_, comparison.captured);
+    if (model_->find_style(trial.name) >= 0) comparison = compare_cycle(*model_, clips);
+    preview_->show(model_, comparison, fit);
   } catch (const std::exception& e) {
     const QString why = QString::fromStdString(e.what());
     preview_->clear(tr("Cannot compare %1 with the model: %2").arg(QFileInfo(path).fileName(), why));

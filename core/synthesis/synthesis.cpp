@@ -6,6 +6,7 @@
 
 #include "mocap/rotation.h"
 #include "synergy/anechoic.h"
+#include "synergy/vaf.h"
 
 namespace synergy {
 
@@ -15,6 +16,29 @@ Eigen::MatrixXd model_cycle(const Model& m, int s) {
   fit.delays = m.delays;
   fit.weights = {m.styles.at(static_cast<size_t>(s)).weights};
   return reconstruct(fit)[0].rowwise() + m.styles[static_cast<size_t>(s)].means.transpose();
+}
+
+StyleFit fit_style_onto(const Model& m, const Eigen::MatrixXd& cycle) {
+  const int n = m.sample_count(), signals = m.signal_count(), sources = m.source_count();
+  if (cycle.rows() != n || cycle.cols() != signals)
+    throw std::invalid_argument("fit_style_onto: expected a cycle of " + std::to_string(n) + " samples x " +
+                                std::to_string(signals) + " signals (the model's), found " +
+                                std::to_string(cycle.rows()) + " x " + std::to_string(cycle.cols()));
+  StyleFit f;
+  f.weights.resize(signals, sources);
+  f.means.resize(signals);
+  f.cycle.resize(n, signals);
+  Eigen::MatrixXd a(n, sources + 1);
+  for (int i = 0; i < signals; ++i) {
+    for (int j = 0; j < sources; ++j) a.col(j) = delayed(m.sources.col(j), m.delays(i, j));
+    a.col(sources).setOnes();
+    const Eigen::VectorXd x = a.colPivHouseholderQr().solve(cycle.col(i));
+    f.weights.row(i) = x.head(sources).transpose();
+    f.means(i) = x(sources);
+    f.cycle.col(i) = a * x;
+  }
+  f.vaf = vaf({cycle}, {f.cycle});
+  return f;
 }
 
 Eigen::MatrixXd maps_cycle(const std::vector<PhaseMaps>& maps, const StyleMix& mix, int samples) {

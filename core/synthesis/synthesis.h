@@ -65,6 +65,19 @@ void joint_signals_table(const std::vector<PhaseMaps>& maps, const StyleMix& mix
 // Eq. 1: the model's cycle of style `style`, m_i + sum_j w_ij s_j(t - tau_ij) (N x I).
 Eigen::MatrixXd model_cycle(const Model& model, int style);
 
+// A cycle the model did not learn, on the model's sources and delays: per signal i the weights
+// w_ij and mean m_i that fit cycle(:, i) best in least squares, x_i(t) = m_i + sum_j w_ij
+// s_j(t - tau_ij) (eq. 1 with the sources and delays held). `cycle`: N x I with means, the
+// model's samples and signals (std::invalid_argument otherwise). What the model's synergies can
+// make of a new walk, and the weights a new style would get.
+struct StyleFit {
+  Eigen::MatrixXd weights;  // I x J
+  Eigen::VectorXd means;    // I
+  Eigen::MatrixXd cycle;    // N x I, the fit's reconstruction with means
+  double vaf = 0;           // of the reconstruction against `cycle`
+};
+StyleFit fit_style_onto(const Model& model, const Eigen::MatrixXd& cycle);
+
 // One cycle of joint signals (samples x I) from the tabulated maps along their oscillators'
 // limit cycles (joint_signals_table at `samples` equidistant phases): what a runtime plays.
 Eigen::MatrixXd maps_cycle(const std::vector<PhaseMaps>& maps, const StyleMix& mix, int samples);

@@ -309,7 +309,11 @@ class TestStudio : public QObject {
     QVERIFY(preview->showing());
     QCOMPARE(QString::fromStdString(preview->comparison().style), w.data()->labels()[0]);
     QVERIFY2(preview->comparison().vaf > 0.85, qPrintable(QString::number(preview->comparison().vaf)));
-    qInfo("%s: model VAF on its averaged cycle %.3f", preview->comparison().style.c_str(), preview->comparison().vaf);
+    qInfo("%s: model VAF on its averaged cycle %.3f, the synergies fitted to it %.3f", preview->comparison().style.c_str(),
+          preview->comparison().vaf, preview->fit().vaf);
+    // The figure on the right is the synergies fitted to this clip: least squares over every
+    // weight and mean, the style's own among them, so at least as close as the style.
+    QVERIFY(preview->fit().vaf >= preview->comparison().vaf - 1e-12);
     keep_image(preview->view()->grabFramebuffer(), "test_studio_clip_preview.png");
     keep_image(w.data()->grab().toImage(), "test_studio_data_panel.png");
   }

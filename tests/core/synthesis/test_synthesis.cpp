@@ -148,6 +148,30 @@ class TestSynthesis : public QObject {
     }
   }
 
+  void styleFitOntoTheModelsSynergies() {
+    // A style's own cycle, fitted on the model's sources and delays, gives back that style's
+    // weights and means (to the least-squares solver's rounding: 1e-9 of weights of order 1)
+    // and VAF 1; a cycle with another shape is fitted at least as well as by any fixed style's
+    // weights (least squares over every weight), and the wrong shape is refused.
+    const Model& m = bundled();
+    const int s = m.find_style("proud");
+    const StyleFit own = fit_style_onto(m, model_cycle(m, s));
+    QVERIFY2((own.weights - m.styles[static_cast<size_t>(s)].weights).cwiseAbs().maxCoeff() < 1e-9,
+             qPrintable(QString::number((own.weights - m.styles[static_cast<size_t>(s)].weights).cwiseAbs().maxCoeff())));
+    QVERIFY((own.means - m.styles[static_cast<size_t>(s)].means).cwiseAbs().maxCoeff() < 1e-9);
+    QVERIFY(own.vaf > 1 - 1e-12);
+    // A time-reversed cycle is not one the synergies make: its fit explains less than all, but
+    // at least as much as sad's weights and means do (they are one of the fits tried).
+    const Eigen::MatrixXd sad = model_cycle(m, m.find_style("sad"));
+    const Eigen::MatrixXd reversed = sad.colwise().reverse();
+    const StyleFit rev = fit_style_onto(m, reversed);
+    const double as_sad = vaf({reversed}, {sad});
+    qInfo("time-reversed sad: fitted VAF %.3f, with sad's weights %.3f", rev.vaf, as_sad);
+    QVERIFY(rev.vaf < 1 - 1e-3);
+    QVERIFY(rev.vaf >= as_sad);
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, fit_style_onto(m, sad.leftCols(3)));
+  }
+
   void morphEndPoints() {
     const Model& m = bundled();
     const StyleMix a = style_mix(m, m.find_style("sad")), b = style_mix(m, m.find_style("happy"));
