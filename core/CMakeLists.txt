@@ -44,6 +44,7 @@ synergy_core_module(mocap
   mocap/kinematics.cpp
   mocap/feet.cpp
   mocap/gait.cpp
+  mocap/foot_contact.cpp
   mocap/signals.cpp
   mocap/analysis.cpp
   mocap/style_label.cpp

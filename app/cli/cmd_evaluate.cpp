@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "commands.h"
 #include "resources.h"
@@ -27,6 +29,17 @@ struct EvaluationSummary {
   std::vector<Turn> turns;  // curved walks
 };
 
+// A skate figure for the text output: "n/a" when it was not measured (the reason follows the table).
+std::string skate_text(const std::optional<double>& cm_s) {
+  if (!cm_s) return "n/a";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", *cm_s);
+  return b;
+}
+
+// A figure that may be missing: null in JSON.
+nlohmann::json or_null(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
 EvaluationSummary summarize(const std::vector<StyleEvaluation>& styles) {
   EvaluationSummary s;
   std::vector<Eigen::MatrixXd> captured, synthesized;
@@ -39,11 +52,13 @@ EvaluationSummary summarize(const std::vector<StyleEvaluation>& styles) {
       s.min_vaf_style = e.name;
     }
     if (e.synthesis_vaf >= 0.90) ++s.vaf_ok;
-    if (e.foot_skate_cm_s <= 2 && e.foot_skate_cm_s <= e.reference_foot_skate_cm_s + 1) {
+    // A skate that was not measured, or a clip's that was not, is not within the target.
+    if (e.foot_skate_cm_s && e.reference_foot_skate_cm_s && *e.foot_skate_cm_s <= 2 &&
+        *e.foot_skate_cm_s <= *e.reference_foot_skate_cm_s + 1) {
       ++s.skate_ok;
     } else {
-      std::snprintf(b, sizeof b, "%s %s %.2f (clip %.2f)", s.skate_misses.empty() ? "; above:" : ",", e.name.c_str(),
-                    e.foot_skate_cm_s, e.reference_foot_skate_cm_s);
+      std::snprintf(b, sizeof b, "%s %s %s (clip %s)", s.skate_misses.empty() ? "; not:" : ",", e.name.c_str(),
+                    skate_text(e.foot_skate_cm_s).c_str(), skate_text(e.reference_foot_skate_cm_s).c_str());
       s.skate_misses += b;
     }
     if (e.speed_ratio >= 0.9 && e.speed_ratio <= 1.1) {
@@ -86,16 +101,25 @@ int run_evaluate(const Args& a) {
                       {"svr_rms_max", e.svr_rms_max}, {"speed_ratio", e.speed_ratio},
                       {"turn_deg_per_cycle", e.turn_deg_per_cycle},
                       {"reference_turn_deg_per_cycle", e.reference_turn_deg_per_cycle},
-                      {"foot_skate_cm_s", e.foot_skate_cm_s},
-                      {"reference_foot_skate_cm_s", e.reference_foot_skate_cm_s},
+                      {"foot_skate_cm_s", or_null(e.foot_skate_cm_s)},
+                      {"reference_foot_skate_cm_s", or_null(e.reference_foot_skate_cm_s)},
                       {"captured_cycle_speed_ratio", e.captured_cycle_speed_ratio},
                       {"captured_cycle_turn_deg_per_cycle", e.captured_cycle_turn_deg_per_cycle}});
+    if (!e.foot_skate_cm_s) styles.back()["foot_skate_reason"] = e.foot_skate_reason;
+    if (!e.reference_foot_skate_cm_s) styles.back()["reference_foot_skate_reason"] = e.reference_foot_skate_reason;
     if (!a.flag("--json"))
-      std::printf("%-16s %7.4f %7.4f %9.4f %7.4f %6.3f %6.1f° %7.1f° %7.2f %6.2f %6.3f %6.1f°\n", e.name.c_str(),
+      std::printf("%-16s %7.4f %7.4f %9.4f %7.4f %6.3f %6.1f° %7.1f° %7s %6s %6.3f %6.1f°\n", e.name.c_str(),
                   e.model_vaf, e.synthesis_vaf, e.synthesis_vaf_table, e.svr_rms_max, e.speed_ratio,
-                  e.turn_deg_per_cycle, e.reference_turn_deg_per_cycle, e.foot_skate_cm_s,
-                  e.reference_foot_skate_cm_s, e.captured_cycle_speed_ratio, e.captured_cycle_turn_deg_per_cycle);
+                  e.turn_deg_per_cycle, e.reference_turn_deg_per_cycle, skate_text(e.foot_skate_cm_s).c_str(),
+                  skate_text(e.reference_foot_skate_cm_s).c_str(), e.captured_cycle_speed_ratio,
+                  e.captured_cycle_turn_deg_per_cycle);
   }
+  if (!a.flag("--json"))
+    for (const StyleEvaluation& e : done) {
+      if (!e.foot_skate_cm_s) std::printf("%s: foot skate not measured: %s\n", e.name.c_str(), e.foot_skate_reason.c_str());
+      if (!e.reference_foot_skate_cm_s)
+        std::printf("%s: the clips' foot skate not measured: %s\n", e.name.c_str(), e.reference_foot_skate_reason.c_str());
+    }
   if (done.empty()) {
     if (a.flag("--json")) std::cout << nlohmann::json{{"styles", styles}}.dump(2) << "\n";
     return skipped > 0 ? 1 : 0;
@@ -146,12 +170,14 @@ const Command& evaluate_command() {
           "model_vaf (the model's eq. 1 reconstruction vs the clips' averaged cycle), synthesis_vaf (one synthesized "
           "cycle vs the same), svr_rms_max, speed_ratio (synthesized / captured speed, each per hip height and "
           "measured over whole gait cycles), the turn per cycle of both, and foot_skate_cm_s (mean horizontal speed "
-          "of a foot's lowest point while the foot is in contact) with reference_foot_skate_cm_s (the same on the "
-          "clips). captured_cycle_speed_ratio and captured_cycle_turn_deg_per_cycle propagate the clips' own "
+          "of the point a foot holds while it is in stance: its lowest point within 0.02 hip heights of the floor and "
+          "moving up or down slower than 0.3 hip heights/s, however fast it slides) with reference_foot_skate_cm_s "
+          "(the same on the clips); null with \"foot_skate_reason\" / \"reference_foot_skate_reason\" when it "
+          "cannot be measured (no stance, or no unit that makes the hip height 0.6-1.3 m). captured_cycle_speed_ratio and captured_cycle_turn_deg_per_cycle propagate the clips' own "
           "averaged cycle the same way: what the propagation makes of the capture without the synergies.\n"
           "\n"
           "Then the targets over the styles evaluated: synthesis_vaf pooled over them (>= 0.95) and per style (>= "
-          "0.90), foot skate (<= 2 cm/s and <= the clip's + 1), speed_ratio (0.9-1.1) and, for curved walks "
+          "0.90), foot skate (<= 2 cm/s and <= the clip's + 1; a skate not measured is not within it), speed_ratio (0.9-1.1) and, for curved walks "
           "(captured turn >= 10 deg a cycle), the turn relative to the capture's (within 20 %). --json adds them as "
           "\"summary\": {\"styles\", \"pooled_synthesis_vaf\", \"min_synthesis_vaf\", "
           "\"min_synthesis_vaf_style\", \"styles_vaf_at_least_0_90\", \"styles_skate_within_target\", "

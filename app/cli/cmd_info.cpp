@@ -53,6 +53,9 @@ nlohmann::json to_json(const Report& r) {
   j["period_sd_s"] = a.period_sd_s;
   j["frequency_hz"] = a.frequency_hz;
   j["contact_fraction"] = {{"left", a.contact_fraction_left}, {"right", a.contact_fraction_right}};
+  j["foot_skate_cm_s"] = a.foot_skate.skate_cm_s ? nlohmann::json(*a.foot_skate.skate_cm_s) : nlohmann::json(nullptr);
+  if (!a.foot_skate.skate_cm_s) j["foot_skate_reason"] = a.foot_skate.reason;
+  j["touchdowns_from"] = a.cycles_from_stance ? "stance" : "ankle";
   j["walk_speed"] = a.walk_speed;
   j["turn_deg_per_cycle"] = a.turn_deg_per_cycle;
   nlohmann::json rejected = nlohmann::json::array();
@@ -93,8 +96,14 @@ void print_text(const Report& r) {
     if (!cy.accepted)
       std::printf("             rejected frames %.1f-%.1f: %s\n", cy.start, cy.end,
                   cy.rejected_because.c_str());
+  if (a.cycles_from_stance)
+    std::printf("             cut at the touch-downs of the stance (no cycle where the ankle slows)\n");
   std::printf("  contact    left %.0f %%, right %.0f %%\n", 100 * a.contact_fraction_left,
               100 * a.contact_fraction_right);
+  if (a.foot_skate.skate_cm_s)
+    std::printf("  skate      %.2f cm/s in stance\n", *a.foot_skate.skate_cm_s);
+  else
+    std::printf("  skate      not measured: %s\n", a.foot_skate.reason.c_str());
   std::printf("  speed      %.3g units/s, turning %.1f deg per cycle\n", a.walk_speed,
               a.turn_deg_per_cycle);
 }
@@ -144,7 +153,10 @@ const Command& info_command() {
       .operands = "FILE...",
       .about = "Reports per capture file (BVH, or ASF/AMC given as the .amc file with its .asf beside it): joints, "
                "frames, frame rate, duration, scale (hip height), the feet used, the gait cycles found (count, mean "
-               "period +- sd) and the fraction of frames each foot is on the ground. A file that cannot be read "
+               "period +- sd), the fraction of frames each foot is in stance (its lowest point within 0.02 hip heights of "
+               "the floor and moving up or down slower than 0.3 hip heights/s, however fast it slides) and the foot "
+               "skate (the mean horizontal speed of the held point in stance, cm/s; not measured, with the reason, "
+               "without stance or without a unit that makes the hip height 0.6-1.3 m). A file that cannot be read "
                "gives one line on stderr naming it and the reason; the other files are still reported and the exit "
                "status is 1.",
       .options = Options{flag("--json", "One JSON object on stdout: {\"files\": [...], \"errors\": [...]}")} +

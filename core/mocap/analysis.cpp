@@ -18,11 +18,6 @@ double median_of(std::vector<double> v) {
   return *mid;
 }
 
-double fraction(const std::vector<char>& c) {
-  if (c.empty()) return 0;
-  return static_cast<double>(std::count(c.begin(), c.end(), 1)) / static_cast<double>(c.size());
-}
-
 }  // namespace
 
 double guess_metres_per_unit(double hip_height) {
@@ -78,11 +73,31 @@ ClipAnalysis analyse_clip(const Clip& clip, const AnalysisOptions& o) {
   const auto left = track(a.feet.left), right = track(a.feet.right);
   a.contact_left = detect_contacts(left, up, dt, a.walk_speed, o.contacts);
   a.contact_right = detect_contacts(right, up, dt, a.walk_speed, o.contacts);
-  a.contact_fraction_left = fraction(a.contact_left);
-  a.contact_fraction_right = fraction(a.contact_right);
   a.touchdowns_left = touchdowns(a.contact_left, left, up, o.contacts);
   a.touchdowns_right = touchdowns(a.contact_right, right, up, o.contacts);
   a.cycles = cut_cycles(a.touchdowns_left, a.touchdowns_right, ground, dt, o.cycles);
+
+  const auto feet = clip_foot_tracks(clip, a.feet, positions, orientations);
+  a.foot_skate = measure_foot_skate(feet[0], feet[1], pelvis_track, a.hip_height, up, dt, o.stance);
+  a.contact_fraction_left = a.foot_skate.stance_fraction[0];
+  a.contact_fraction_right = a.foot_skate.stance_fraction[1];
+  auto accepted = [](const std::vector<GaitCycle>& cs) {
+    return std::count_if(cs.begin(), cs.end(), [](const GaitCycle& c) { return c.accepted; });
+  };
+  if (accepted(a.cycles) == 0) {
+    // A sliding foot: cut the cycles from the stance instead (see analysis.h).
+    std::vector<double> l = stance_touchdowns(a.foot_skate, 0, a.hip_height, o.stance);
+    std::vector<double> r = stance_touchdowns(a.foot_skate, 1, a.hip_height, o.stance);
+    std::vector<GaitCycle> cycles = cut_cycles(l, r, ground, dt, o.cycles);
+    if (accepted(cycles) > 0) {
+      a.contact_left = a.foot_skate.stance[0];
+      a.contact_right = a.foot_skate.stance[1];
+      a.touchdowns_left = std::move(l);
+      a.touchdowns_right = std::move(r);
+      a.cycles = std::move(cycles);
+      a.cycles_from_stance = true;
+    }
+  }
 
   // Means over the frames of accepted cycles (starts and stops would bias them).
   std::vector<int> mean_frames;

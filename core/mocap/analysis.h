@@ -8,6 +8,7 @@
 
 #include "mocap/clip.h"
 #include "mocap/feet.h"
+#include "mocap/foot_contact.h"
 #include "mocap/gait.h"
 #include "mocap/signals.h"
 #include "mocap/style_label.h"
@@ -19,6 +20,7 @@ struct AnalysisOptions {
   int samples = 100;                  // samples per resampled cycle
   bool close_loop = true;             // remove each cycle's end-start drift linearly
   ContactOptions contacts;
+  StanceOptions stance;
   CycleOptions cycles;
 };
 
@@ -27,9 +29,15 @@ struct ClipAnalysis {
   Feet feet;
   double hip_height = 0;  // median pelvis height above the lowest point of the figure (units)
   double walk_speed = 0;  // median horizontal pelvis speed, units/s
-  std::vector<char> contact_left, contact_right;  // per frame
+  // Stance and foot skate from the feet's own state (foot_contact.h), over the feet's joints
+  // and End Sites; contact_fraction_* are its stance fractions.
+  FootSkate foot_skate;
   double contact_fraction_left = 0, contact_fraction_right = 0;
+  // The contacts and touch-downs the gait cycles were cut from: detect_contacts' (ankle low and
+  // slow), or the stance above where that rule yields no accepted cycle (cycles_from_stance).
+  std::vector<char> contact_left, contact_right;  // per frame
   std::vector<double> touchdowns_left, touchdowns_right;  // fractional frames
+  bool cycles_from_stance = false;
   std::vector<GaitCycle> cycles;  // all candidates (left foot), accepted or not
   Signals signals;
   std::vector<Eigen::MatrixXd> cycle_samples;  // accepted cycles: samples x signals each
@@ -41,7 +49,11 @@ struct ClipAnalysis {
   int accepted_cycles() const { return static_cast<int>(cycle_samples.size()); }
 };
 
-// Analyses a clip. Throws AnalysisError when the feet cannot be found or the clip has fewer
+// Analyses a clip. Gait cycles are cut between the touch-downs of detect_contacts (the ankle
+// low and slower than half the walking speed), which times a touch-down where the ankle lands
+// and is what every bundled style was learnt with. A foot that slides in stance never gets
+// that slow, so where that rule yields no accepted cycle the cycles are cut between the
+// touch-downs of the stance from the feet's own state (stance_touchdowns) instead. Throws AnalysisError when the feet cannot be found or the clip has fewer
 // than 3 frames; a clip without a usable cycle is analysed (no cycle_samples) so callers can
 // report why.
 ClipAnalysis analyse_clip(const Clip& clip, const AnalysisOptions& options = {});

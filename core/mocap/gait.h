@@ -19,7 +19,10 @@ struct ContactOptions {
   double min_run_s = 0.06;
 };
 
-// Contact flags of one foot per frame, from its world positions (one per frame).
+// Contact flags of one foot per frame, from its world positions (one per frame): low, and
+// slower than half the walking speed. This times the touch-downs the gait cycles are cut
+// between (analyse_clip). A foot that slides in stance is never that slow, so contact and foot
+// skate are measured from the foot's own state instead (measure_foot_skate, foot_contact.h).
 // `walk_speed` is the median horizontal pelvis speed (units/s); at walk_speed ~ 0 (walking in
 // place) only the height criterion is used.
 std::vector<char> detect_contacts(const std::vector<Eigen::Vector3d>& foot, int up_axis,

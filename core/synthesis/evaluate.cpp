@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "mocap/gait.h"
+#include "mocap/foot_contact.h"
 #include "mocap/kinematics.h"
 #include "mocap/signals.h"
 #include "synergy/vaf.h"
@@ -16,51 +16,18 @@ namespace synergy {
 
 namespace {
 
-// Centimetres per unit, from the hip height (0 when no common unit fits).
-double cm_per_unit(double hip_height) { return 100 * guess_metres_per_unit(hip_height); }
-
-// Foot skate: the mean horizontal speed of a foot's lowest contact point while the foot is in
-// contact, that point followed from one frame to the next (so a foot rolling from heel to toe
-// does not count as sliding, as it would for the ankle). `contact[side][f]` flags the frames;
-// units/s.
-double contact_skate(const FootContacts& fc, const std::vector<Pose>& poses,
-                     const std::array<std::vector<char>, 2>& contact, int up, double dt) {
-  double sum = 0;
-  int count = 0;
-  for (int side = 0; side < 2; ++side)
-    for (size_t f = 1; f < poses.size(); ++f) {
-      if (!contact[side][f] || !contact[side][f - 1]) continue;
-      int low = 0;
-      for (size_t k = 1; k < fc.points[side].size(); ++k)
-        if (contact_position(fc, poses[f - 1], side, static_cast<int>(k))(up) <
-            contact_position(fc, poses[f - 1], side, low)(up))
-          low = static_cast<int>(k);
-      const Eigen::Vector2d a = ground_of(contact_position(fc, poses[f - 1], side, low), up);
-      const Eigen::Vector2d b = ground_of(contact_position(fc, poses[f], side, low), up);
-      sum += (b - a).norm() / dt;
-      ++count;
-    }
-  return count ? sum / count : 0;
-}
-
-// Contacts of both feet from their tracks, as the clip analysis finds them.
-std::array<std::vector<char>, 2> contacts_of(const FootContacts& fc, const std::vector<Pose>& poses, int up,
-                                             double dt, double speed) {
-  std::array<std::vector<char>, 2> out;
+// The tracks of a figure's feet over `poses`: each foot's contact points (FootContacts), the
+// heel below the ankle among them.
+std::array<FootTrack, 2> foot_tracks(const FootContacts& fc, const std::vector<Pose>& poses) {
+  std::array<FootTrack, 2> out;
   for (int side = 0; side < 2; ++side) {
-    std::vector<Eigen::Vector3d> track;
-    for (const Pose& p : poses) track.push_back(p.positions[static_cast<size_t>(fc.foot[side])]);
-    out[side] = detect_contacts(track, up, dt, speed);
+    FootTrack& t = out[static_cast<size_t>(side)];
+    t.points = static_cast<int>(fc.points[static_cast<size_t>(side)].size());
+    t.positions.reserve(poses.size() * static_cast<size_t>(t.points));
+    for (const Pose& p : poses)
+      for (int k = 0; k < t.points; ++k) t.positions.push_back(contact_position(fc, p, side, k));
   }
   return out;
-}
-
-// The captured clip's skate, measured as contact_skate measures the synthesis.
-double captured_skate(const FootContacts& fc, const LabelledClip& c) {
-  std::vector<Pose> poses(static_cast<size_t>(c.clip.frame_count()));
-  for (int f = 0; f < c.clip.frame_count(); ++f) forward_kinematics(c.clip, f, poses[static_cast<size_t>(f)]);
-  return contact_skate(fc, poses, {c.analysis.contact_left, c.analysis.contact_right}, c.clip.up_axis,
-                       c.clip.frame_time_s);
 }
 
 // Walking speed of a clip as the synthesis's is measured: the pelvis's floor displacement over
@@ -93,7 +60,7 @@ double captured_cycle_speed(const LabelledClip& c) {
 struct PropagatedWalk {
   double speed = 0;            // units/s: whole-cycle displacements (a curved path's arc)
   double turn_deg_per_cycle = 0;
-  double skate = 0;            // contact_skate, units/s
+  FootSkate skate;             // measure_foot_skate over the measured cycles
 };
 
 template <class Signals>
@@ -125,7 +92,10 @@ PropagatedWalk propagate_walk(const Model& m, const FootContacts& fc, double per
   PropagatedWalk w;
   w.speed = path / ((cycles - settle) * period);
   w.turn_deg_per_cycle = (ps.heading_rad - start_heading) * 180 / std::numbers::pi / (cycles - settle);
-  w.skate = contact_skate(fc, poses, contacts_of(fc, poses, m.up_axis, dt, w.speed), m.up_axis, dt);
+  const std::array<FootTrack, 2> feet = foot_tracks(fc, poses);
+  std::vector<Eigen::Vector3d> pelvis;
+  for (const Pose& p : poses) pelvis.push_back(p.positions[static_cast<size_t>(m.pelvis)]);
+  w.skate = measure_foot_skate(feet[0], feet[1], pelvis, m.hip_height, m.up_axis, dt);
   return w;
 }
 
@@ -195,13 +165,17 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   });
 
   double ref_speed = 0, ref_hip = 0, ref_skate = 0;
-  int ref_n = 0;
+  int ref_n = 0, ref_skate_n = 0;
   for (const auto& c : clips)
     if (c.label == trial.name) {
       ref_speed += captured_cycle_speed(c);
       ref_hip += c.analysis.hip_height;
-      if (c.clip.joint_count() == static_cast<int>(m.skeleton.joints.size()))
-        ref_skate += captured_skate(fc, c) * cm_per_unit(c.analysis.hip_height);
+      if (const FootSkate& sk = c.analysis.foot_skate; sk.skate_cm_s) {
+        ref_skate += *sk.skate_cm_s;
+        ++ref_skate_n;
+      } else {
+        e.reference_foot_skate_reason += (e.reference_foot_skate_reason.empty() ? "" : "; ") + c.clip.source + ": " + sk.reason;
+      }
       ++ref_n;
     }
   const double captured_speed = ref_n ? ref_speed / ref_hip : 0;  // hip heights per second
@@ -209,8 +183,15 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   e.speed_ratio = ratio(walk.speed);
   e.turn_deg_per_cycle = walk.turn_deg_per_cycle;
   e.reference_turn_deg_per_cycle = trial.turn_deg_per_cycle;
-  e.foot_skate_cm_s = walk.skate * cm_per_unit(m.hip_height);
-  e.reference_foot_skate_cm_s = ref_n ? ref_skate / ref_n : 0;
+  e.foot_skate_cm_s = walk.skate.skate_cm_s;
+  if (!e.foot_skate_cm_s) e.foot_skate_reason = walk.skate.reason;
+  // The mean over the clips measured; without one, every clip's reason.
+  if (ref_skate_n > 0) {
+    e.reference_foot_skate_cm_s = ref_skate / ref_skate_n;
+    e.reference_foot_skate_reason.clear();
+  } else if (ref_n == 0) {
+    e.reference_foot_skate_reason = "no clip of the style";
+  }
   e.captured_cycle_speed_ratio = ratio(captured.speed);
   e.captured_cycle_turn_deg_per_cycle = captured.turn_deg_per_cycle;
   return e;

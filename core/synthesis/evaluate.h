@@ -1,6 +1,7 @@
 // How faithful the synthesized walk is to the capture, per style (the synthesis issue's metrics).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,10 +20,12 @@ struct StyleEvaluation {
   double speed_ratio = 0;      // synthesized / captured walking speed, both per hip height
   double turn_deg_per_cycle = 0;           // of the synthesized walk (positive: left)
   double reference_turn_deg_per_cycle = 0; // of the capture
-  // Mean horizontal speed of a foot's lowest point while the foot is in contact (synthesis),
-  // and the same measure on the clips.
-  double foot_skate_cm_s = 0;
-  double reference_foot_skate_cm_s = 0;
+  // Foot skate (measure_foot_skate, mocap/foot_contact.h): the mean horizontal speed of a
+  // foot's held point in stance, of the synthesized walk over the model's contact points
+  // (FootContacts) and of the clips (their mean, each over its feet's joints and End Sites).
+  // Empty when it cannot be measured (no stance, no unit scale), with the reason.
+  std::optional<double> foot_skate_cm_s, reference_foot_skate_cm_s;
+  std::string foot_skate_reason, reference_foot_skate_reason;
   // The captured averaged cycle propagated as the synthesis is: what the propagation rule makes
   // of the capture itself (speed per captured speed, and turn).
   double captured_cycle_speed_ratio = 0;

@@ -259,9 +259,11 @@ class TestCli : public QObject {
       // capture's own + 1 cm/s.
       const QString name = s["name"].toString();
       QVERIFY2(std::abs(s["speed_ratio"].toDouble() - 1) <= 0.1, qPrintable(name + " speed_ratio"));
+      QVERIFY2(s["foot_skate_cm_s"].isDouble() && s["reference_foot_skate_cm_s"].isDouble(), qPrintable(name));
       QVERIFY2(s["foot_skate_cm_s"].toDouble() <= s["reference_foot_skate_cm_s"].toDouble() + 1,
                qPrintable(name + " foot_skate_cm_s"));
       QVERIFY(s["reference_foot_skate_cm_s"].toDouble() > 0);
+      QVERIFY(!s.contains("foot_skate_reason") && !s.contains("reference_foot_skate_reason"));
       QVERIFY(s.contains("captured_cycle_speed_ratio") && s.contains("captured_cycle_turn_deg_per_cycle"));
     }
     QCOMPARE(styles[0].toObject()["name"].toString(), QString("sad"));
@@ -288,6 +290,69 @@ class TestCli : public QObject {
     Run u = run_synergy({"evaluate", "--label", "moonwalk", dir + "/dataset-1_walk_sad_001.bvh"});
     QCOMPARE(u.code, 1);
     QVERIFY(u.err.contains("no style 'moonwalk'"));
+  }
+
+  // The normal walk made to slide (its pelvis drifting sideways at 80 cm/s, so the feet in
+  // stance too) and made unit-less (scaled to a hip height of about 3.6, which no common unit
+  // makes human): info and evaluate show the slide, and say why there is no figure.
+  void slidingAndUnscaledClipsShowTheirSkate() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    QTemporaryDir temp;
+    QVERIFY(temp.isValid());
+    const std::string name = "/dataset-1_walk_normal_001.bvh";  // the style label: normal
+    const synergy::Clip clip = synergy::read_bvh(synergy::test::bandai_dir() + name);
+    synergy::Clip slid = clip, unscaled = clip;
+    const int hips = clip.skeleton.find("Hips");
+    for (int f = 0; f < clip.frame_count(); ++f) slid.translation(f, hips).x() += 80.0 * f * clip.frame_time_s;
+    for (synergy::Joint& j : unscaled.skeleton.joints) {
+      j.offset *= 0.04;
+      if (j.end_site) *j.end_site *= 0.04;
+    }
+    for (Eigen::Vector3d& t : unscaled.translations) t *= 0.04;
+    QVERIFY(QDir().mkpath(temp.filePath("slid")) && QDir().mkpath(temp.filePath("unscaled")));
+    const QString slid_path = temp.filePath("slid") + QString::fromStdString(name);
+    const QString unscaled_path = temp.filePath("unscaled") + QString::fromStdString(name);
+    synergy::write_bvh(slid, slid_path.toStdString());
+    synergy::write_bvh(unscaled, unscaled_path.toStdString());
+
+    Run own = run_synergy({"info", "--json", QString::fromStdString(synergy::test::bandai_dir() + name)});
+    Run info = run_synergy({"info", "--json", slid_path, unscaled_path});
+    QCOMPARE(own.code, 0);
+    QCOMPARE(info.code, 0);
+    const double own_skate = QJsonDocument::fromJson(own.out.toUtf8())["files"][0]["foot_skate_cm_s"].toDouble();
+    const QJsonArray files = QJsonDocument::fromJson(info.out.toUtf8())["files"].toArray();
+    const QJsonObject s = files[0].toObject(), u = files[1].toObject();
+    // The target: the drift within 10 % plus the clip's own skate.
+    QVERIFY2(std::abs(s["foot_skate_cm_s"].toDouble() - 80) <= 8 + own_skate, qPrintable(info.out));
+    QVERIFY(s["contact_fraction"]["left"].toDouble() > 0.2 && s["contact_fraction"]["right"].toDouble() > 0.2);
+    QCOMPARE(s["touchdowns_from"].toString(), QString("stance"));
+    QVERIFY(s["cycles"].toInt() >= 3);
+    QVERIFY(!s.contains("foot_skate_reason"));
+    QVERIFY(u["foot_skate_cm_s"].isNull());
+    QVERIFY2(u["foot_skate_reason"].toString().startsWith("no unit scale: a hip height of 3."), qPrintable(info.out));
+    Run text = run_synergy({"info", slid_path, unscaled_path});
+    QCOMPARE(text.code, 0);
+    QVERIFY2(text.out.contains(QRegularExpression("skate      [0-9.]+ cm/s in stance")), qPrintable(text.out));
+    QVERIFY2(text.out.contains("skate      not measured: no unit scale: a hip height of 3."), qPrintable(text.out));
+    QVERIFY2(text.out.contains("cut at the touch-downs of the stance"), qPrintable(text.out));
+
+    // evaluate cuts the sliding clip into cycles and reads its skate; the unit-less clip's is
+    // null with the reason, and the summary does not count it as within the target.
+    Run ev = run_synergy({"evaluate", "--json", slid_path});
+    QCOMPARE(ev.code, 0);
+    const QJsonObject e = QJsonDocument::fromJson(ev.out.toUtf8())["styles"][0].toObject();
+    QVERIFY2(std::abs(e["reference_foot_skate_cm_s"].toDouble() - 80) <= 8 + own_skate, qPrintable(ev.out));
+    Run eu = run_synergy({"evaluate", "--json", unscaled_path});
+    QCOMPARE(eu.code, 0);
+    const QJsonObject eo = QJsonDocument::fromJson(eu.out.toUtf8()).object();
+    const QJsonObject es = eo["styles"][0].toObject();
+    QVERIFY(es["reference_foot_skate_cm_s"].isNull());
+    QVERIFY2(es["reference_foot_skate_reason"].toString().contains("no unit scale: a hip height of 3."), qPrintable(eu.out));
+    QCOMPARE(eo["summary"]["styles_skate_within_target"].toInt(), 0);
+    Run et = run_synergy({"evaluate", unscaled_path});
+    QCOMPARE(et.code, 0);
+    QVERIFY2(et.out.contains("normal: the clips' foot skate not measured: "), qPrintable(et.out));
+    QVERIFY2(et.out.contains("foot skate <= 2 cm/s and <= the clip's + 1: 0 of 1; not: normal"), qPrintable(et.out));
   }
 
   void benchIoPrintsThroughput() {

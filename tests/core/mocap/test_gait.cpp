@@ -121,7 +121,11 @@ class TestGait : public QObject {
                               .arg(a.period_mean_s)
                               .arg(reference)));
       QVERIFY2(std::abs(a.turn_deg_per_cycle) < 5, what);
-      QVERIFY2(a.contact_fraction_left > 0.2 && a.contact_fraction_left < 0.7, what);
+      // In walking a foot is in stance for about 60 % of the cycle (its own support and both
+      // double supports); the range leaves room for the partial cycles at a clip's ends and for
+      // a shuffle's flat landings, which are contact from the foot's own state.
+      for (double fraction : {a.contact_fraction_left, a.contact_fraction_right})
+        QVERIFY2(fraction > 0.35 && fraction < 0.85, qPrintable(QString("%1: %2").arg(what.data()).arg(fraction)));
       QCOMPARE(c.skeleton.joints[a.feet.left].name, std::string("Foot_L"));
       QCOMPARE(a.average_cycle.rows(), 100);
       QCOMPARE(a.average_cycle.cols(), 64);  // 21 rotating joints x 3 + hips height
