@@ -1,5 +1,5 @@
-// Foot contact from the foot's own state, and foot skate: the one rule for captures, synthesized
-// walks and crowds.
+// Foot contact from the foot's own state, and foot skate: one rule for captures (analyse_clip,
+// synergy info) and synthesized walks (synergy evaluate), fed per-frame point positions only.
 //
 // A foot is in stance when its lowest point is on the floor, not moving up or down, and not
 // swinging: within `floor_band` hip heights of its local floor, its vertical speed below
