@@ -101,6 +101,7 @@ synergy_core_module(crowd
   crowd/measure.cpp
   crowd/grid.cpp
   crowd/export.cpp
+  crowd/crowd_skate.cpp
   crowd/navigation.cpp
   crowd/scenario.cpp
   crowd/simulation.cpp

@@ -4,6 +4,8 @@
 #include <atomic>
 #include <stdexcept>
 
+#include "crowd/crowd_skate.h"
+#include "crowd/export.h"
 #include "crowd/simulation.h"
 #include "synthesis/propagation.h"
 #include "synthesis/synthesis.h"
@@ -82,6 +84,36 @@ class TestCrowd : public QObject {
       if (a > 0 && std::abs(start.oscillators(a)[0].y - start.oscillators(0)[0].y) > 1e-3) ++different_phase;
     }
     QVERIFY(different_phase > 250);
+  }
+
+  void recordedCrowdFootSkate() {
+    // The crowd's walks measured with the captures' rule (crowd_skate.h): every avatar of a
+    // walking grid has stance and a skate figure, and with the feet locked (the runtime's
+    // default) none slides faster than the 2 cm/s target synergy evaluate holds the single
+    // walks to; without the lock the same crowd slides more (the lock is what holds the feet).
+    const Model m = load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json");
+    const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style("normal")));
+    const Scenario grid = walking_grid_scenario({"happy", "sad", "normal"}, 6, 1.5, 3);
+    const auto measured = [&](bool lock) {
+      SimulationOptions options;
+      options.interaction = false;
+      options.lock_feet = lock;
+      Simulation crowd(m, grid, maps, options);
+      CrowdRecorder rec(crowd, 4, 2000);  // 30 frames a second, as synergy simulate --out
+      for (int k = 0; k < 6 * 120; ++k) {
+        crowd.step(1);
+        rec.record(crowd);
+      }
+      return crowd_foot_skate(rec, crowd);
+    };
+    const CrowdSkate locked = measured(true), free = measured(false);
+    qInfo("6 avatars, 6 s: feet locked worst %.2f cm/s (avatar %d), mean %.2f; not locked worst %.2f, mean %.2f",
+          locked.worst_cm_s.value_or(-1), locked.worst_avatar, locked.mean_cm_s.value_or(-1),
+          free.worst_cm_s.value_or(-1), free.mean_cm_s.value_or(-1));
+    QCOMPARE(locked.measured, 6);
+    QCOMPARE(free.measured, 6);
+    QVERIFY2(*locked.worst_cm_s <= 2.0, qPrintable(QString::number(*locked.worst_cm_s)));
+    QVERIFY(*free.mean_cm_s > *locked.mean_cm_s);
   }
 
   void startIsPosedWhereTheAvatarStands() {
