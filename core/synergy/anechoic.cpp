@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -22,6 +23,9 @@ using cd = std::complex<double>;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 constexpr int kScreenIterations = 30;
 constexpr int kDefaultRefineSteps = 0;
+constexpr int kJointRounds = 20;  // most joint delay searches per finalist
+constexpr int kJointPasses = 10;  // passes of the alternation after each joint delay search
+constexpr int kJointGrid = 100;   // most steps of the joint search's delay grid over the window
 
 // Real periodic signals of N samples through their harmonics 1..K (K = (N-1)/2; the mean is
 // removed beforehand and the Nyquist term, if any, is left out).
@@ -80,6 +84,15 @@ class Solver {
     for (int g = 0; g < steps; ++g) {
       grid_tau_(g) = std::min(-window_ + g, window_);
       grid_.col(g) = spec_.rotation(grid_tau_(g));
+    }
+    // Delay grid of the joint search: at most kJointGrid steps over the window, one sample or
+    // more each (its cost grows with the cube of the grid; the alternation refines after it).
+    const int joint_steps = std::min(steps - 1, kJointGrid) + 1;
+    joint_tau_.resize(joint_steps);
+    joint_grid_.resize(spec_.k, joint_steps);
+    for (int g = 0; g < joint_steps; ++g) {
+      joint_tau_(g) = joint_steps > 1 ? -window_ + 2 * window_ * g / (joint_steps - 1) : 0.0;
+      joint_grid_.col(g) = spec_.rotation(joint_tau_(g));
     }
     data_energy_ = 0;
     for (const auto& x : X_) data_energy_ += x.squaredNorm();
@@ -145,15 +158,18 @@ class Solver {
   }
 
   void update_weights(State& st) const {
-    for (int i = 0; i < i_; ++i) {
-      const Eigen::MatrixXcd B = basis(st, i);
-      Eigen::MatrixXd G = (B.adjoint() * B).real();
-      G.diagonal().array() += 1e-12 * (G.trace() + 1e-30);
-      const Eigen::LDLT<Eigen::MatrixXd> ldlt(G);
-      for (int s = 0; s < s_; ++s) {
-        const Eigen::VectorXd rhs = (B.adjoint() * X_[s].col(i)).real();
-        st.W[s].row(i) = ldlt.solve(rhs).transpose();
-      }
+    for (int i = 0; i < i_; ++i) solve_weights(st, i);
+  }
+
+  // Signal i's weights in every trial by least squares for its present delays.
+  void solve_weights(State& st, int i) const {
+    const Eigen::MatrixXcd B = basis(st, i);
+    Eigen::MatrixXd G = (B.adjoint() * B).real();
+    G.diagonal().array() += 1e-12 * (G.trace() + 1e-30);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(G);
+    for (int s = 0; s < s_; ++s) {
+      const Eigen::VectorXd rhs = (B.adjoint() * X_[s].col(i)).real();
+      st.W[s].row(i) = ldlt.solve(rhs).transpose();
     }
   }
 
@@ -238,6 +254,68 @@ class Solver {
     Eigen::Index g = 0;
     gain.maxCoeff(&g);
     return grid_tau_(g);
+  }
+
+  // Joint delay search (eq. 1 with the sources fixed): for every signal, the grid delays of a
+  // group of sources chosen all at once (all sources when J <= 3, otherwise every pair), the
+  // signal's weights in every trial eliminated by least squares, the other sources'
+  // delays fixed. A pass of `update_delays` moves one delay at a time, so it cannot leave an
+  // optimum where two or three delays of a signal are wrong together; this search can. With B
+  // the delayed sources and X_s the trials' spectra of signal i, the energy they explain is
+  //   sum_s b_s^T G^-1 b_s,  b_s = Re(B^H X_s),  G = Re(B^H B),
+  // where b_s(j) is source j's circular cross-correlation with the trial (a table over the
+  // grid) and G(j, l) depends on the delays of j and l only (a table over pairs of grid delays).
+  // The sources outside the group are projected out of both. Every combination of grid delays
+  // is evaluated from these tables (G^3 of them for three sources, about 25 flops each,
+  // through the Schur complement of the third source). The signals are independent when the
+  // sources are fixed, so each signal's residual only falls. A signal's delays are moved only
+  // when that explains more than its present delays by `min_gain` (energy), so that a grid
+  // point next to the present (fractional) optimum does not replace it. Returns the number of
+  // signals moved.
+  int joint_delays(State& st, double min_gain) const {
+    // Groups of three cost G^3 combinations each, and there are J (J - 1) (J - 2) / 6 of them:
+    // beyond three sources the groups are pairs (G^2 each).
+    const int m = j_ <= 3 ? j_ : 2;
+    if (m < 2) return 0;  // one source: a scan is already exhaustive
+    std::vector<std::array<int, 3>> groups;
+    for (int a = 0; a < j_; ++a)
+      for (int b = a + 1; b < j_; ++b) {
+        if (m == 2) {
+          groups.push_back({a, b, -1});
+        } else {
+          for (int c = b + 1; c < j_; ++c) groups.push_back({a, b, c});
+        }
+      }
+    // H_j = diag(conj S_j) grid: b_s(j, g) = Re(X_s^T H_j(:, g)), and the Gram of sources j
+    // and l at grid delays g and g' is Re(H_j(:, g)^T conj(H_l(:, g'))).
+    Tables t;
+    t.H.resize(static_cast<size_t>(j_));
+    for (int j = 0; j < j_; ++j) t.H[j] = st.S.col(j).conjugate().asDiagonal() * joint_grid_;
+    t.cross.resize(static_cast<size_t>(j_) * j_);
+    for (int j = 0; j < j_; ++j)
+      for (int l = j + 1; l < j_; ++l) t.cross[j * j_ + l] = (t.H[j].transpose() * t.H[l].conjugate()).real();
+    t.XS.resize(spec_.k, s_);
+    int moved = 0;
+    for (int i = 0; i < i_; ++i) {
+      for (int s = 0; s < s_; ++s) t.XS.col(s) = X_[s].col(i);
+      const Eigen::RowVectorXd before = st.tau.row(i);
+      const double present = explained(st, i, t.XS);
+      double now = present;
+      for (const auto& group : groups) {
+        const Joint best = joint_search(st, i, t, group, m);
+        if (best.energy <= now + min_gain) continue;
+        for (int q = 0; q < m; ++q) st.tau(i, group[q]) = joint_tau_(best.g[q]);
+        now = explained(st, i, t.XS);
+      }
+      // The tables' rounding could fake a gain: keep the move only if it is real.
+      if (now > present + min_gain) {
+        solve_weights(st, i);
+        ++moved;
+      } else {
+        st.tau.row(i) = before;
+      }
+    }
+    return moved;
   }
 
   // Shifts each source so that its delays have weighted mean zero (the fit is unchanged).
@@ -407,6 +485,123 @@ class Solver {
   }
 
  private:
+  // What joint_delays shares between signals (the sources' tables) and per signal (its data).
+  struct Tables {
+    std::vector<Eigen::MatrixXcd> H;     // per source: K x G, diag(conj S_j) grid
+    std::vector<Eigen::MatrixXd> cross;  // [j J + l], j < l: G x G Gram of j and l
+    Eigen::MatrixXcd XS;                 // K x S: signal i in every trial
+  };
+  struct Joint {
+    double energy = -1;      // explained by all J sources
+    std::array<int, 3> g{};  // grid indices of the group's delays
+  };
+
+  // Energy of signal i (all trials) that the model explains at the present delays, with the
+  // weights at their least-squares values.
+  double explained(const State& st, int i, const Eigen::MatrixXcd& XS) const {
+    const Eigen::MatrixXcd B = basis(st, i);
+    Eigen::MatrixXd G = (B.adjoint() * B).real();
+    G.diagonal().array() += 1e-12 * (G.trace() + 1e-30);
+    const Eigen::MatrixXd b = (B.adjoint() * XS).real();  // J x S
+    return (b.array() * G.ldlt().solve(b).array()).sum();
+  }
+
+  // The best grid delays of the sources in `group` (m of them) for signal i, the others fixed
+  // at their present delays and projected out (P = the projection's complement).
+  Joint joint_search(const State& st, int i, const Tables& t, const std::array<int, 3>& group, int m) const {
+    const int G = static_cast<int>(joint_tau_.size());
+    std::vector<int> fixed;
+    for (int j = 0; j < j_; ++j)
+      if (std::find(group.begin(), group.begin() + m, j) == group.begin() + m) fixed.push_back(j);
+    const Eigen::Index f = static_cast<Eigen::Index>(fixed.size());
+    // Per group member: R (S x G) its correlations with the trials, d (G) its energy, both
+    // after projecting out the fixed sources; and the pairs' cross terms (G x G).
+    std::array<Eigen::MatrixXd, 3> R, V;
+    std::array<Eigen::VectorXd, 3> d, own;
+    std::array<double, 3> energy{};
+    double e_fixed = 0;
+    Eigen::MatrixXd Q;  // f x S: A_F^-1 r_F
+    Eigen::LDLT<Eigen::MatrixXd> ldlt;
+    if (f > 0) {
+      Eigen::MatrixXcd D(spec_.k, f);
+      for (Eigen::Index l = 0; l < f; ++l)
+        D.col(l) = st.S.col(fixed[l]).cwiseProduct(spec_.phase(st.tau(i, fixed[l])));
+      Eigen::MatrixXd A = (D.adjoint() * D).real();
+      A.diagonal().array() += 1e-12 * (A.trace() + 1e-30);
+      ldlt.compute(A);
+      const Eigen::MatrixXd r = (D.adjoint() * t.XS).real();
+      Q = ldlt.solve(r);
+      e_fixed = (r.array() * Q.array()).sum();
+      for (int q = 0; q < m; ++q) V[q] = (D.adjoint() * t.H[group[q]].conjugate()).real();  // f x G
+    }
+    for (int q = 0; q < m; ++q) {
+      const int j = group[q];
+      energy[q] = st.S.col(j).squaredNorm();
+      R[q] = (t.XS.transpose() * t.H[j]).real();
+      d[q] = Eigen::VectorXd::Constant(G, energy[q]);
+      if (f > 0) {
+        R[q] -= Q.transpose() * V[q];
+        d[q] -= (V[q].array() * ldlt.solve(V[q]).array()).colwise().sum().matrix().transpose();
+      }
+      own[q] = R[q].colwise().squaredNorm().transpose();
+    }
+    auto pair_gram = [&](int p, int q) {  // G x G, rows: p's delay
+      const int a = group[p], b = group[q];
+      Eigen::MatrixXd c = a < b ? t.cross[a * j_ + b] : Eigen::MatrixXd(t.cross[b * j_ + a].transpose());
+      if (f > 0) c -= V[p].transpose() * ldlt.solve(V[q]);
+      return c;
+    };
+    const Eigen::MatrixXd G01 = pair_gram(0, 1), M01 = R[0].transpose() * R[1];
+    Joint best;
+    if (m == 2) {
+      for (int g1 = 0; g1 < G; ++g1)
+        for (int g0 = 0; g0 < G; ++g0) {
+          const double a = d[0](g0), b = d[1](g1), c = G01(g0, g1);
+          const double det = a * b - c * c;
+          if (!(a > 1e-9 * energy[0] && b > 1e-9 * energy[1] && det > 1e-9 * a * b)) continue;
+          const double e = (b * own[0](g0) - 2 * c * M01(g0, g1) + a * own[1](g1)) / det;
+          if (e > best.energy) best = {e, {g0, g1, 0}};
+        }
+      best.energy += e_fixed;
+      return best;
+    }
+    // Three: the pair (0, 1) by its 2 x 2 inverse, the third through its Schur complement:
+    //   gain = sum_s (b_2s - u^T b_01s)^2 / (d_2 - c^T u),  u = A^-1 c,
+    // with A, b_01 the pair's Gram and correlations and c the third's cross terms with the pair.
+    // G x G tables with the third's delay down the rows (a column per delay of 0, resp. 1).
+    const Eigen::MatrixXd C02 = pair_gram(0, 2).transpose(), C12 = pair_gram(1, 2).transpose();
+    const Eigen::MatrixXd M02 = R[2].transpose() * R[0], M12 = R[2].transpose() * R[1];
+    const double floor2 = 1e-9 * energy[2];
+    for (int g1 = 0; g1 < G; ++g1)
+      for (int g0 = 0; g0 < G; ++g0) {
+        const double a = d[0](g0), b = d[1](g1), c = G01(g0, g1);
+        const double det = a * b - c * c;
+        if (!(a > 1e-9 * energy[0] && b > 1e-9 * energy[1] && det > 1e-9 * a * b)) continue;
+        const double i00 = b / det, i01 = -c / det, i11 = a / det;
+        const double p00 = own[0](g0), p01 = M01(g0, g1), p11 = own[1](g1);
+        const double e01 = i00 * p00 + 2 * i01 * p01 + i11 * p11;
+        const double* c0 = C02.col(g0).data();
+        const double* c1 = C12.col(g1).data();
+        const double* m0 = M02.col(g0).data();
+        const double* m1 = M12.col(g1).data();
+        const double* d2 = d[2].data();
+        const double* p22 = own[2].data();
+        double top = -1;
+        int at = 0;
+        for (int g2 = 0; g2 < G; ++g2) {
+          const double u0 = i00 * c0[g2] + i01 * c1[g2], u1 = i01 * c0[g2] + i11 * c1[g2];
+          const double den = d2[g2] - (c0[g2] * u0 + c1[g2] * u1);
+          const double num = p22[g2] - 2 * (u0 * m0[g2] + u1 * m1[g2]) + u0 * u0 * p00 + 2 * u0 * u1 * p01 +
+                             u1 * u1 * p11;
+          const double gain = den > floor2 ? num / den : 0;
+          if (gain > top) top = gain, at = g2;
+        }
+        if (e01 + top > best.energy) best = {e01 + top, {g0, g1, at}};
+      }
+    best.energy += e_fixed;
+    return best;
+  }
+
   Eigen::MatrixXcd basis(const State& st, int i) const {
     Eigen::MatrixXcd B(spec_.k, j_);
     for (int j = 0; j < j_; ++j) B.col(j) = st.S.col(j).cwiseProduct(spec_.phase(st.tau(i, j)));
@@ -459,6 +654,8 @@ class Solver {
   std::vector<Eigen::MatrixXcd> X_;
   Eigen::MatrixXcd grid_;     // K x G: exp(+i w_k tau_g)
   Eigen::VectorXd grid_tau_;  // G delays (samples)
+  Eigen::MatrixXcd joint_grid_;  // the same for the joint delay search
+  Eigen::VectorXd joint_tau_;
   int n_ = 0, i_ = 0, s_ = 0, j_ = 0;
   double window_ = 0, data_energy_ = 0;
 };
@@ -583,7 +780,9 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
   // The best screened restarts (a quarter of them, at least two) are run to convergence.
   const int finalists = std::min(restarts, std::max(2, restarts / 4));
   const double total_passes = restarts * screen + finalists * (o.max_iterations - screen);
-  auto run = [&](State& st, int first, int last, double base, double& previous) {
+  // Passes first..last-1 of the alternation; `base` is the progress count at pass `first`, which
+  // is reported up to `ceiling` at most.
+  auto run = [&](State& st, int first, int last, double base, double ceiling, double& previous) {
     int it = first;
     bool force_scan = false;
     for (; it < last; ++it) {
@@ -611,7 +810,7 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
       }
       const double change = std::abs(previous - e) / std::max(solver.data_energy(), 1e-300);
       previous = e;
-      if (progress && !progress(std::min(1.0, (base + it - first + 1.0) / total_passes)))
+      if (progress && !progress(std::min(1.0, std::min(ceiling, base + it - first + 1.0) / total_passes)))
         throw Cancelled();
       if (change < o.tolerance) {
         if (scan) return it + 1;
@@ -636,7 +835,7 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
     }
     solver.update_weights(st);
     double e = solver.residual(st);
-    done.push_back(run(st, 0, screen, static_cast<double>(slot) * screen, e));
+    done.push_back(run(st, 0, screen, static_cast<double>(slot) * screen, (slot + 1.0) * screen, e));
     residuals.push_back(e);
     states.push_back(std::move(st));
   }
@@ -645,11 +844,27 @@ AnechoicFit fit_anechoic(const std::vector<Eigen::MatrixXd>& trials_in, const An
   for (int r = 0; r < restarts; ++r) rank[r] = r;
   std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return residuals[a] < residuals[b]; });
   int r_best = rank[0];
+  const double min_gain = o.tolerance * solver.data_energy();
   for (int c = 0; c < finalists; ++c) {
     const int r = rank[c];
-    if (done[r] >= screen)
-      done[r] = run(states[r], screen, o.max_iterations,
-                    restarts * screen + c * (o.max_iterations - screen), residuals[r]);
+    const double band = restarts * screen + c * (o.max_iterations - screen);
+    const double band_end = band + (o.max_iterations - screen);
+    if (done[r] >= screen) done[r] = run(states[r], screen, o.max_iterations, band, band_end, residuals[r]);
+    // Where the alternation stalls: the joint delay search, then a few passes of the
+    // alternation from where it leads, until no signal's delays move (or kJointRounds
+    // searches); then the alternation to convergence.
+    bool moved = false, converged = true;
+    auto at = [&] { return std::min(band_end, band + std::max(0, done[r] - screen)); };  // progress count
+    for (int round = 0; o.joint_delay_search && round < kJointRounds; ++round) {
+      if (solver.joint_delays(states[r], min_gain) == 0) break;
+      moved = true;
+      residuals[r] = solver.residual(states[r]);
+      const int cap = std::min(kJointPasses, o.max_iterations);
+      const int passes = run(states[r], 0, cap, at(), band_end, residuals[r]);
+      converged = passes < cap;
+      done[r] += passes;
+    }
+    if (moved && !converged) done[r] += run(states[r], 0, o.max_iterations, at(), band_end, residuals[r]);
     const int refine_steps = o.refine_steps < 0 ? kDefaultRefineSteps : o.refine_steps;
     if (refine_steps > 0) residuals[r] = solver.refine(states[r], refine_steps, 1e-10);
     if (residuals[r] < residuals[r_best]) r_best = r;

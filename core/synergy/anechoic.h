@@ -7,7 +7,8 @@
 // samples and treated as periodic, so the model is fitted in the Fourier domain, where a delay is
 // a phase factor: delays are continuous (fractional samples) and exact.
 //
-// Algorithm (alternating least squares with restarts, then a joint refinement):
+// Algorithm (alternating least squares with restarts, a joint delay search where it stalls, then
+// an optional joint refinement):
 //   1. starts: 0 from PCA (the first J temporal components, their signs fixed, delays 0); 1 from
 //      pure harmonics 1..J with each signal's best-aligned delay (unless `harmonic_start` is
 //      off); further ones from PCA with random delays. Every restart runs 30 passes; the best
@@ -20,7 +21,15 @@
 //      an extrapolated step (factor pass^(1/3)) when it lowers the residual.
 //   3. converged when a pass with a scan changes the residual by less than `tolerance`
 //      (relative to the data's energy), or after `max_iterations` passes.
-//   4. refinement: Levenberg-Marquardt on all sources and delays at once with the weights
+//   4. joint delay search (`joint_delay_search`), for every finalist once it has converged: for
+//      each signal, with the sources fixed and the weights eliminated by least squares, the
+//      delays of all its sources at once (of every pair of sources when J > 3) chosen from every
+//      combination on a grid of at most 100 steps over the window. It leaves optima where two
+//      or three delays of a signal are wrong together, which the scans (one delay at a time)
+//      cannot. A signal moves only when that explains more than `tolerance` of the data's
+//      energy; then 10 passes of the alternation follow, and the search is repeated until no
+//      signal moves (at most 20 times); then the alternation runs to convergence.
+//   5. refinement (`refine_steps`, off by default): Levenberg-Marquardt on all sources and delays at once with the weights
 //      eliminated (Schur complement; weights re-solved after every step, i.e. variable
 //      projection), which converges where the alternation crawls along a valley.
 // The default delay window is the whole period (+-0.5 cycle): left and right limbs move half a
@@ -54,6 +63,8 @@ struct AnechoicOptions {
                             // -1: the default, kDefaultRefineSteps in anechoic.cpp)
   int only_start = -1;      // >= 0: run only this start (0: PCA, 1: the harmonic start,
                             // r > 1: PCA with the r-th random delays)
+  bool joint_delay_search = true;  // false: the alternation alone (no joint search of a signal's
+                                   // delays where it stalls)
   bool harmonic_start = true;  // false: start 1 is PCA with random delays too, so that no start
                                // assumes the sources' shape (the synthetic recovery test)
 };

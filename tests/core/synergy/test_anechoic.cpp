@@ -281,11 +281,6 @@ class TestAnechoic : public QObject {
           r.worst_delay_samples);
     // The truth is one point of the model, so the least-squares optimum explains at least as
     // much; the slack is ten times the solver's convergence tolerance (relative residual change).
-    // Not met by the learner as it is: it stops in a local optimum below the truth's fit, where
-    // two or three delays of a few signals are wrong together, which the scans (one delay at a
-    // time) do not undo. Marked as expected to fail so that the suite records it (XFAIL) and
-    // turns red (XPASS) once it is met; the checks after this one then apply.
-    QEXPECT_FAIL("", "the learner stops in a local optimum below the truth's fit", Abort);
     QVERIFY2(fit.vaf >= truth_vaf - 10 * o.tolerance, qPrintable(QString("%1 < %2").arg(fit.vaf).arg(truth_vaf)));
     for (int j = 0; j < 3; ++j) {
       // The bar for sources and weights, after order, shift and sign are matched.
@@ -299,16 +294,36 @@ class TestAnechoic : public QObject {
     QVERIFY2(r.worst_delay_sd <= 6, qPrintable(QString::number(r.worst_delay_sd)));
   }
 
+  void alternationAloneStopsShort_data() { recoversKnownSourcesDelaysWeights_data(); }
+
+  // The premise of the recovery test's VAF bar: on the same data and starts, the alternation
+  // without the joint delay search stops in a local optimum below the truth's fit (the slack as
+  // in the recovery test), so that bar tests the joint search.
+  void alternationAloneStopsShort() {
+    QFETCH(unsigned, seed);
+    const Synthetic truth = make_synthetic(100, 30, 6, seed);
+    AnechoicOptions o;
+    o.harmonic_start = false;
+    o.joint_delay_search = false;
+    const AnechoicFit fit = fit_anechoic(truth.data, o);
+    const double truth_vaf = vaf(remove_means(truth.data), reconstruct(as_fit(truth)));
+    const Recovery r = compare(truth, fit);
+    qInfo("without the joint delay search: VAF %.7f, the truth's %.7f; largest error of a delay %.1f samples", fit.vaf,
+          truth_vaf, r.worst_delay_samples);
+    QVERIFY2(fit.vaf < truth_vaf - 10 * o.tolerance, qPrintable(QString("%1 >= %2").arg(fit.vaf).arg(truth_vaf)));
+  }
+
   void refinementClimbsAndKeepsAnOptimum() {
-    // Four alternating passes leave the fit short of an optimum; the joint Levenberg-Marquardt
-    // steps on all sources and delays (weights eliminated) climb from there; from a converged
-    // fit they do not lose anything (a step is taken only when it lowers the residual, so the
-    // VAF may differ by rounding alone).
+    // Four alternating passes (without the joint delay search, which would add its own) leave
+    // the fit short of an optimum; the joint Levenberg-Marquardt steps on all sources and delays
+    // (weights eliminated) climb from there; from a converged fit they do not lose anything (a
+    // step is taken only when it lowers the residual, so the VAF may differ by rounding alone).
     const Synthetic truth = make_synthetic();
     AnechoicOptions o;
     o.restarts = 1;
     o.max_iterations = 4;
     o.refine_steps = 0;
+    o.joint_delay_search = false;
     const AnechoicFit coarse = fit_anechoic(truth.data, o);
     o.refine_steps = 60;
     const AnechoicFit refined = fit_anechoic(truth.data, o);
