@@ -34,8 +34,8 @@
 //      projection), which converges where the alternation crawls along a valley.
 // The default delay window is the whole period (+-0.5 cycle): left and right limbs move half a
 // cycle apart, and a narrower window makes the fit stand in a sign flip for that shift, which
-// fails for joints that are not sinusoidal (3 sources on the 15 Bandai styles: VAF 0.955 with
-// +-0.25, 0.962 with +-0.5).
+// fails for joints that are not sinusoidal (3 sources on the 15 Bandai styles, `synergy compare
+// --max-sources 3 [--delay-window 0.25]`: VAF 0.961 with +-0.25, 0.967 with +-0.5).
 //
 // Conventions that remove the model's ambiguities (applied after every iteration and at the end):
 //   - every source has unit RMS over the cycle (weights carry the amplitude, in signal units);
