@@ -507,7 +507,7 @@ class Solver {
   }
 
   // The best grid delays of the sources in `group` (m of them) for signal i, the others fixed
-  // at their present delays and projected out (P = the projection's complement).
+  // at their present delays and projected out.
   Joint joint_search(const State& st, int i, const Tables& t, const std::array<int, 3>& group, int m) const {
     const int G = static_cast<int>(joint_tau_.size());
     std::vector<int> fixed;
