@@ -94,6 +94,7 @@ synergy_core_module(crowd
   crowd/crowd_state.cpp
   crowd/setup.cpp
   crowd/sense.cpp
+  crowd/plan.cpp
   crowd/steer.cpp
   crowd/social.cpp
   crowd/synthesize.cpp
@@ -120,7 +121,7 @@ target_link_libraries(synergy_core INTERFACE synergy_util synergy_mocap synergy_
 set(synergy_hot_options "$<$<CONFIG:Release,RelWithDebInfo>:-O3;-fno-math-errno>")
 set_source_files_properties(
   drive/phase_map.cpp drive/oscillator.cpp drive/guard.cpp synthesis/synthesis.cpp
-  synthesis/propagation.cpp crowd/simulation.cpp crowd/sense.cpp crowd/steer.cpp
+  synthesis/propagation.cpp crowd/simulation.cpp crowd/sense.cpp crowd/plan.cpp crowd/steer.cpp
   crowd/social.cpp crowd/synthesize.cpp crowd/measure.cpp crowd/crowd_state.cpp mocap/kinematics.cpp
   mocap/rotation.cpp mocap/signals.cpp
   PROPERTIES COMPILE_OPTIONS "${synergy_hot_options}")

@@ -38,6 +38,14 @@ int run_simulate(const Args& args) {
   const std::vector<PhaseMaps> maps = train_maps(model, style_mix(model, reference));
   SimulationOptions options;
   options.navigation.sensing_hz = args.number("--sensing-hz");
+  if (args.has("--navigation")) {
+    const std::string mode = args.value("--navigation");
+    if (mode != "heading" && mode != "planner")
+      throw UsageError("--navigation: expected heading or planner, found \"" + mode + "\"");
+    scenario.navigation = mode == "planner" ? Navigation::planner : Navigation::heading;
+  }
+  const char* navigation =
+      scenario.navigation.value_or(options.navigation.mode) == Navigation::planner ? "planner" : "heading";
   Simulation sim(model, scenario, maps, options);
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = args.integer("--threads", hw);
@@ -61,10 +69,15 @@ int run_simulate(const Args& args) {
                                 {"model", model_path},
                                 {"avatars", m.avatars},
                                 {"steps", m.steps},
+                                {"navigation", navigation},
                                 {"collisions", m.collisions},
+                                {"close_events", m.close_events},
                                 {"min_distance_m", optional_number(m.min_distance_m)},
+                                {"deepest_penetration_m", optional_number(m.deepest_penetration_m)},
                                 {"goals_reached", m.goals_reached},
                                 {"goals_total", m.goals_total},
+                                {"home_95_s", optional_number(m.home_95_s)},
+                                {"path_ratio", optional_number(m.path_ratio)},
                                 {"sync_cycles", optional_number(m.sync_cycles)},
                                 {"follow_distance_error", optional_number(m.follow_distance_error)},
                                 {"oscillator_resets", m.guard.resets()},
@@ -80,10 +93,17 @@ int run_simulate(const Args& args) {
   std::printf("model                  %s\n", model_path.c_str());
   std::printf("avatars                %d\n", m.avatars);
   std::printf("steps                  %lld (%.1f s simulated in %.1f s, %d thread(s))\n", m.steps, m.seconds, wall, threads);
-  std::printf("collisions             %lld (roots closer than 0.5 m, seen when an avatar senses: %.3g Hz)\n",
-              m.collisions, sim.sensing_hz());
+  std::printf("navigation             %s (avatars sense the others at %.3g Hz)\n", navigation, sim.sensing_hz());
+  std::printf("collisions             %lld (pair events of roots closer than 0.5 m, counted at every step)\n",
+              m.collisions);
+  std::printf("close_events           %lld (pair events closer than 0.45 m)\n", m.close_events);
   std::printf("min_distance_m         %s\n", formatted(m.min_distance_m, "%.3f").c_str());
+  std::printf("deepest_penetration_m  %s (0.5 m - min_distance_m)\n", formatted(m.deepest_penetration_m, "%.3f").c_str());
   std::printf("goals_reached          %d of %d\n", m.goals_reached, m.goals_total);
+  std::printf("home_95_s              %s (95 %% of the avatars with goals reached their last)\n",
+              formatted(m.home_95_s, "%.1f").c_str());
+  std::printf("path_ratio             %s (root path to the last goal over the straight line, mean)\n",
+              formatted(m.path_ratio, "%.3f").c_str());
   std::printf("sync_cycles            %s\n", formatted(m.sync_cycles, "%.2f").c_str());
   std::printf("follow_distance_error  %s\n", formatted(m.follow_distance_error, "%.3f").c_str());
   std::printf("oscillator_resets      %lld (%lld non-finite, %lld diverged); %lld step(s) sub-stepped\n",
@@ -101,8 +121,13 @@ const Command& simulate_command() {
       .operands = "SCENARIO",
       .about = "Runs a crowd scenario (JSON, see docs/scenarios.md): avatars driven by coupled oscillators and the "
                "synergy model, navigating to their goals, avoiding each other and the obstacles, synchronising and "
-               "changing emotion as the scenario says. Prints the metrics: collisions (two roots closer than 0.5 m, "
-               "counted per pair and approach), min_distance_m, goals_reached (of goals_total avatars with goals), "
+               "changing emotion as the scenario says. Prints the metrics, counted at every step whatever the "
+               "sensing rate: collisions (two roots closer than 0.5 m, counted per pair and approach), close_events "
+               "(the same closer than 0.45 m), min_distance_m (the closest two roots ever were), "
+               "deepest_penetration_m (0.5 m - min_distance_m, 0 if none touched), goals_reached (of goals_total "
+               "avatars with goals), home_95_s (seconds until 95 % of them reached their last goal; null if not "
+               "within the run), path_ratio (mean of the root's path to its last goal over the straight line, over "
+               "the avatars that reached it), "
                "sync_cycles (gait cycles from the coupling's switch-on until the Oc1 phase spread stays below 0.1 "
                "rad; null without coupling or if never synchronised), follow_distance_error (largest |d - d_set| / "
                "d_set of a follower after first coming within 10 % of d_set; null without followers), "
@@ -114,9 +139,14 @@ const Command& simulate_command() {
                       .completes(Complete::directory),
                   number("--fps", "HZ", 1, 1000, 30, "Frame rate of the exported animation"), threads_option(),
                   sensing_hz_option(),
+                  text("--navigation", "MODE",
+                       "How the avatars navigate: heading (eq. 11-13 and the speed rule) or planner (the velocity "
+                       "planner the legs follow); default: the scenario's \"navigation\", else heading")
+                      .completes(Complete::words, "heading planner"),
                   flag("--json",
-                       "One JSON object: {\"scenario\", \"model\", \"avatars\", \"steps\", \"collisions\", "
-                       "\"min_distance_m\", \"goals_reached\", \"goals_total\", \"sync_cycles\", "
+                       "One JSON object: {\"scenario\", \"model\", \"avatars\", \"steps\", \"navigation\", "
+                       "\"collisions\", \"close_events\", \"min_distance_m\", \"deepest_penetration_m\", "
+                       "\"goals_reached\", \"goals_total\", \"home_95_s\", \"path_ratio\", \"sync_cycles\", "
                        "\"follow_distance_error\", \"oscillator_resets\", \"substepped_steps\", \"sensing_hz\", "
                        "\"seconds\", \"wall_seconds\"}")},
       .run = run_simulate,

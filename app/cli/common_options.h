@@ -20,8 +20,8 @@ inline Option threads_option() {
 inline Option sensing_hz_option() {
   return number("--sensing-hz", "HZ", 0, 1e6, NavigationParams{}.sensing_hz,
                 "How often each avatar senses the others (neighbour search, avoidance, predicted collisions, speed "
-                "rule, nearest distance and contacts, so also the collision count), staggered over the crowd; 0: "
-                "every step");
+                "rule, the emotion's nearest distance, the velocity planner), staggered over the crowd; 0: every "
+                "step. The metrics count contacts at every step whatever this rate");
 }
 
 // --avatars N of a generated scenario (with_avatar_count), 1..1,000,000.

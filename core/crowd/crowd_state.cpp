@@ -29,6 +29,7 @@ void resize(CrowdState& s, int avatars) {
   s.velocity_m_s.resize(n, Eigen::Vector2d::Zero());
   s.heading.resize(n);
   s.speed_scale.resize(n, 1);
+  s.planned_velocity_m_s.resize(n, Eigen::Vector2d::Zero());
 
   Goals& g = s.goals;
   g.points_m.resize(n);
@@ -44,9 +45,16 @@ void resize(CrowdState& s, int avatars) {
   se.rate_rad_s.resize(n, 0);
   se.speed.resize(n, 1);
   se.emotion_m.resize(n, 1e300);
-  se.nearest_m.resize(n, 1e300);
-  se.new_collisions.resize(n, 0);
-  se.contacts.resize(n, {-1, -1, -1, -1});
+
+  StepContacts& c = s.contacts;
+  c.nearest_m.resize(n, 1e300);
+  c.new_collisions.resize(n, 0);
+  c.new_close.resize(n, 0);
+  std::array<int, kContactSlots> none_yet;
+  none_yet.fill(-1);
+  c.partners.resize(n, none_yet);
+  c.path_m.resize(n, 0);
+  c.straight_m.resize(n, 0);
 
   Social& so = s.social;
   so.group.resize(n, 0);
@@ -100,11 +108,13 @@ std::size_t bytes_per_avatar(const CrowdState& s) {
   };
   entry(s.oscillators, s.propagation, s.poses, s.scale, s.alpha, s.speed, s.omega0, s.cycle_s);
   entry(s.style_a, s.style_b, s.mu, s.turn, s.position_m, s.next_position_m, s.velocity_m_s, s.heading,
-        s.speed_scale);
+        s.speed_scale, s.planned_velocity_m_s);
   const Goals& g = s.goals;
   entry(g.points_m, g.current_m, g.index, g.count, g.reached, g.orbit_rad, g.straight_until_s, g.last_heading_rad);
   const Sensed& se = s.sensed;
-  entry(se.rate_rad_s, se.speed, se.emotion_m, se.nearest_m, se.new_collisions, se.contacts);
+  entry(se.rate_rad_s, se.speed, se.emotion_m);
+  const StepContacts& c = s.contacts;
+  entry(c.nearest_m, c.new_collisions, c.new_close, c.partners, c.path_m, c.straight_m);
   const Social& so = s.social;
   entry(so.group, so.rule, so.mu_target, so.mu_override, so.leader, so.follow_distance_m, so.follow_integral,
         so.follow_scale, so.follow_scale_lp, so.follow_ff, so.caught_up, so.follow_error, so.oc1_force,

@@ -12,11 +12,13 @@
 // Who writes what in one step (each avatar writes only its own entries, so any split of the
 // avatars over threads gives the same numbers):
 //   sense      -> Sensed (held between an avatar's senses)
+//   plan       -> planned_velocity_m_s (held between an avatar's senses; planner navigation only)
 //   steer      -> Goals, heading, speed_scale, turn
 //   social     -> Social (emotion mu, follower state, Oc1 coupling force), CouplingState targets
 //   synthesize -> Body (oscillators, propagation, poses, frames), omega0, cycle_s, next_position_m,
 //                 velocity_m_s
-//   measure    -> position_m (from next_position_m), time_s, steps, CrowdMetricsState
+//   measure    -> position_m (from next_position_m), time_s, steps, StepContacts (per avatar, from
+//                 the new positions), CrowdMetricsState (the crowd's totals, serially)
 #pragma once
 
 #include <Eigen/Core>
@@ -43,6 +45,7 @@ struct StyleTable {
   std::vector<std::string> names;
   std::vector<double> period_s;  // the style's captured gait period (1 / frequency)
   std::vector<double> beta;      // eq. 14's left/right balance for the style
+  std::vector<double> speed_units_s;  // the style's captured walking speed, model units per second
   int left = -1, right = -1;     // indices of the curved walks
 };
 
@@ -64,9 +67,20 @@ struct Sensed {
   std::vector<double> rate_rad_s;  // the avoidance and predicted-collision part of eq. 11's rate
   std::vector<double> speed;       // the speed rule's scale, min_speed .. 1
   std::vector<double> emotion_m;   // nearest distance that drives the emotion rule
-  std::vector<double> nearest_m;   // nearest other avatar (metrics)
-  std::vector<int> new_collisions; // contacts with higher-index avatars that began this sense
-  std::vector<std::array<int, 4>> contacts;  // partners j > a closer than collision_m (-1: none)
+};
+
+// What the metrics see of each avatar at every step, from the positions at the step's end
+// (measure.h measure_contacts), whatever the sensing rate: its nearest other root, the pair
+// events with higher-index avatars that began this step, and those avatars.
+constexpr int kContactSlots = 8;
+struct StepContacts {
+  std::vector<double> nearest_m;    // nearest other root within the neighbour radius (1e300: none)
+  std::vector<int> new_collisions;  // partners j > a that came closer than collision_m this step
+  std::vector<int> new_close;       // partners j > a that came closer than close_m this step
+  // Partners j > a closer than collision_m: 2 j, plus 1 if also closer than close_m (-1: none).
+  std::vector<std::array<int, kContactSlots>> partners;
+  std::vector<double> path_m;       // root path walked until the avatar reached its last goal
+  std::vector<double> straight_m;   // the straight line of that walk (measure.h)
 };
 
 // The avatar's social state (sections 3.3, 3.4).
@@ -100,9 +114,12 @@ struct CouplingState {
 
 // Running totals of the metrics (measure.h).
 struct CrowdMetricsState {
-  long long collisions = 0;
+  double collision_m = 0.5, close_m = 0.45;  // the pair distances counted (SimulationOptions)
+  long long collisions = 0;    // pair events closer than collision_m
+  long long close_events = 0;  // pair events closer than close_m
   double min_distance_m = 1e300;
   double max_follow_error = -1;
+  double home_95_s = -1;       // when 95 % of the avatars with goals had reached them (-1: not yet)
 };
 
 struct CrowdState {
@@ -140,8 +157,11 @@ struct CrowdState {
   // scale (min_speed .. 1), and the goals.
   std::vector<HeadingState> heading;
   std::vector<double> speed_scale;
+  // The velocity planner's choice (plan.h; planner navigation only): what the legs follow.
+  std::vector<Eigen::Vector2d> planned_velocity_m_s;
   Goals goals;
   Sensed sensed;
+  StepContacts contacts;
   Social social;
   CouplingState coupling;
   CrowdMetricsState metrics;

@@ -1,11 +1,20 @@
 // Stage 5 of a crowd step: the step is done (the roots move to their new positions, the clock
-// advances) and the running metrics take it in; SimulationMetrics is what `synergy simulate`
-// prints (docs/scenarios.md).
+// advances) and the metrics take it in; SimulationMetrics is what `synergy simulate` prints
+// (docs/scenarios.md).
+//
+// The contacts are counted at every step, whatever the sensing rate (NavigationParams::
+// sensing_hz): after the step the new positions go into the neighbour grid (the one the next
+// step senses with, so it costs no second grid) and every avatar finds its nearest other root
+// and the pairs closer than collision_m and close_m (measure_contacts, per avatar, on the
+// threads); measure() then adds them up.
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "crowd/crowd_state.h"
+#include "crowd/sense.h"
 #include "drive/guard.h"
 
 namespace synergy {
@@ -14,10 +23,21 @@ struct SimulationMetrics {
   int avatars = 0;
   long long steps = 0;
   double seconds = 0;           // simulated time
-  long long collisions = 0;     // times two roots came closer than collision_m (pair events)
-  std::optional<double> min_distance_m;  // closest two roots ever were (within the search radius)
+  // Pair events: times two roots came closer than collision_m (0.5 m: two discs of 0.25 m
+  // touch), and closer than close_m (0.45 m), each counted once per pair and approach, at
+  // every step.
+  long long collisions = 0;
+  long long close_events = 0;
+  std::optional<double> min_distance_m;         // closest two roots ever were (within the search radius)
+  std::optional<double> deepest_penetration_m;  // collision_m - min_distance_m, 0 if they never touched
   int goals_reached = 0;        // avatars that reached their last goal
   int goals_total = 0;          // avatars with goals (followers not counted)
+  // Time (s) until 95 % of the goals_total avatars had reached their last goal; empty if not
+  // within the run.
+  std::optional<double> home_95_s;
+  // Mean over the avatars that reached their last goal of the root's path length until then
+  // over the straight line (straight_line_m); empty if none did.
+  std::optional<double> path_ratio;
   // Gait cycles from the coupling's switch-on until the Oc1 phase spread of the coupled groups
   // stayed below the threshold; empty without coupling or while not (yet) synchronised.
   std::optional<double> sync_cycles;
@@ -27,11 +47,24 @@ struct SimulationMetrics {
   GuardCounts guard;            // oscillator resets and sub-steps of the numerical guard
 };
 
-// Ends the step: position_m takes next_position_m, time and step count advance, and the
-// metrics add the step's new contacts, nearest distances and follower errors. Also what the
-// state's start counts as (Simulation calls it once before the first step too, with
-// advance = false).
-void measure(CrowdState& s, double sync_threshold_rad, bool advance = true);
+// The straight line of an avatar's walk for path_ratio: from its start through its goals in
+// order, less the goal radius at the last one (a goal counts as reached that far from it).
+double straight_line_m(const Eigen::Vector2d& start_m, const std::vector<Eigen::Vector2d>& goals_m,
+                       double goal_radius_m);
+
+// Ends the step: the path walked so far (avatars that have not yet reached their last goal)
+// grows by the step, position_m takes next_position_m (which then holds the step's start), time
+// and step count advance.
+void advance(CrowdState& s);
+
+// Every-step contacts of the avatars in [begin, end) (StepContacts), from the grid `g` of the
+// current positions: the nearest other root within radius_m, and the pairs with higher-index
+// avatars closer than s.metrics' collision_m and close_m that were not so at the last call.
+void measure_contacts(CrowdState& s, const NeighbourGrid& g, double radius_m, int begin, int end);
+
+// Adds the avatars' contacts of this step, their follower errors, the time when 95 % were home
+// and the coupling's synchronisation to the running metrics (serial; after measure_contacts).
+void measure(CrowdState& s, double sync_threshold_rad);
 
 // The metrics so far; `guard` is the oscillator guard's counts.
 SimulationMetrics metrics(const CrowdState& s, double sync_threshold_rad, const GuardCounts& guard);

@@ -20,7 +20,31 @@
 
 namespace synergy {
 
+// How avatars choose where to walk: the paper's heading dynamics (eq. 11-13, with the speed rule;
+// sense.h, steer.h), or a velocity planner the legs then follow (plan.h).
+enum class Navigation { heading, planner };
+
+// The velocity planner (plan.h): reciprocal velocity obstacles (ORCA) within what the legs can
+// walk.
+struct PlannerParams {
+  // Each avatar is a disc this wide for the planner: two touch at twice it. More than the 0.25 m
+  // of the contact metric (two roots closer than 0.5 m): the legs follow a new velocity only
+  // over about a cycle, and the room takes up that lag.
+  double radius_m = 0.3;
+  double horizon_s = 3;           // velocity obstacles of other avatars: collisions within this
+  double obstacle_horizon_s = 1.5;  // and of the static obstacles
+  double range_m = 6;             // neighbours farther than this are not planned around
+  int max_neighbours = 10;        // the nearest this many within range_m
+  // The directions the planner may choose: within max_turn_rate_rad_s x turn_horizon_s of the
+  // direction of motion (the legs turn at most about 30 degrees a cycle), at most 80 degrees.
+  double turn_horizon_s = 1.5;
+  double responsibility = 0.5;    // share of a pair's avoidance each takes (ORCA's reciprocity)
+  double heading_cycles = 0.5;    // the heading controller's low-pass of the planned direction, in cycles
+};
+
 struct NavigationParams {
+  Navigation mode = Navigation::heading;
+  PlannerParams planner;
   // Eq. 11-13, the paper's constants.
   double sigma_phi_rad = std::numbers::pi / 6;
   double sigma_d_m = 2.0;       // the paper: 1.5 ... 2 m (the upper end: walkers react earlier)

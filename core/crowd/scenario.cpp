@@ -138,6 +138,8 @@ Scenario scenario_from_json(const std::string& text, const std::string& file) {
   if (root["speed_min"].present()) s.speed_min = root["speed_min"].number(0.1, 1);
   if (root["give_way"].present()) s.give_way = root["give_way"].boolean();
   if (root["reciprocal_sides"].present()) s.reciprocal_sides = root["reciprocal_sides"].boolean();
+  if (root["navigation"].present())
+    s.navigation = root["navigation"].choice({"heading", "planner"}) == "planner" ? Navigation::planner : Navigation::heading;
   if (root["generator"].present()) {
     if (root["avatars"].present()) root["avatars"].fail("no \"avatars\" beside a \"generator\"", root["avatars"].found());
     ScenarioGenerator g;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "crowd/navigation.h"
 #include "util/error.h"
 
 namespace synergy {
@@ -97,6 +98,7 @@ struct Scenario {
   std::optional<double> speed_min;    // its slowest omega0 scale (default: NavigationParams)
   std::optional<bool> give_way;          // giving way on/off (default: NavigationParams)
   std::optional<bool> reciprocal_sides;  // reciprocal passing sides on/off (default: NavigationParams)
+  std::optional<Navigation> navigation;  // "heading" or "planner" (default: NavigationParams)
   std::vector<ScenarioAvatar> avatars;
   std::vector<Obstacle> obstacles;
   std::vector<Coupling> couplings;

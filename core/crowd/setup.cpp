@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "crowd/measure.h"
 #include "synthesis/synthesis.h"
 #include "util/random.h"
 
@@ -84,6 +85,7 @@ void place_avatars(CrowdState& s, const StyleSource& src, const SimulationOption
     s.propagation[i].heading_rad = heading;
     g.last_heading_rad[i] = heading;
     s.position_m[i] = av.start_m;
+    s.contacts.straight_m[i] = av.follow < 0 ? straight_line_m(av.start_m, av.goals_m, options.navigation.goal_radius_m) : 0;
     const size_t style = static_cast<size_t>(s.style_a[i]);
     s.omega0[i] = s.styles.mixes[style].omega0 * av.speed;
     s.cycle_s[i] = s.styles.period_s[style] / av.speed;
@@ -107,6 +109,7 @@ int add_style(StyleTable& t, const StyleSource& src, const std::string& name) {
   t.mixes.push_back(style_mix(src.model, s, src.drive));
   t.names.push_back(name);
   t.period_s.push_back(1.0 / src.model.styles[static_cast<size_t>(s)].frequency_hz);
+  t.speed_units_s.push_back(src.model.styles[static_cast<size_t>(s)].speed);
   const int added = static_cast<int>(t.mixes.size()) - 1;
   t.beta.push_back(t.left >= 0 && t.right >= 0 ? beta_of(t, src, added) : 0.0);
   return added;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "crowd/plan.h"
 #include "crowd/setup.h"
 #include "crowd/social.h"
 #include "crowd/steer.h"
@@ -52,9 +53,17 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
   if (scenario_.speed_min) nav.min_speed = *scenario_.speed_min;
   if (scenario_.give_way) nav.give_way = *scenario_.give_way;
   if (scenario_.reciprocal_sides) nav.reciprocal_sides = *scenario_.reciprocal_sides;
+  if (scenario_.navigation) nav.mode = *scenario_.navigation;
   s_ = make_crowd_state({model_, feet_, maps_, scenario_, options_.drive}, options_);
+  s_.metrics.collision_m = options_.collision_m;
+  s_.metrics.close_m = options_.close_m;
   scratch_.resize(1);
-  measure(s_, options_.sync_threshold_rad, false);
+  // The start counts as a step of the metrics; its grid is the first step's.
+  if (options_.interaction) {
+    build_neighbour_grid(s_, nav.neighbour_radius_m, grid_, nav.mode == Navigation::planner);
+    measure_contacts(s_, grid_, nav.neighbour_radius_m, 0, s_.size);
+  }
+  measure(s_, options_.sync_threshold_rad);
 }
 
 Simulation::~Simulation() = default;
@@ -82,17 +91,17 @@ void Simulation::for_chunks(int threads, const Part& part) {
 }
 
 void Simulation::step(int threads) {
+  // The neighbour grid of the step's start was built at the end of the last step (or by the
+  // constructor), from the same positions and velocities.
   const NavigationParams& nav = options_.navigation;
   auto t0 = std::chrono::steady_clock::now();
-  if (options_.interaction) build_neighbour_grid(s_, nav.neighbour_radius_m, grid_);
-  timing_.grid_s += seconds_since(t0);
-
-  t0 = std::chrono::steady_clock::now();
   if (options_.interaction) {
     couple_groups(s_);
     const SocialParams social_params{scenario_.emotions, options_.follower, options_.emotion_time_constant_cycles};
+    const bool planner = nav.mode == Navigation::planner;
     for_chunks(threads, [&](int begin, int end, int) {
-      sense(s_, grid_, nav, scenario_.emotions, options_.collision_m, begin, end);
+      sense(s_, grid_, nav, scenario_.emotions, begin, end);
+      if (planner) plan(s_, grid_, nav, scenario_.obstacles, options_.units_per_m, begin, end);
       steer(s_, nav, scenario_.obstacles, begin, end);
       social(s_, social_params, begin, end);
     });
@@ -106,7 +115,14 @@ void Simulation::step(int threads) {
   });
   timing_.synthesis_s += seconds_since(t0);
 
+  advance(s_);
   t0 = std::chrono::steady_clock::now();
+  if (options_.interaction) build_neighbour_grid(s_, nav.neighbour_radius_m, grid_, nav.mode == Navigation::planner);
+  timing_.grid_s += seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  if (options_.interaction)
+    for_chunks(threads, [&](int begin, int end, int) { measure_contacts(s_, grid_, nav.neighbour_radius_m, begin, end); });
   measure(s_, options_.sync_threshold_rad);
   timing_.metrics_s += seconds_since(t0);
   ++timing_.steps;

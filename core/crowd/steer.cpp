@@ -61,11 +61,20 @@ void steer(CrowdState& s, const NavigationParams& nav, const std::vector<Obstacl
     const Eigen::Vector2d vi = s.velocity_m_s[i];
     const double vn = vi.norm();
     double rate = goal_rate(s, nav, i, p, hv, vi, vn);
-    rate += s.sensed.rate_rad_s[i];
-    for (const Obstacle& o : obstacles) {
-      const Eigen::Vector2d d = o.center_m - p;
-      const double surface = std::max(0.0, d.norm() - o.radius_m);
-      rate += nav.avoid_gain * h_avoid(hv, d, surface, nav, o.radius_m + nav.avoid_clearance_m);
+    double filter_s = s.cycle_s[i];
+    if (nav.mode == Navigation::planner) {
+      // The desired heading goes to the planned velocity's direction (plan.h; it has the goal,
+      // the others and the obstacles in it), through a shorter low-pass than eq. 11's.
+      const Eigen::Vector2d v = s.planned_velocity_m_s[i];
+      rate = v.squaredNorm() > 1e-12 ? wrap_angle(std::atan2(v.y(), v.x()) - phi) / s.dt_s : 0;
+      filter_s = nav.planner.heading_cycles * s.cycle_s[i];
+    } else {
+      rate += s.sensed.rate_rad_s[i];
+      for (const Obstacle& o : obstacles) {
+        const Eigen::Vector2d d = o.center_m - p;
+        const double surface = std::max(0.0, d.norm() - o.radius_m);
+        rate += nav.avoid_gain * h_avoid(hv, d, surface, nav, o.radius_m + nav.avoid_clearance_m);
+      }
     }
     // Slow down at once, speed up over about a cycle.
     const double speed = s.sensed.speed[i];
@@ -77,7 +86,7 @@ void steer(CrowdState& s, const NavigationParams& nav, const std::vector<Obstacl
     // "straight" avatar sideways.
     double actual = s.propagation[i].heading_rad;
     if (nav.heading_from_velocity && vn > 0.3) actual += wrap_angle(fast_atan2(vi.y(), vi.x()) - actual);
-    const HeadingStep h = heading_control(s.heading[i], rate, actual, s.cycle_s[i], s.dt_s, nav);
+    const HeadingStep h = heading_control(s.heading[i], rate, actual, filter_s, s.dt_s, nav);
     s.heading[i] = h.state;
     s.turn[i] = h.turn;
   }

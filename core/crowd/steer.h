@@ -3,6 +3,9 @@
 // of the others (sense.h) and the static obstacles (eq. 12 to their surface); the heading
 // controller turns it into the turn morph (heading_control); the speed modulation follows the
 // sensed speed scale (slowing down at once, speeding up over about a cycle).
+// With the velocity planner (NavigationParams::mode) the desired heading is the planned
+// velocity's direction instead (plan.h; the goal, the others and the obstacles are in it), low-
+// passed over PlannerParams::heading_cycles, and the speed scale follows the plan's.
 //
 // Orbit breaking (our addition): a goal inside the circle the legs walk at the full turn is
 // circled for ever (slowing does not help: omega0 scales stride and turn alike). Once an avatar

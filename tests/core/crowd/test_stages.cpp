@@ -42,54 +42,85 @@ class TestStages : public QObject {
     QCOMPARE(v.y(), 3.5);
   }
 
-  void senseNeighboursContactsAndSpeed() {
+  void senseNeighboursAndSpeed() {
     NavigationParams nav;
     nav.reciprocal_sides = false;  // eq. 12-13 as the paper has them, plus the clearance floor
     CrowdState s = crowd(3);
     // Avatar 0 at the origin heading +x; 1 coming toward it 3 m ahead and 0.2 m to its left;
-    // 2 right beside it, 0.3 m to the left: a contact.
+    // 2 right beside it, 0.3 m to the left.
     s.position_m = {{0, 0}, {3, 0.2}, {0, 0.3}};
     s.velocity_m_s = {{1.2, 0}, {-1.2, 0}, {1.2, 0}};
     s.heading[1].desired_rad = std::numbers::pi;
     NeighbourGrid g;
     build_neighbour_grid(s, nav.neighbour_radius_m, g);
-    sense(s, g, nav, {}, 0.5, 0, 3);
-    QCOMPARE(s.sensed.nearest_m[0], 0.3);
-    QCOMPARE(s.sensed.new_collisions[0], 1);  // counted once, by the lower index
-    QCOMPARE(s.sensed.contacts[0][0], 2);
-    QCOMPARE(s.sensed.new_collisions[2], 0);
+    sense(s, g, nav, {}, 0, 3);
+    QCOMPARE(s.sensed.emotion_m[0], 0.3);
     // Avatar 1 is ahead on the left and approaching: the heading rate turns 0 right (away,
     // negative). 0 and 1 would pass 0.2 m apart, a tie for who goes first (within
     // give_way_tie_m): the higher index gives way (slows), the lower walks on.
     QVERIFY2(s.sensed.rate_rad_s[0] < -0.1, qPrintable(QString::number(s.sensed.rate_rad_s[0])));
     QCOMPARE(s.sensed.speed[0], 1.0);
     QVERIFY2(s.sensed.speed[1] < 1, qPrintable(QString::number(s.sensed.speed[1])));
-    // Still in contact at the next sense: not a new collision.
+    // With the planner, sensing keeps only the emotion's distance.
+    nav.mode = Navigation::planner;
+    s.sensed.rate_rad_s[0] = 42;
+    s.sensed.emotion_m[0] = 42;
+    sense(s, g, nav, {}, 0, 3);
+    QCOMPARE(s.sensed.rate_rad_s[0], 42.0);
+    QCOMPARE(s.sensed.emotion_m[0], 0.3);
+  }
+
+  void contactsAreCountedAtEveryStep() {
+    NavigationParams nav;
+    CrowdState s = crowd(3);
+    // 0 and 2 are 0.3 m apart (a contact, also closer than 0.45 m); 1 is 3 m away.
+    s.position_m = {{0, 0}, {3, 0.2}, {0, 0.3}};
+    s.sensing_every = 4;  // the metrics do not wait for an avatar's turn to sense
     s.steps = 1;
-    sense(s, g, nav, {}, 0.5, 0, 3);
-    QCOMPARE(s.sensed.new_collisions[0], 0);
-    QCOMPARE(s.sensed.contacts[0][0], 2);
+    NeighbourGrid g;
+    build_neighbour_grid(s, nav.neighbour_radius_m, g);
+    measure_contacts(s, g, nav.neighbour_radius_m, 0, 3);
+    QCOMPARE(s.contacts.nearest_m[0], 0.3);
+    QCOMPARE(s.contacts.nearest_m[1], std::hypot(3.0, 0.1));
+    QCOMPARE(s.contacts.new_collisions[0], 1);  // counted once, by the lower index
+    QCOMPARE(s.contacts.new_close[0], 1);
+    QCOMPARE(s.contacts.partners[0][0], 2 * 2 + 1);  // avatar 2, closer than close_m
+    QCOMPARE(s.contacts.new_collisions[2], 0);
+    // Still in contact at the next step: not a new event.
+    measure_contacts(s, g, nav.neighbour_radius_m, 0, 3);
+    QCOMPARE(s.contacts.new_collisions[0], 0);
+    QCOMPARE(s.contacts.new_close[0], 0);
+    // 0.47 m apart: still a contact, no longer close; back to 0.3 m: a new close event only.
+    s.position_m[2] = {0, 0.47};
+    build_neighbour_grid(s, nav.neighbour_radius_m, g);
+    measure_contacts(s, g, nav.neighbour_radius_m, 0, 3);
+    QCOMPARE(s.contacts.new_collisions[0], 0);
+    QCOMPARE(s.contacts.partners[0][0], 2 * 2);
+    s.position_m[2] = {0, 0.3};
+    build_neighbour_grid(s, nav.neighbour_radius_m, g);
+    measure_contacts(s, g, nav.neighbour_radius_m, 0, 3);
+    QCOMPARE(s.contacts.new_collisions[0], 0);
+    QCOMPARE(s.contacts.new_close[0], 1);
   }
 
   void senseIsStaggered() {
     // Sensing every 4 steps: on step 1 only the avatar with (1 + a) % 4 == 0 senses; the
-    // others hold what they had and report no new collision.
+    // others hold what they had.
     NavigationParams nav;
     CrowdState s = crowd(8);
     for (int a = 0; a < 8; ++a) s.position_m[static_cast<size_t>(a)] = {0.1 * a, 0};
-    std::fill(s.sensed.nearest_m.begin(), s.sensed.nearest_m.end(), 42.0);
-    std::fill(s.sensed.new_collisions.begin(), s.sensed.new_collisions.end(), 7);
+    std::fill(s.sensed.emotion_m.begin(), s.sensed.emotion_m.end(), 42.0);
     s.sensing_every = 4;
     s.steps = 1;
     NeighbourGrid g;
     build_neighbour_grid(s, nav.neighbour_radius_m, g);
-    sense(s, g, nav, {}, 0.5, 0, 8);
+    sense(s, g, nav, {}, 0, 8);
     for (int a = 0; a < 8; ++a) {
       const bool due = (1 + a) % 4 == 0;
-      QCOMPARE(s.sensed.nearest_m[static_cast<size_t>(a)] == 42.0, !due);
-      if (!due) QCOMPARE(s.sensed.new_collisions[static_cast<size_t>(a)], 0);
+      QCOMPARE(s.sensed.emotion_m[static_cast<size_t>(a)] == 42.0, !due);
+      QCOMPARE(senses_now(s, a), due);
     }
-    QCOMPARE(s.sensed.nearest_m[3], 0.1);  // 3 sensed: 2 and 4 are 0.1 m away
+    QCOMPARE(s.sensed.emotion_m[3], 0.1);  // 3 sensed: 2 and 4 are 0.1 m away
   }
 
   void steerTowardGoalAndAroundObstacle() {
@@ -212,25 +243,53 @@ class TestStages : public QObject {
   }
 
   void measureEndsTheStep() {
-    CrowdState s = crowd(2);
-    s.next_position_m = {{1, 2}, {3, 4}};
-    s.sensed.new_collisions = {1, 2};
-    s.sensed.nearest_m = {0.4, 0.7};
-    s.social.follow_error = {-1, 0.05};
-    s.goals.points_m = {{{5, 5}}, {}};
-    s.goals.reached = {1, 0};
-    measure(s, 0.1);
+    CrowdState s = crowd(3);
+    s.position_m = {{0, 0}, {0, 0}, {0, 0}};
+    s.next_position_m = {{1, 0}, {3, 4}, {0, 2}};
+    s.contacts.straight_m = {2, 0, 4};  // avatar 1 has no goals
+    s.contacts.new_collisions = {1, 2, 0};
+    s.contacts.new_close = {0, 1, 0};
+    s.contacts.nearest_m = {0.4, 0.7, 0.9};
+    s.social.follow_error = {-1, 0.05, -1};
+    s.goals.points_m = {{{5, 5}}, {}, {{6, 6}}};
+    s.goals.reached = {0, 0, 0};
+    advance(s);
     QCOMPARE(s.position_m[1], Eigen::Vector2d(3, 4));
+    QCOMPARE(s.next_position_m[1], Eigen::Vector2d(0, 0));  // the step's start
     QCOMPARE(s.steps, 1LL);
     QCOMPARE(s.time_s, kDt);
     measure(s, 0.1);
+    QVERIFY(s.metrics.home_95_s < 0);  // none of the two is home
+    // Avatar 0 reaches its goal; the path stops growing once it has.
+    s.goals.reached[0] = 1;
+    s.next_position_m = {{3, 0}, {3, 4}, {0, 3}};
+    advance(s);
+    measure(s, 0.1);
+    QVERIFY(s.metrics.home_95_s < 0);  // 1 of 2: 50 %
+    s.goals.reached[2] = 1;
+    advance(s);  // next_position_m holds the step before's start: both walk back, home already
+    measure(s, 0.1);
+    QCOMPARE(s.metrics.home_95_s, 3 * kDt);
     const SimulationMetrics m = metrics(s, 0.1, {});
-    QCOMPARE(m.collisions, 6LL);  // both steps' new contacts
+    QCOMPARE(m.collisions, 9LL);  // three steps' new contacts
+    QCOMPARE(m.close_events, 3LL);
     QCOMPARE(*m.min_distance_m, 0.4);
+    QCOMPARE(*m.deepest_penetration_m, 0.5 - 0.4);
     QCOMPARE(*m.follow_distance_error, 0.05);
-    QCOMPARE(m.goals_total, 1);
-    QCOMPARE(m.goals_reached, 1);
+    QCOMPARE(m.goals_total, 2);
+    QCOMPARE(m.goals_reached, 2);
+    // Avatar 0 walked 1 m of its 2 m, then reached its goal; avatar 2 walked 2 + 1 m (the third
+    // step goes back over 1 m after it was home: not counted) of 4 m.
+    QCOMPARE(*m.path_ratio, (1.0 / 2 + 3.0 / 4) / 2);
+    QCOMPARE(*m.home_95_s, 3 * kDt);
     QVERIFY(!m.sync_cycles);  // no coupling
+  }
+
+  void straightLineOfAWalk() {
+    QCOMPARE(straight_line_m({0, 0}, {}, 1), 0.0);
+    QCOMPARE(straight_line_m({0, 0}, {{3, 4}}, 1), 4.0);
+    QCOMPARE(straight_line_m({0, 0}, {{3, 4}, {3, 0}}, 1), 8.0);
+    QCOMPARE(straight_line_m({0, 0}, {{0.5, 0}}, 1), 0.0);  // starts within reach of its goal
   }
 };
 
