@@ -29,9 +29,10 @@ enum class Navigation { heading, planner };
 struct PlannerParams {
   // Each avatar is a disc this wide for the planner: two touch at twice it. More than the 0.25 m
   // of the contact metric (two roots closer than 0.5 m): the legs follow a new velocity only
-  // over about a cycle, and the room takes up that lag.
-  double radius_m = 0.3;
-  double horizon_s = 3;           // velocity obstacles of other avatars: collisions within this
+  // over about a cycle and sway within each step, and the room takes that up. Circle-swap of
+  // 100 at every step (docs/scenarios.md): 0.3 m gave 39 contacts, 0.4 m 6.
+  double radius_m = 0.4;
+  double horizon_s = 4;           // velocity obstacles of other avatars: collisions within this
   double obstacle_horizon_s = 1.5;  // and of the static obstacles
   double range_m = 6;             // neighbours farther than this are not planned around
   int max_neighbours = 10;        // the nearest this many within range_m
@@ -40,6 +41,12 @@ struct PlannerParams {
   double turn_horizon_s = 1.5;
   double responsibility = 0.5;    // share of a pair's avoidance each takes (ORCA's reciprocity)
   double heading_cycles = 0.5;    // the heading controller's low-pass of the planned direction, in cycles
+  // Keeping right (ours): the preferred velocity turns right of the goal by up to this much, by
+  // the share of the avatar's half-planes (up to three) that exclude it (plan.h). A crowd all
+  // converging on one point (circle-swap) is symmetric: each one's half-planes only slow it,
+  // and the walkers, who cannot stop, meet in the middle. Each turning a little to the same
+  // side makes them a roundabout.
+  double keep_right_rad = 0.75;
 };
 
 struct NavigationParams {

@@ -208,6 +208,15 @@ void plan(CrowdState& s, const NeighbourGrid& g, const NavigationParams& nav, co
     else if (goals.index[i] < goals.count[i] && !(s.time_s < goals.straight_until_s[i]))
       target = goals.current_m[i];
     if ((target - p).squaredNorm() > 1e-12) to = (target - p).normalized();
+    // A goal inside the circle the legs walk at the full turn, more than the goal radius in,
+    // cannot be reached by turning toward it (the avatar would circle it): walk straight on
+    // until it can. The circle's radius is v_nat over the full turn's rate, with a quarter more
+    // for the heading controller's lag (a goal just reachable in theory is circled in practice).
+    if (leader < 0) {
+      const double r_turn = 1.25 * v_max / nav.max_turn_rate_rad_s;
+      const Eigen::Vector2d side = det(h, target - p) >= 0 ? Eigen::Vector2d(-h.y(), h.x()) : Eigen::Vector2d(h.y(), -h.x());
+      if ((target - (p + r_turn * side)).norm() < r_turn - nav.goal_radius_m) to = h;
+    }
     // The legs: the cone of directions within theta of h, and the slowest forward speed.
     const double c = std::cos(theta), sn = std::sin(theta);
     const Eigen::Vector2d left(c * h.x() - sn * h.y(), sn * h.x() + c * h.y());    // h turned by +theta
@@ -259,7 +268,19 @@ void plan(CrowdState& s, const NeighbourGrid& g, const NavigationParams& nav, co
                                    pp.responsibility);
     }
 
-    const Eigen::Vector2d v = best_velocity(std::span<const HalfPlane>(lines.data(), n), kLegLines, v_max, preferred,
+    // Keeping right: the preferred velocity turns right by keep_right_rad times the share of
+    // the soft half-planes (up to three) it lies outside, less within two turning circles of
+    // the goal (none at the goal radius: the avatar aims at its goal, not past it).
+    Eigen::Vector2d want = preferred;
+    if (pp.keep_right_rad > 0) {
+      int blocked = 0;
+      for (size_t q = kLegLines; q < n; ++q) blocked += det(lines[q].direction, preferred - lines[q].point) < 0;
+      const double fade = std::clamp(((target - p).norm() - nav.goal_radius_m) / (2 * v_max / nav.max_turn_rate_rad_s),
+                                     0.0, 1.0);
+      const double r = pp.keep_right_rad * fade * std::min(1.0, blocked / 3.0), cr = std::cos(r), sr = std::sin(r);
+      want = Eigen::Vector2d(cr * preferred.x() + sr * preferred.y(), -sr * preferred.x() + cr * preferred.y());
+    }
+    const Eigen::Vector2d v = best_velocity(std::span<const HalfPlane>(lines.data(), n), kLegLines, v_max, want,
                                             std::span<HalfPlane>(scratch.data(), scratch.size()));
     s.planned_velocity_m_s[i] = v;
     s.sensed.speed[i] = std::clamp(v.norm() / v_max, nav.min_speed, 1.0);

@@ -68,6 +68,19 @@ class TestPlan : public QObject {
     maps_ = std::make_unique<std::vector<PhaseMaps>>(train_maps(*model_, style_mix(*model_, model_->find_style("normal"))));
   }
 
+  void navigationFieldIsParsed() {
+    const std::string head = R"({"format": "synergy-scenario", "version": 1, "avatars": [{"start": [0, 0]}])";
+    QVERIFY(!scenario_from_json(head + "}", "s.json").navigation);
+    QVERIFY(*scenario_from_json(head + R"(, "navigation": "planner"})", "s.json").navigation == Navigation::planner);
+    QVERIFY(*scenario_from_json(head + R"(, "navigation": "heading"})", "s.json").navigation == Navigation::heading);
+    try {
+      scenario_from_json(head + R"(, "navigation": "fly"})", "s.json");
+      QFAIL("no error");
+    } catch (const ScenarioError& e) {
+      QCOMPARE(QString(e.what()), QString(R"(s.json: navigation: expected "heading" or "planner", found "fly")"));
+    }
+  }
+
   void halfPlaneOfAHeadOnPair() {
     // Two discs of summed radius 0.6 m, 4 m apart, walking into each other at 1.2 m/s.
     const Eigen::Vector2d p(4, 0), vi(1.2, 0), vj(-1.2, 0);
