@@ -74,7 +74,7 @@ struct Sensed {
 // events with higher-index avatars that began this step, and those avatars.
 constexpr int kContactSlots = 8;
 struct StepContacts {
-  std::vector<double> nearest_m;    // nearest other root within the neighbour radius (1e300: none)
+  std::vector<double> nearest_m;    // nearest other root within contact_search_m (1e300: none)
   std::vector<int> new_collisions;  // partners j > a that came closer than collision_m this step
   std::vector<int> new_close;       // partners j > a that came closer than close_m this step
   // Partners j > a closer than collision_m: 2 j, plus 1 if also closer than close_m (-1: none).

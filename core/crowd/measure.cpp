@@ -30,7 +30,7 @@ void advance(CrowdState& s) {
   ++s.steps;
 }
 
-void measure_contacts(CrowdState& s, const NeighbourGrid& g, double radius_m, int begin, int end) {
+void measure_contacts(CrowdState& s, const UniformGrid& g, double radius_m, int begin, int end) {
   StepContacts& c = s.contacts;
   const double c2 = s.metrics.collision_m * s.metrics.collision_m, close2 = s.metrics.close_m * s.metrics.close_m;
   for (int a = begin; a < end; ++a) {
@@ -41,8 +41,8 @@ void measure_contacts(CrowdState& s, const NeighbourGrid& g, double radius_m, in
     now.fill(-1);
     int n = 0, hits = 0, close_hits = 0;
     double nearest2 = 1e300;
-    g.grid.for_each_neighbour_sorted(a, radius_m, [&](int j, int k) {
-      const double d2 = (g.grid.sorted_position(k) - p).squaredNorm();
+    g.for_each_neighbour_sorted(a, radius_m, [&](int j, int k) {
+      const double d2 = (g.sorted_position(k) - p).squaredNorm();
       nearest2 = std::min(nearest2, d2);
       if (j <= a || !(d2 < c2)) return;
       const bool close = d2 < close2;

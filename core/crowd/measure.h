@@ -3,10 +3,12 @@
 // (docs/scenarios.md).
 //
 // The contacts are counted at every step, whatever the sensing rate (NavigationParams::
-// sensing_hz): after the step the new positions go into the neighbour grid (the one the next
-// step senses with, so it costs no second grid) and every avatar finds its nearest other root
-// and the pairs closer than collision_m and close_m (measure_contacts, per avatar, on the
-// threads); measure() then adds them up.
+// sensing_hz): after the step the new positions go into a grid of cells at least
+// SimulationOptions::contact_search_m wide (a counting sort; far finer than the neighbour
+// grid's 8 m, so each avatar scans a few neighbours, not hundreds in a dense crowd) and every
+// avatar finds its nearest other root within that distance and the pairs closer than
+// collision_m and close_m (measure_contacts, per avatar, on the threads); measure() then adds
+// them up.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,7 +30,7 @@ struct SimulationMetrics {
   // every step.
   long long collisions = 0;
   long long close_events = 0;
-  std::optional<double> min_distance_m;         // closest two roots ever were (within the search radius)
+  std::optional<double> min_distance_m;         // closest two roots ever were (empty: never within contact_search_m)
   std::optional<double> deepest_penetration_m;  // collision_m - min_distance_m, 0 if they never touched
   int goals_reached = 0;        // avatars that reached their last goal
   int goals_total = 0;          // avatars with goals (followers not counted)
@@ -58,9 +60,10 @@ double straight_line_m(const Eigen::Vector2d& start_m, const std::vector<Eigen::
 void advance(CrowdState& s);
 
 // Every-step contacts of the avatars in [begin, end) (StepContacts), from the grid `g` of the
-// current positions: the nearest other root within radius_m, and the pairs with higher-index
-// avatars closer than s.metrics' collision_m and close_m that were not so at the last call.
-void measure_contacts(CrowdState& s, const NeighbourGrid& g, double radius_m, int begin, int end);
+// current positions (cells at least radius_m wide): the nearest other root within radius_m, and
+// the pairs with higher-index avatars closer than s.metrics' collision_m and close_m that were
+// not so at the last call.
+void measure_contacts(CrowdState& s, const UniformGrid& g, double radius_m, int begin, int end);
 
 // Adds the avatars' contacts of this step, their follower errors, the time when 95 % were home
 // and the coupling's synchronisation to the running metrics (serial; after measure_contacts).

@@ -14,7 +14,8 @@
 // nearest point of VO's boundary) and n the boundary's outward normal there, ORCA allows
 //   { v : (v - (v_i + r u)) . n >= 0 },
 // a half-plane: each of the pair takes the share r = 1/2 of the avoidance, so when both choose
-// within their half-planes they do not collide within tau. A static obstacle is a neighbour
+// within their half-planes they do not collide within tau. v_i and v_j are the plans of the step
+// before (ORCA's current velocity is the one last chosen; the legs realise it over a cycle). A static obstacle is a neighbour
 // that does not move and takes no share (r = 1 for the avatar, horizon obstacle_horizon_s).
 // Discs that already overlap get the half-plane that separates them within one step.
 //
@@ -23,8 +24,11 @@
 // 30 degrees a cycle. The chosen velocity must lie in the convex set
 //   |v| <= v_nat,  v . h >= min_speed v_nat,  angle(v, h) <= theta,
 // h the direction of motion, theta = max_turn_rate_rad_s x turn_horizon_s: these are hard
-// constraints, the half-planes soft. The velocity is the one nearest the preferred velocity
-// (toward the goal at v_nat) in all of them, by an incremental linear program over the
+// constraints, the half-planes soft. The preferred velocity goes toward the goal at v_nat: at
+// the cone's edge for a goal outside it, straight on for a goal inside the circle the legs walk
+// at the full turn, and turned right by up to PlannerParams::keep_right_rad as half-planes
+// exclude it (a converging crowd becomes a roundabout). The velocity is the one nearest the
+// preferred velocity in all of them, by an incremental linear program over the
 // half-planes in order (each new violated constraint moves the solution onto its line); if
 // none satisfies every half-plane, the velocity that violates the worst of them least, the
 // legs' constraints kept (the program then runs in one more dimension: the violation).

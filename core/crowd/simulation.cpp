@@ -61,7 +61,8 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
   // The start counts as a step of the metrics; its grid is the first step's.
   if (options_.interaction) {
     build_neighbour_grid(s_, nav.neighbour_radius_m, grid_, nav.mode == Navigation::planner);
-    measure_contacts(s_, grid_, nav.neighbour_radius_m, 0, s_.size);
+    contact_grid_.build(s_.position_m, options_.contact_search_m);
+    measure_contacts(s_, contact_grid_, options_.contact_search_m, 0, s_.size);
   }
   measure(s_, options_.sync_threshold_rad);
 }
@@ -121,8 +122,11 @@ void Simulation::step(int threads) {
   timing_.grid_s += seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  if (options_.interaction)
-    for_chunks(threads, [&](int begin, int end, int) { measure_contacts(s_, grid_, nav.neighbour_radius_m, begin, end); });
+  if (options_.interaction) {
+    contact_grid_.build(s_.position_m, options_.contact_search_m);
+    const double r = options_.contact_search_m;
+    for_chunks(threads, [&](int begin, int end, int) { measure_contacts(s_, contact_grid_, r, begin, end); });
+  }
   measure(s_, options_.sync_threshold_rad);
   timing_.metrics_s += seconds_since(t0);
   ++timing_.steps;

@@ -148,6 +148,7 @@ class Simulation {
   SimulationOptions options_;
   CrowdState s_;
   NeighbourGrid grid_;
+  UniformGrid contact_grid_;  // the metrics' (measure.h)
   std::vector<SynthesisScratch> scratch_;  // one per thread
   std::unique_ptr<WorkerPool> pool_;       // persistent workers for the steps
   SimulationTiming timing_;

@@ -71,34 +71,33 @@ class TestStages : public QObject {
   }
 
   void contactsAreCountedAtEveryStep() {
-    NavigationParams nav;
     CrowdState s = crowd(3);
     // 0 and 2 are 0.3 m apart (a contact, also closer than 0.45 m); 1 is 3 m away.
     s.position_m = {{0, 0}, {3, 0.2}, {0, 0.3}};
     s.sensing_every = 4;  // the metrics do not wait for an avatar's turn to sense
     s.steps = 1;
-    NeighbourGrid g;
-    build_neighbour_grid(s, nav.neighbour_radius_m, g);
-    measure_contacts(s, g, nav.neighbour_radius_m, 0, 3);
+    UniformGrid g;
+    g.build(s.position_m, 2.5);
+    measure_contacts(s, g, 2.5, 0, 3);
     QCOMPARE(s.contacts.nearest_m[0], 0.3);
-    QCOMPARE(s.contacts.nearest_m[1], std::hypot(3.0, 0.1));
+    QCOMPARE(s.contacts.nearest_m[1], 1e300);  // nobody within 2.5 m
     QCOMPARE(s.contacts.new_collisions[0], 1);  // counted once, by the lower index
     QCOMPARE(s.contacts.new_close[0], 1);
     QCOMPARE(s.contacts.partners[0][0], 2 * 2 + 1);  // avatar 2, closer than close_m
     QCOMPARE(s.contacts.new_collisions[2], 0);
     // Still in contact at the next step: not a new event.
-    measure_contacts(s, g, nav.neighbour_radius_m, 0, 3);
+    measure_contacts(s, g, 2.5, 0, 3);
     QCOMPARE(s.contacts.new_collisions[0], 0);
     QCOMPARE(s.contacts.new_close[0], 0);
     // 0.47 m apart: still a contact, no longer close; back to 0.3 m: a new close event only.
     s.position_m[2] = {0, 0.47};
-    build_neighbour_grid(s, nav.neighbour_radius_m, g);
-    measure_contacts(s, g, nav.neighbour_radius_m, 0, 3);
+    g.build(s.position_m, 2.5);
+    measure_contacts(s, g, 2.5, 0, 3);
     QCOMPARE(s.contacts.new_collisions[0], 0);
     QCOMPARE(s.contacts.partners[0][0], 2 * 2);
     s.position_m[2] = {0, 0.3};
-    build_neighbour_grid(s, nav.neighbour_radius_m, g);
-    measure_contacts(s, g, nav.neighbour_radius_m, 0, 3);
+    g.build(s.position_m, 2.5);
+    measure_contacts(s, g, 2.5, 0, 3);
     QCOMPARE(s.contacts.new_collisions[0], 0);
     QCOMPARE(s.contacts.new_close[0], 1);
   }
