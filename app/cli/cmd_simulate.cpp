@@ -123,7 +123,7 @@ const Command& simulate_command() {
                "synergy model, navigating to their goals, avoiding each other and the obstacles, synchronising and "
                "changing emotion as the scenario says. Prints the metrics, counted at every step whatever the "
                "sensing rate: collisions (two roots closer than 0.5 m, counted per pair and approach), close_events "
-               "(the same closer than 0.45 m), min_distance_m (the closest two roots ever were), "
+               "(the same closer than 0.45 m), min_distance_m (the closest two roots ever were, within 2.5 m), "
                "deepest_penetration_m (0.5 m - min_distance_m, 0 if none touched), goals_reached (of goals_total "
                "avatars with goals), home_95_s (seconds until 95 % of them reached their last goal; null if not "
                "within the run), path_ratio (mean of the root's path to its last goal over the straight line, over "
