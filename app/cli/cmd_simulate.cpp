@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "common_options.h"
 #include "resources.h"
+#include "crowd/crowd_skate.h"
 #include "crowd/export.h"
 #include "crowd/simulation.h"
 
@@ -64,8 +65,11 @@ int run_simulate(const Args& args) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (recorder) recorder->write(sim, args.value("--out"));
   const SimulationMetrics m = sim.metrics();
+  // The crowd's foot skate, from the recorded walks (the captures' rule, crowd_skate.h).
+  std::optional<CrowdSkate> skate;
+  if (recorder && recorder->frames() >= 2) skate = crowd_foot_skate(*recorder, sim);
   if (args.flag("--json")) {
-    std::cout << nlohmann::json{{"scenario", scenario.name},
+    nlohmann::json j{{"scenario", scenario.name},
                                 {"model", model_path},
                                 {"avatars", m.avatars},
                                 {"steps", m.steps},
@@ -84,9 +88,14 @@ int run_simulate(const Args& args) {
                                 {"substepped_steps", m.guard.substepped_steps},
                                 {"sensing_hz", sim.sensing_hz()},
                                 {"seconds", m.seconds},
-                                {"wall_seconds", wall}}
-                     .dump()
-              << "\n";
+                                {"wall_seconds", wall}};
+    if (skate) {
+      j["foot_skate_worst_cm_s"] = optional_number(skate->worst_cm_s);
+      j["foot_skate_worst_avatar"] = skate->worst_avatar;
+      j["foot_skate_mean_cm_s"] = optional_number(skate->mean_cm_s);
+      j["foot_skate_measured"] = skate->measured;
+    }
+    std::cout << j.dump() << "\n";
     return 0;
   }
   std::printf("scenario               %s\n", scenario.name.c_str());
@@ -108,6 +117,16 @@ int run_simulate(const Args& args) {
   std::printf("follow_distance_error  %s\n", formatted(m.follow_distance_error, "%.3f").c_str());
   std::printf("oscillator_resets      %lld (%lld non-finite, %lld diverged); %lld step(s) sub-stepped\n",
               m.guard.resets(), m.guard.non_finite_resets, m.guard.diverged_resets, m.guard.substepped_steps);
+  if (skate) {
+    std::printf("foot_skate_cm_s        worst %s (avatar %d), mean %s; %d of %d avatars measured (recorded frames)\n",
+                formatted(skate->worst_cm_s, "%.2f").c_str(), skate->worst_avatar, formatted(skate->mean_cm_s, "%.2f").c_str(),
+                skate->measured, m.avatars);
+    for (int a = 0; a < m.avatars; ++a)
+      if (!skate->cm_s[static_cast<size_t>(a)]) {
+        std::printf("                       avatar %d not measured: %s\n", a, skate->reason[static_cast<size_t>(a)].c_str());
+        break;  // one reason says it; the count above says how many
+      }
+  }
   if (recorder) std::printf("wrote                  %d BVH files and paths.csv to %s\n", m.avatars, args.value("--out").c_str());
   return 0;
 }
@@ -133,7 +152,10 @@ const Command& simulate_command() {
                "d_set of a follower after first coming within 10 % of d_set; null without followers), "
                "oscillator_resets (oscillators the numerical guard put back on their limit cycle after a non-finite "
                "or runaway value) and substepped_steps (oscillator steps split for stiff settings), seconds "
-               "(simulated) and wall_seconds.",
+               "(simulated) and wall_seconds. With --out also the crowd's foot skate from the recorded walks "
+               "(stance from the foot's own state, skate the horizontal speed of the held point, as synergy info and "
+               "evaluate measure it): foot_skate_worst_cm_s and its avatar, foot_skate_mean_cm_s, and "
+               "foot_skate_measured (avatars with a figure).",
       .options = {model_option(), scenario_avatars_option(), duration_option(1e6),
                   text("--out", "DIR", "Write avatar_<i>.bvh per avatar and paths.csv of the root paths to DIR")
                       .completes(Complete::directory),
@@ -148,7 +170,8 @@ const Command& simulate_command() {
                        "\"collisions\", \"close_events\", \"min_distance_m\", \"deepest_penetration_m\", "
                        "\"goals_reached\", \"goals_total\", \"home_95_s\", \"path_ratio\", \"sync_cycles\", "
                        "\"follow_distance_error\", \"oscillator_resets\", \"substepped_steps\", \"sensing_hz\", "
-                       "\"seconds\", \"wall_seconds\"}")},
+                       "\"seconds\", \"wall_seconds\"} and with --out \"foot_skate_worst_cm_s\", "
+                       "\"foot_skate_worst_avatar\", \"foot_skate_mean_cm_s\", \"foot_skate_measured\"")},
       .run = run_simulate,
       .operand_completion = {Complete::json}};
   return c;
