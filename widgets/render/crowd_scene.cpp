@@ -240,7 +240,9 @@ void CrowdScene::updateView(double dt_s) {
   if (reach > floor_half_size_ - 2) {
     const Eigen::Vector2d flo = lo.cwiseMin(floor_centre_ - Eigen::Vector2d::Constant(floor_half_size_));
     const Eigen::Vector2d fhi = hi.cwiseMax(floor_centre_ + Eigen::Vector2d::Constant(floor_half_size_));
-    setFloor(0.5 * (flo + fhi), std::ceil(0.5 * (fhi - flo).maxCoeff() + 6), floor_cell_);
+    const double half = std::ceil(0.5 * (fhi - flo).maxCoeff() + 6);
+    // About 40 grid lines from the centre to an edge, as setup_scene lays a large floor.
+    setFloor(0.5 * (flo + fhi), half, std::max(floor_cell_, std::round(half / 40)));
   }
 
   vtkCamera* camera = renderer_->GetActiveCamera();
@@ -289,10 +291,7 @@ void CrowdScene::clearTrails() {
 
 void CrowdScene::setSelected(int avatar) {
   selected_ = (avatar >= 0 && avatar < avatars_) ? avatar : -1;
-  if (followed_ >= 0 && selected_ >= 0) {
-    followed_ = selected_;
-    last_followed_ = roots_[static_cast<size_t>(selected_)];
-  }
+  if (followed_ >= 0 && selected_ >= 0) setFollowed(selected_);  // following moves to the new one
 }
 
 Eigen::Vector3f CrowdScene::root(int avatar) const {
