@@ -513,6 +513,22 @@ class TestCli : public QObject {
   // The same scenario, model and seed give bit-identical exported files (avatar BVHs and
   // paths.csv) run after run and for any thread count. 64 avatars, so that 2 threads really split
   // the crowd (the runtime uses one thread per 32 avatars at most).
+  void simulateNavigationModes() {
+    // --navigation chooses the planner over the scenario's mode and says so; a mode that does
+    // not exist is a usage error naming the choices. meeting-emotions' four walkers keep clear
+    // of each other in planner mode too (docs/scenarios.md).
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    Run bad_mode = run_synergy({"simulate", scenario, "--navigation", "fly"});
+    QCOMPARE(bad_mode.code, 2);
+    QVERIFY2(bad_mode.err.contains("--navigation: expected heading or planner, found \"fly\""), qPrintable(bad_mode.err));
+    Run planner = run_synergy({"simulate", scenario, "--navigation", "planner", "--json"});
+    QCOMPARE(planner.code, 0);
+    const QJsonObject o = QJsonDocument::fromJson(planner.out.toUtf8()).object();
+    QCOMPARE(o["navigation"].toString(), QString("planner"));
+    QCOMPARE(o["collisions"].toInt(-1), 0);
+    QCOMPARE(o["goals_reached"].toInt(), o["goals_total"].toInt());
+  }
+
   void simulateExportIsDeterministic() {
     const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/circle-swap.json");
     QTemporaryDir dir;
