@@ -1,5 +1,8 @@
 #include "synergy_panels.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <QCheckBox>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -263,6 +266,23 @@ void VafPanel::setModel(const ModelData& data) {
     chart->legend()->markers(dots).first()->setVisible(false);
   }
   set_axes(chart, tr("number of components"), 0.5, k_max + 0.5, tr("VAF"), std::max(0.0, lo), 1.0);
+  // Components are counted: a tick and a whole-number label at each count, none between. VAF
+  // is at most 1: ticks every 0.1 from 1 down, the top just above 1 so the markers there show
+  // whole, and no label above 1.
+  auto* x = qobject_cast<QValueAxis*>(chart->axes(Qt::Horizontal).value(0));
+  auto* y = qobject_cast<QValueAxis*>(chart->axes(Qt::Vertical).value(0));
+  if (x && y) {
+    x->setTickType(QValueAxis::TicksDynamic);
+    x->setTickAnchor(1);
+    x->setTickInterval(1);
+    x->setLabelFormat(QStringLiteral("%d"));
+    const double bottom = std::max(0.0, std::floor((std::max(0.0, lo) - 0.02) * 10) / 10);
+    y->setRange(bottom, 1.015);
+    y->setTickType(QValueAxis::TicksDynamic);
+    y->setTickAnchor(1.0);
+    y->setTickInterval(bottom < 0.5 ? 0.2 : 0.1);
+    y->setLabelFormat(QStringLiteral("%.1f"));
+  }
 }
 
 QString VafPanel::csv() const {

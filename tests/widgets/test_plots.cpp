@@ -5,6 +5,7 @@
 #include <QTemporaryDir>
 #include <QtCharts/QChart>
 #include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
 #include <QtTest>
 
 #include "model/model.h"
@@ -68,6 +69,19 @@ class TestPlots : public QObject {
     QCOMPARE(lines[0], QString("components,anechoic,pca,ica,fourier"));
     QCOMPARE(lines.size(), 1 + static_cast<int>(data_.model->vaf_table.pca.size()));
     QCOMPARE(lines[3].split(',')[1].toDouble(), data_.model->vaf_table.anechoic[2]);
+    // Whole numbers of components on the x axis, one tick per count; the VAF axis ends just
+    // above 1 (its largest possible value), not at 1.04.
+    auto* x = qobject_cast<QValueAxis*>(vaf.chart()->axes(Qt::Horizontal).value(0));
+    auto* y = qobject_cast<QValueAxis*>(vaf.chart()->axes(Qt::Vertical).value(0));
+    QVERIFY(x && y);
+    QCOMPARE(x->tickType(), QValueAxis::TicksDynamic);
+    QCOMPARE(x->tickAnchor(), 1.0);
+    QCOMPARE(x->tickInterval(), 1.0);
+    QCOMPARE(x->labelFormat(), QString("%d"));
+    QVERIFY2(y->max() > 1 && y->max() < 1.02, qPrintable(QString::number(y->max())));
+    const VafTable& t = data_.model->vaf_table;
+    for (const std::vector<double>* row : {&t.anechoic, &t.pca, &t.ica, &t.fourier})
+      for (double v : *row) QVERIFY(y->min() <= v);  // every value in view
   }
 
   void svrShowsTargetPredictionAndAllResiduals() {
