@@ -23,6 +23,7 @@
 #include "clip_preview.h"
 #include "mocap/style_label.h"
 #include "synergy/trials.h"
+#include "synergy/vaf.h"
 #include "synthesis/evaluate.h"
 #include "synthesis/synthesis.h"
 #include "util/error.h"
@@ -151,8 +152,11 @@ void DataPanel::preview(int row) {
     comparison.captured = trial.cycle;
     comparison.period_s = trial.frequency_hz > 0 ? 1.0 / trial.frequency_hz : 1.0;
     comparison.vaf = std::numeric_limits<double>::quiet_NaN();
-    const StyleFit fit = fit_style_onto(*model_, comparison.captured);
-    if (model_->find_style(trial.name) >= 0) comparison = compare_cycle(*model_, clips);
+    const StyleFit fit = fit_style_onto(*model_, comparison.captured);  // checks the cycle's shape
+    if (const int style = model_->find_style(trial.name); style >= 0) {
+      comparison.model = model_cycle(*model_, style);
+      comparison.vaf = vaf({comparison.captured}, {comparison.model});
+    }
     preview_->show(model_, comparison, fit);
   } catch (const std::exception& e) {
     const QString why = QString::fromStdString(e.what());
