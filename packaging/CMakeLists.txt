@@ -105,6 +105,7 @@ if(SYNERGY_BUILD_MANUAL)
   synergy_man_page(synergy-export-csv "write a synergy model as CSV files" synergy export-csv)
   synergy_man_page(synergy-evaluate "measure how faithful synthesized walking is to the capture" synergy evaluate)
   synergy_man_page(synergy-simulate "run a crowd scenario and print its metrics" synergy simulate)
+  synergy_man_page(synergy-synthesize "write one figure's synthesized walk as BVH" synergy synthesize)
   synergy_man_page(synergy-render "render a crowd scenario to a video file" synergy render)
   synergy_man_page(synergy-bench "measure the speed of parts of Synergy Studio" synergy bench)
   if(SYNERGY_BUILD_GUI)
@@ -121,6 +122,9 @@ endif()
 
 # Desktop integration: entry, metainfo, icons (the SVG, and PNGs rendered from it at build time).
 install(FILES ${SYNERGY_APP_ID}.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications COMPONENT Desktop)
+# The file types it opens (shared-mime-info; its dpkg trigger updates the MIME database).
+install(FILES ${SYNERGY_APP_ID}.mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages RENAME ${SYNERGY_APP_ID}.xml
+        COMPONENT Desktop)
 add_custom_command(OUTPUT ${out}/${SYNERGY_APP_ID}.metainfo.xml
   COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/${SYNERGY_APP_ID}.metainfo.xml.in
           -DOUT=${out}/${SYNERGY_APP_ID}.metainfo.xml -DVERSION=${PROJECT_VERSION}

@@ -1,8 +1,11 @@
 // synergy-studio: the desktop application. Everything is in widgets/StudioWindow; this file
 // reads the command line and, for scripts, takes a screenshot or measures the frame rate.
 //   synergy-studio [--model M] [--scenario S] [--screenshot FILE.png --quit-after SECONDS]
-//                  [--benchmark [--avatars N] [--seconds S]]
+//                  [--benchmark [--avatars N] [--seconds S]] [--figure mannequin|skeleton] [FILE...]
+// FILE...: what a file manager passes (the desktop entry's %F): a model (*.synergy.json), a
+// scenario (another *.json) and capture files (*.bvh, *.amc) for the Data tab, as if dropped.
 #include <QApplication>
+#include <QComboBox>
 #include <QCommandLineParser>
 #include <QDir>
 #include <QDockWidget>
@@ -10,8 +13,12 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 #include "control_panel.h"
+#include "data_panel.h"
+#include "render/crowd_scene.h"
 #include "scene_driver.h"
 #include "studio_window.h"
 #include "synergy_version.h"
@@ -39,27 +46,79 @@ void run_benchmark(synergy::StudioWindow& window, int avatars, double seconds, c
                   view_size.height() + window.height() - window.view()->height());
     QApplication::processEvents();
     auto* frames = new int(0);
+    auto* mannequins = new long long(0);  // summed over the frames, for the mean
     auto* clock = new QElapsedTimer;
-    QObject::connect(window.view(), &synergy::VtkView::framePainted, &window, [frames] { ++*frames; });
+    QObject::connect(window.view(), &synergy::VtkView::framePainted, &window, [&window, frames, mannequins] {
+      ++*frames;
+      *mannequins += window.scene()->mannequinsDrawn();
+    });
     clock->start();
-    QTimer::singleShot(static_cast<int>(seconds * 1000), &window, [&window, frames, clock] {
+    QTimer::singleShot(static_cast<int>(seconds * 1000), &window, [&window, frames, mannequins, clock] {
       const double s = static_cast<double>(clock->elapsed()) / 1000.0;
       const synergy::Simulation* sim = window.driver()->simulation();
-      std::printf("{\"avatars\": %d, \"width\": %d, \"height\": %d, \"frames\": %d, \"seconds\": %.2f, "
-                  "\"fps\": %.1f, \"last_frame_ms\": %.2f}\n",
-                  sim ? sim->size() : 0, window.view()->width(), window.view()->height(), *frames, s, *frames / s,
-                  window.view()->lastFrameMs());
+      // "mannequins": the mean number drawn as bodies per frame (the rest as lines, by the level of detail).
+      std::printf("{\"avatars\": %d, \"figure\": \"%s\", \"mannequins\": %.1f, \"width\": %d, \"height\": %d, "
+                  "\"frames\": %d, \"seconds\": %.2f, \"fps\": %.1f, \"last_frame_ms\": %.2f}\n",
+                  sim ? sim->size() : 0, synergy::figure_mode_name(window.driver()->figureMode()),
+                  *frames > 0 ? static_cast<double>(*mannequins) / *frames : 0.0, window.view()->width(),
+                  window.view()->height(), *frames, s, *frames / s, window.view()->lastFrameMs());
       std::fflush(stdout);
       QApplication::exit(0);
     });
   });
 }
 
+// The files given as operands, by kind. Throws nothing: a bad operand is returned as `error`.
+struct OpenFiles {
+  QString model, scenario, error;
+  QStringList captures;
+};
+
+OpenFiles sort_operands(const QStringList& operands) {
+  OpenFiles f;
+  for (const QString& path : operands) {
+    const QString name = path.toLower();
+    QString* slot = nullptr;
+    if (name.endsWith(QLatin1String(".synergy.json"))) slot = &f.model;
+    else if (name.endsWith(QLatin1String(".json"))) slot = &f.scenario;
+    if (slot) {
+      if (!slot->isEmpty()) {
+        f.error = QStringLiteral("%1: a second %2 (%3 is open); give one at most")
+                      .arg(path, slot == &f.model ? QStringLiteral("model") : QStringLiteral("scenario"), *slot);
+        return f;
+      }
+      *slot = path;
+    } else if (name.endsWith(QLatin1String(".bvh")) || name.endsWith(QLatin1String(".amc"))) {
+      f.captures << path;
+    } else {
+      f.error = QStringLiteral("%1: expected a model (*.synergy.json), a scenario (*.json) or capture files "
+                               "(*.bvh, *.amc)").arg(path);
+      return f;
+    }
+  }
+  return f;
+}
+
+// Whether the command line asks for the help or the version (before a "--"): answered by a
+// console application, so without a display.
+bool asks_for_help_or_version(int argc, char** argv) {
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--") break;
+    if (a == "-h" || a == "--help" || a == "-?" || a == "--help-all" || a == "-v" || a == "--version") return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(synergy::VtkView::defaultFormat());
-  QApplication app(argc, argv);
+  // --help and --version print and exit in cli.process() below; a QApplication would first need
+  // a display.
+  const std::unique_ptr<QCoreApplication> app = asks_for_help_or_version(argc, argv)
+                                                    ? std::make_unique<QCoreApplication>(argc, argv)
+                                                    : std::make_unique<QApplication>(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("synergy-studio"));
   QApplication::setApplicationName(QStringLiteral("Synergy Studio"));
   QApplication::setApplicationVersion(QStringLiteral(SYNERGY_VERSION));
@@ -89,12 +148,34 @@ int main(int argc, char** argv) {
                                    QStringLiteral("n"), QStringLiteral("200"));
   const QCommandLineOption seconds(QStringLiteral("seconds"), QStringLiteral("Seconds for --benchmark (default 5)."),
                                    QStringLiteral("s"), QStringLiteral("5"));
-  for (const auto& o : {model, scenario, shot, quit_after, size, bench, avatars, seconds}) cli.addOption(o);
-  cli.process(app);
+  const QCommandLineOption figure(QStringLiteral("figure"),
+                                  QStringLiteral("Draw the figures as <mode>: mannequin (default) or skeleton."),
+                                  QStringLiteral("mode"), QStringLiteral("mannequin"));
+  for (const auto& o : {model, scenario, shot, quit_after, size, bench, avatars, seconds, figure}) cli.addOption(o);
+  cli.addPositionalArgument(QStringLiteral("files"),
+                            QStringLiteral("Open a model (*.synergy.json), a scenario (*.json) and capture files "
+                                           "(*.bvh, *.amc: added to the Data tab)."),
+                            QStringLiteral("[FILE...]"));
+  cli.process(*app);
+  const auto figure_mode = synergy::parse_figure_mode(cli.value(figure).toStdString());
+  if (!figure_mode) {
+    std::fprintf(stderr, "synergy-studio: --figure: expected mannequin or skeleton, got \"%s\"\n",
+                 qPrintable(cli.value(figure)));
+    return 2;
+  }
+  const OpenFiles files = sort_operands(cli.positionalArguments());
+  if (!files.error.isEmpty()) {
+    std::fprintf(stderr, "synergy-studio: %s\n", qPrintable(files.error));
+    return 2;
+  }
+  if ((!files.model.isEmpty() && cli.isSet(model)) || (!files.scenario.isEmpty() && cli.isSet(scenario))) {
+    std::fprintf(stderr, "synergy-studio: a model or scenario both as --model/--scenario and as FILE; give one\n");
+    return 2;
+  }
 
   synergy::StudioOptions options;
-  options.model = cli.value(model);
-  options.scenario = cli.value(scenario);
+  options.model = files.model.isEmpty() ? cli.value(model) : files.model;
+  options.scenario = files.scenario.isEmpty() ? cli.value(scenario) : files.scenario;
   options.resources = QString::fromStdString(
       synergy::find_resource_dir(synergy::executable_dir(), SYNERGY_BUILD_TREE_RESOURCES));
   // Scripted runs (screenshots, benchmarks) neither read nor change the user's settings.
@@ -102,7 +183,12 @@ int main(int argc, char** argv) {
   synergy::StudioWindow window(options);
   const QStringList wh = cli.value(size).split(QLatin1Char('x'));
   if (!options.restore_settings && wh.size() == 2) window.resize(wh[0].toInt(), wh[1].toInt());
+  if (cli.isSet(figure)) {
+    QComboBox* box = window.controls()->figureMode();
+    box->setCurrentIndex(box->findData(QString::fromStdString(synergy::figure_mode_name(*figure_mode))));
+  }
   window.show();
+  if (!files.captures.isEmpty()) window.data()->addFiles(files.captures);  // as dropped on the Data tab
 
   if (cli.isSet(shot)) {
     const QString path = cli.value(shot);
@@ -118,6 +204,10 @@ int main(int argc, char** argv) {
       QTimer::singleShot(static_cast<int>(wait_s * 1000), &window, [&window, path] {
         const bool ok = window.saveScreenshot(path);
         if (!ok) std::fprintf(stderr, "synergy-studio: cannot write screenshot %s\n", qPrintable(path));
+        // What the window showed, for scripts: the scenario running and the Data tab's files.
+        if (ok)
+          std::printf("synergy-studio: wrote %s: scenario %s, %lld capture file(s) in the Data tab\n", qPrintable(path),
+                      window.driver()->scenario().name.c_str(), static_cast<long long>(window.data()->files().size()));
         QApplication::exit(ok ? 0 : 1);
       });
     });
