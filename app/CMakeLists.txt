@@ -15,6 +15,7 @@ add_library(synergy_cli_commands OBJECT
   cli/cmd_export_csv.cpp
   cli/cmd_evaluate.cpp
   cli/cmd_simulate.cpp
+  cli/cmd_synthesize.cpp
   cli/bench/bench.cpp
   cli/bench/common.cpp
   cli/bench/io.cpp

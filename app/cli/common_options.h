@@ -35,4 +35,25 @@ inline Option duration_option(double max) {
   return number("--duration", "S", 0.01, max, "Simulated seconds").default_is("the scenario's duration_s");
 }
 
+// --fps HZ of an exported animation: any rate, the frames between steps interpolated.
+inline Option export_fps_option() {
+  return number("--fps", "HZ", 1, 1000, 30,
+                "Frame rate of the exported animation; frames between simulation steps are interpolated (slerp for "
+                "rotations), frame 0 is the start");
+}
+
+// --units m|cm of exported BVH; read with bvh_file_units_per_m(args).
+inline Option bvh_units_option() {
+  return text("--units", "UNIT", "m", "Length unit of the exported BVH: m (metres) or cm (centimetres)")
+      .completes(Complete::words, "m cm");
+}
+
+// File length units per metre of --units (1 or 100). Throws UsageError for another unit.
+inline double bvh_file_units_per_m(const Args& args) {
+  const std::string u = args.value("--units");
+  if (u == "m") return 1;
+  if (u == "cm") return 100;
+  throw UsageError("--units: expected m or cm, found \"" + u + "\"");
+}
+
 }  // namespace synergy::cli

@@ -18,7 +18,7 @@ const std::vector<const Command*>& commands() {
   static const std::vector<const Command*> list = {
       &synergy::cli::info_command(),     &synergy::cli::learn_command(),    &synergy::cli::compare_command(),
       &synergy::cli::export_csv_command(), &synergy::cli::evaluate_command(), &synergy::cli::simulate_command(),
-      &synergy::cli::render_command(),   &synergy::cli::bench_command()};
+      &synergy::cli::synthesize_command(),      &synergy::cli::render_command(),   &synergy::cli::bench_command()};
   return list;
 }
 

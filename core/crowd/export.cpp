@@ -1,16 +1,38 @@
 #include "crowd/export.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
+#include "crowd/navigation.h"
 #include "mocap/bvh.h"
 #include "util/file_io.h"
 
 namespace synergy {
 
-CrowdRecorder::CrowdRecorder(const Simulation& sim, int every, long long frames, long long max_bytes)
-    : every_(std::max(1, every)), joints_(sim.frames().joint_count()) {
+Clip export_bvh_clip(const Model& model, const Clip& clip, const BvhExport& how) {
+  StandardBvhOptions o;
+  o.scale = how.file_units_per_m / how.model_units_per_m;
+  o.units = how.file_units_per_m == 1 ? "m" : how.file_units_per_m == 100 ? "cm" : "";
+  // The runtime's floor is the two axes after the up axis, (up + 1, up + 2) % 3 (propagation.h):
+  // floor x goes to X, floor y to -Z, up to Y (a right-handed turn).
+  const int up = std::clamp(model.up_axis, 0, 2);
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  m.col((up + 1) % 3) = Eigen::Vector3d::UnitX();
+  m.col((up + 2) % 3) = -Eigen::Vector3d::UnitZ();
+  m.col(up) = Eigen::Vector3d::UnitY();
+  o.world = Eigen::Quaterniond(m);
+  o.standing.assign(model.skeleton.joints.size(), Eigen::Quaterniond::Identity());
+  for (size_t i = 0; i < model.joints.size() && i < model.reference_rotations.size(); ++i)
+    o.standing[static_cast<size_t>(model.joints[i])] = model.reference_rotations[i];
+  return standard_bvh_clip(clip, o);
+}
+
+CrowdRecorder::CrowdRecorder(const Simulation& sim, double fps, long long frames, long long max_bytes)
+    : fps_(fps), steps_per_frame_(1 / (fps * sim.dt_s())), joints_(sim.frames().joint_count()), avatars_(sim.size()) {
+  if (!(fps > 0) || !std::isfinite(steps_per_frame_))
+    throw std::invalid_argument("recording at " + std::to_string(fps) + " frames a second: expected a positive rate");
   const long long per_frame = static_cast<long long>(sim.size()) *
                               (joints_ * static_cast<long long>(sizeof(Eigen::Quaterniond)) + 24 + 80);
   if (frames * per_frame > max_bytes)
@@ -22,20 +44,63 @@ CrowdRecorder::CrowdRecorder(const Simulation& sim, int every, long long frames,
   csv_ = "time_s,avatar,x_m,y_m,heading_rad,emotion,turn\n";
 }
 
-void CrowdRecorder::record(const Simulation& sim) {
-  if (calls_++ % every_ != 0) return;
+void CrowdRecorder::capture(const Simulation& sim, std::vector<Eigen::Quaterniond>& rotations,
+                            std::vector<Step>& steps) const {
   const Clip& f = sim.frames();
   const int pelvis = sim.model().pelvis;
+  rotations.resize(static_cast<size_t>(avatars_ * joints_));
+  steps.resize(static_cast<size_t>(avatars_));
+  for (int a = 0; a < avatars_; ++a) {
+    for (int j = 0; j < joints_; ++j) rotations[static_cast<size_t>(a * joints_ + j)] = f.rotation(a, j);
+    steps[static_cast<size_t>(a)] = {f.translation(a, pelvis), sim.root_m(a), sim.heading_rad(a), sim.emotion(a),
+                                     sim.turn(a)};
+  }
+}
+
+// One frame at fraction w of the way from the step before to the last.
+void CrowdRecorder::emit(double w) {
   char line[160];
-  for (int a = 0; a < sim.size(); ++a) {
-    for (int j = 0; j < joints_; ++j) rotations_.push_back(f.rotation(a, j));
-    roots_.push_back(f.translation(a, pelvis));
-    const Eigen::Vector2d p = sim.root_m(a);
-    std::snprintf(line, sizeof line, "%.4f,%d,%.4f,%.4f,%.5f,%.4f,%.4f\n", sim.time_s(), a, p.x(), p.y(),
-                  sim.heading_rad(a), sim.emotion(a), sim.turn(a));
+  const double time = start_s_ + frames_ / fps_;
+  for (int a = 0; a < avatars_; ++a) {
+    const size_t i = static_cast<size_t>(a);
+    for (int j = 0; j < joints_; ++j) {
+      const size_t k = i * static_cast<size_t>(joints_) + static_cast<size_t>(j);
+      rotations_.push_back(w == 0 ? before_r_[k] : w == 1 ? now_r_[k] : before_r_[k].slerp(w, now_r_[k]));
+    }
+    const Step& b = before_[i];
+    const Step& n = now_[i];
+    const auto mix = [w](double x, double y) { return w == 0 ? x : w == 1 ? y : x + w * (y - x); };
+    roots_.push_back(w == 0 ? b.root : w == 1 ? n.root : Eigen::Vector3d(b.root + w * (n.root - b.root)));
+    const Eigen::Vector2d p = w == 0 ? b.floor_m : w == 1 ? n.floor_m : Eigen::Vector2d(b.floor_m + w * (n.floor_m - b.floor_m));
+    const double turned = wrap_angle(n.heading_rad - b.heading_rad);  // the shorter way round
+    const double heading = w == 0 ? b.heading_rad : w == 1 ? n.heading_rad : b.heading_rad + w * turned;
+    std::snprintf(line, sizeof line, "%.4f,%d,%.4f,%.4f,%.5f,%.4f,%.4f\n", time, a, p.x(), p.y(), heading,
+                  mix(b.emotion, n.emotion), mix(b.turn, n.turn));
     csv_ += line;
   }
   ++frames_;
+}
+
+void CrowdRecorder::record(const Simulation& sim) {
+  std::swap(before_r_, now_r_);
+  std::swap(before_, now_);
+  capture(sim, now_r_, now_);
+  if (calls_++ == 0) {
+    start_s_ = sim.time_s();
+    before_r_ = now_r_;
+    before_ = now_;
+    emit(1);
+    return;
+  }
+  // Frame k lies k * steps_per_frame_ steps after the first call; this call is step calls_ - 1.
+  const double step = static_cast<double>(calls_ - 1);
+  for (;;) {
+    const double at = frames_ * steps_per_frame_;
+    const double nearest = std::round(at);
+    const double u = std::abs(at - nearest) < 1e-6 ? nearest : at;  // a whole step is exact
+    if (u > step) break;
+    emit(1 - (step - u));
+  }
 }
 
 Clip CrowdRecorder::clip(const Simulation& sim, int a) const {
@@ -43,7 +108,7 @@ Clip CrowdRecorder::clip(const Simulation& sim, int a) const {
   c.source = "avatar_" + std::to_string(a) + ".bvh";
   c.skeleton = sim.frames().skeleton;
   c.up_axis = sim.frames().up_axis;
-  c.frame_time_s = sim.dt_s() * every_;
+  c.frame_time_s = 1 / fps_;
   const double k = sim.scale(a);
   for (Joint& j : c.skeleton.joints) {
     j.offset *= k;
@@ -59,12 +124,16 @@ Clip CrowdRecorder::clip(const Simulation& sim, int a) const {
   return c;
 }
 
-void CrowdRecorder::write(const Simulation& sim, const std::string& dir) const {
+Clip CrowdRecorder::bvh_clip(const Simulation& sim, int a, const BvhExport& how) const {
+  return export_bvh_clip(sim.model(), clip(sim, a), how);
+}
+
+void CrowdRecorder::write(const Simulation& sim, const std::string& dir, const BvhExport& how) const {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the directory (" + ec.message() + ")");
   for (int a = 0; a < sim.size(); ++a)
-    write_bvh(clip(sim, a), (std::filesystem::path(dir) / ("avatar_" + std::to_string(a) + ".bvh")).string());
+    write_bvh(bvh_clip(sim, a, how), (std::filesystem::path(dir) / ("avatar_" + std::to_string(a) + ".bvh")).string());
   write_file_atomic((std::filesystem::path(dir) / "paths.csv").string(), csv_);
 }
 

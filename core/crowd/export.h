@@ -1,5 +1,5 @@
 // Recording a simulation for export: one BVH per avatar (its scaled skeleton, the local joint
-// rotations and root translation of every recorded step) and a CSV of the root paths.
+// rotations and root translation of every recorded frame) and a CSV of the root paths.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -10,28 +10,59 @@
 
 namespace synergy {
 
+// How the BVH files are written (docs/export.md).
+struct BvhExport {
+  double model_units_per_m = 100;  // the simulation's (SimulationOptions::units_per_m)
+  double file_units_per_m = 1;     // 1: metres, 100: centimetres
+};
+
+// The standard BVH of a clip posed by the model's skeleton (standard_bvh_clip, mocap/bvh.h):
+// the T-pose straightened from the model's reference rotations, lengths in the file's units,
+// the floor's x along the file's X and its y along -Z (Y up). Throws std::invalid_argument as
+// standard_bvh_clip.
+Clip export_bvh_clip(const Model& model, const Clip& clip, const BvhExport& how = {});
+
 class CrowdRecorder {
  public:
-  // Records every `every`-th call of record(). Throws std::invalid_argument if recording
-  // `frames` frames of this crowd would need more than `max_bytes`.
-  CrowdRecorder(const Simulation& sim, int every, long long frames, long long max_bytes = 2ll << 30);
+  // Records `fps` frames a second, frame 0 at the first record()'s time (call it once before
+  // the first step, for the start state). A frame between two steps is interpolated from them:
+  // rotations by slerp, positions, emotion and turn linearly, the heading the shorter way.
+  // Throws std::invalid_argument if fps is not positive or recording `frames` frames of this
+  // crowd would need more than `max_bytes`.
+  CrowdRecorder(const Simulation& sim, double fps, long long frames, long long max_bytes = 2ll << 30);
 
   // Call after each step (and once before the first, for the start frame).
   void record(const Simulation& sim);
 
   int frames() const { return frames_; }
-  // The recorded animation of avatar a as a clip (skeleton scaled by its size, frame time =
-  // every x dt).
+  double fps() const { return fps_; }
+  // The recorded animation of avatar a as a clip in the model's form (skeleton scaled by its
+  // size, frame time 1 / fps).
   Clip clip(const Simulation& sim, int a) const;
+  // The same as written to avatar_<a>.bvh (export_bvh_clip).
+  Clip bvh_clip(const Simulation& sim, int a, const BvhExport& how = {}) const;
   // avatar_<index>.bvh for every avatar and paths.csv (time_s, avatar, x_m, y_m, heading_rad,
   // emotion, turn) in `dir` (created if needed), each file written atomically. Throws
   // std::runtime_error naming the file on I/O failure.
-  void write(const Simulation& sim, const std::string& dir) const;
+  void write(const Simulation& sim, const std::string& dir, const BvhExport& how = {}) const;
 
  private:
-  int every_, calls_ = 0, frames_ = 0, joints_ = 0;
+  struct Step {  // one avatar's recorded state at one step
+    Eigen::Vector3d root;
+    Eigen::Vector2d floor_m;
+    double heading_rad, emotion, turn;
+  };
+  void capture(const Simulation& sim, std::vector<Eigen::Quaterniond>& rotations, std::vector<Step>& steps) const;
+  void emit(double w);
+
+  double fps_, steps_per_frame_;
+  long long calls_ = 0;
+  int frames_ = 0, joints_ = 0, avatars_ = 0;
+  double start_s_ = 0;
   std::vector<Eigen::Quaterniond> rotations_;  // frame, avatar, joint
   std::vector<Eigen::Vector3d> roots_;         // frame, avatar (unscaled local translation)
+  std::vector<Eigen::Quaterniond> before_r_, now_r_;  // the last two steps (avatar, joint)
+  std::vector<Step> before_, now_;
   std::string csv_;
 };
 

@@ -11,6 +11,7 @@
 #include "mocap/bvh.h"
 #include "mocap/error.h"
 #include "mocap/kinematics.h"
+#include "mocap/load.h"
 #include "mocap/rotation.h"
 #include "mocap/signals.h"
 #include "test_support.h"
@@ -166,6 +167,105 @@ class TestBvh : public QObject {
         QCOMPARE(ch, original[0].size());
       }
     }
+  }
+
+  // The standard form (standard_bvh_clip): position channels on the root only, three rotation
+  // channels elsewhere, a T-pose rest pose, End Sites of real length; every frame's world
+  // joint positions those of the capture, read back from the written text.
+  void standardFormKeepsEveryWorldPosition() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    for (const auto& path : test::bandai_clips("dataset-1_walk_")) {
+      const Clip a = read_bvh(path);
+      // The standing pose: every joint's mean rotation over the clip (a model's reference).
+      StandardBvhOptions o;
+      o.scale = 0.01;  // cm to m
+      for (int j = 0; j < a.joint_count(); ++j) {
+        std::vector<Eigen::Quaterniond> track;
+        for (int f = 0; f < a.frame_count(); ++f) track.push_back(a.rotation(f, j));
+        o.standing.push_back(quat_mean(track));
+      }
+      const Clip s = standard_bvh_clip(a, o);
+      const Clip b = parse_bvh(format_bvh(s), "standard.bvh");
+      // joint_Root (static, one child) is left out; Hips is the root.
+      QCOMPARE(b.joint_count(), a.joint_count() - 1);
+      QCOMPARE(b.skeleton.joints[0].name, std::string("Hips"));
+      QVERIFY(b.skeleton.joints[0].offset.isZero());
+      QCOMPARE(static_cast<int>(b.skeleton.joints[0].channels.size()), 6);
+      for (int j = 1; j < b.joint_count(); ++j) {
+        QCOMPARE(static_cast<int>(b.skeleton.joints[j].channels.size()), 3);
+        for (Channel c : b.skeleton.joints[j].channels) QVERIFY(is_rotation(c));
+        const auto& end = b.skeleton.joints[j].end_site;
+        if (end) QVERIFY2(end->norm() > 0.02, b.skeleton.joints[j].name.c_str());  // 2 cm at least
+      }
+      double worst = 0;
+      Pose pa, pb;
+      for (int f = 0; f < a.frame_count(); ++f) {
+        forward_kinematics(a, f, pa);
+        forward_kinematics(b, f, pb);
+        for (int j = 1; j < a.joint_count(); ++j)
+          worst = std::max(worst, (pb.positions[j - 1] - 0.01 * pa.positions[j]).norm());
+      }
+      qInfo("%s: world joint positions within %.2g m of the capture's", path.c_str(), worst);
+      // 1e-6 m: the text's 9 significant digits of angles (1e-8 rad) over chains of a metre or
+      // two, and of positions of a few metres.
+      QVERIFY2(worst < 1e-6, qPrintable(QString::number(worst)));
+      // The rest pose: spine up, legs down, arms out (left along +X), each to 1e-9 of a unit
+      // vector (the rounding of the rotations); the figure faces +Z (toes ahead of the ankles).
+      const auto dir = [&](const char* name) {
+        return b.skeleton.joints[b.skeleton.find(name)].offset.normalized().eval();
+      };
+      const Eigen::Vector3d up(0, 1, 0), left(1, 0, 0);
+      for (const char* n : {"Chest", "Neck", "Head"}) QVERIFY2((dir(n) - up).norm() < 1e-9, n);
+      for (const char* n : {"LowerLeg_L", "Foot_L", "LowerLeg_R", "Foot_R"}) QVERIFY2((dir(n) + up).norm() < 1e-9, n);
+      for (const char* n : {"UpperArm_L", "LowerArm_L", "Hand_L"}) QVERIFY2((dir(n) - left).norm() < 1e-9, n);
+      for (const char* n : {"UpperArm_R", "LowerArm_R", "Hand_R"}) QVERIFY2((dir(n) + left).norm() < 1e-9, n);
+      QVERIFY(dir("Toes_L").z() > 0.2 && dir("Toes_R").z() > 0.2);
+    }
+  }
+
+  // The same on another skeleton (the shared ASF/AMC walk, NaturalMotion's: a root with three
+  // children, so no joint is left out; dummy bones): every world position kept, the neck
+  // straight up in the rest pose, one channel set per joint as the standard form has it.
+  void standardFormOfAnAsfAmcClip() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    const Clip a = load_clip(std::string(SYNERGY_SHARED_DATA_DIR) + "/asf-amc/walking.amc");
+    StandardBvhOptions o;
+    o.scale = 1;  // the reader's units are metres already (ASF length 0.01; hip height 0.90)
+    const Clip b = parse_bvh(format_bvh(standard_bvh_clip(a, o)), "standard.bvh");
+    QCOMPARE(b.joint_count(), a.joint_count());
+    QCOMPARE(static_cast<int>(b.skeleton.joints[0].channels.size()), 6);
+    for (int j = 1; j < b.joint_count(); ++j) QCOMPARE(static_cast<int>(b.skeleton.joints[j].channels.size()), 3);
+    double worst = 0;
+    Pose pa, pb;
+    for (int f = 0; f < a.frame_count(); ++f) {
+      forward_kinematics(a, f, pa);
+      forward_kinematics(b, f, pb);
+      for (int j = 0; j < a.joint_count(); ++j) worst = std::max(worst, (pb.positions[j] - o.scale * pa.positions[j]).norm());
+    }
+    qInfo("walking.amc: world joint positions within %.2g m of the capture's", worst);
+    QVERIFY2(worst < 1e-6, qPrintable(QString::number(worst)));  // as standardFormKeepsEveryWorldPosition
+    const int neck = b.skeleton.find("UpperNeckJoint");
+    QVERIFY(neck > 0);
+    QVERIFY((b.skeleton.joints[neck].offset.normalized() - Eigen::Vector3d::UnitY()).norm() < 1e-9);
+    const auto dir = [&](const char* name) {
+      return b.skeleton.joints[b.skeleton.find(name)].offset.normalized().eval();
+    };
+    QVERIFY((dir("LeftElbowJoint") - Eigen::Vector3d::UnitX()).norm() < 1e-9);
+    QVERIFY((dir("RightElbowJoint") + Eigen::Vector3d::UnitX()).norm() < 1e-9);
+    QVERIFY((dir("LeftKneeJoint") + Eigen::Vector3d::UnitY()).norm() < 1e-9);
+    QVERIFY((dir("RightAnkleJoint") + Eigen::Vector3d::UnitY()).norm() < 1e-9);
+    // The hips stay apart: the bones from the root to the hips (under the "_dum" joints that sit
+    // on the root) keep their sideways direction, the left hip at +X, the right at -X; and the
+    // foot below the ankle is not straightened down (its bone keeps a forward part).
+    Pose rest;
+    Clip still = b;
+    for (int j = 0; j < still.joint_count(); ++j) still.rotation(0, j) = Eigen::Quaterniond::Identity();
+    forward_kinematics(still, 0, rest);
+    const double left = rest.positions[b.skeleton.find("LeftHipJoint")].x() - rest.positions[0].x();
+    const double right = rest.positions[b.skeleton.find("RightHipJoint")].x() - rest.positions[0].x();
+    qInfo("T-pose hips at x %+.3f (left) and %+.3f m (right) of the root", left, right);
+    QVERIFY(left > 0.05 && right < -0.05);
+    QVERIFY(std::abs(dir("LeftMidFootJoint").z()) > 0.3);
   }
 
   void forwardKinematicsKeepsBoneLengths() {
