@@ -1,5 +1,6 @@
 #include "data_panel.h"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -75,9 +76,17 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
   row->addStretch(1);
   learn_ = new QPushButton(tr("Learn"), this);
   learn_->setObjectName(QStringLiteral("learn"));
+  add_to_model_ = new QPushButton(tr("Add to model"), this);
+  add_to_model_->setObjectName(QStringLiteral("add_to_model"));
+  add_to_model_->setToolTip(
+      tr("Fit the listed clips as new styles on the open model's sources and delays, "
+         "without relearning them; a style of the same name is replaced (synergy "
+         "learn --onto)"));
+  add_to_model_->setEnabled(false);
   cancel_ = new QPushButton(tr("Cancel"), this);
   cancel_->setEnabled(false);
   row->addWidget(learn_);
+  row->addWidget(add_to_model_);
   row->addWidget(cancel_);
   layout->addLayout(row);
   progress_ = new QProgressBar(this);
@@ -98,6 +107,7 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
   });
   connect(table_, &QTableWidget::currentCellChanged, this, [this](int row) { preview(row); });
   connect(learn_, &QPushButton::clicked, this, &DataPanel::learn);
+  connect(add_to_model_, &QPushButton::clicked, this, &DataPanel::addToModel);
   connect(cancel_, &QPushButton::clicked, this, &DataPanel::cancel);
   connect(&watcher_, &QFutureWatcher<Outcome>::finished, this, &DataPanel::finished);
 }
@@ -127,6 +137,7 @@ void DataPanel::clearFiles() { table_->setRowCount(0); }
 
 void DataPanel::setModel(std::shared_ptr<const Model> model) {
   model_ = std::move(model);
+  add_to_model_->setEnabled(model_ && !learning());
   if (table_->currentRow() >= 0) preview(table_->currentRow());
 }
 
@@ -202,42 +213,88 @@ void DataPanel::setProgress(double fraction) {
   progress_->setValue(static_cast<int>(std::clamp(fraction, 0.0, 1.0) * 1000));
 }
 
+LearnOptions DataPanel::listedOptions(std::vector<std::string>& files) const {
+  LearnOptions options;
+  options.parameters.sources = sources_->value();
+  options.parameters.balance_styles = balance_->isChecked();
+  for (const QString& p : this->files()) files.push_back(p.toStdString());
+  for (const QString& l : labels()) options.labels.push_back(l.toStdString());
+  return options;
+}
+
 void DataPanel::learn() {
   if (learning()) return;
-  const QStringList paths = files();
-  if (paths.isEmpty()) {
+  std::vector<std::string> files;
+  const LearnOptions options = listedOptions(files);
+  if (files.empty()) {
     status_->setText(tr("Add capture files first."));
     Q_EMIT failed(tr("Learn: no capture files listed"));
     return;
   }
-  LearnOptions options;
-  options.parameters.sources = sources_->value();
-  options.parameters.balance_styles = balance_->isChecked();
+  start(
+      [files, options](const Progress& progress) {
+        LearnResult r = learn_from_files(files, options, progress);
+        Outcome out;
+        out.model = std::make_shared<const Model>(std::move(r.model));
+        out.clips = std::move(r.clips);
+        return out;
+      },
+      tr("Learning from %n file(s)…", nullptr, static_cast<int>(files.size())));
+}
+
+void DataPanel::addToModel() {
+  if (learning()) return;
   std::vector<std::string> files;
-  for (const QString& p : paths) files.push_back(p.toStdString());
-  for (const QString& l : labels()) options.labels.push_back(l.toStdString());
+  const LearnOptions options = listedOptions(files);
+  if (!model_) {
+    Q_EMIT failed(tr("Add to model: no model open"));
+    return;
+  }
+  if (files.empty()) {
+    status_->setText(tr("Add capture files first."));
+    Q_EMIT failed(tr("Add to model: no capture files listed"));
+    return;
+  }
+  start(
+      [files, options, model = model_](const Progress& progress) {
+        OntoResult r = learn_onto(*model, files, options, /*replace=*/true, progress);
+        Outcome out;
+        out.model = std::make_shared<const Model>(std::move(r.model));
+        out.clips = std::move(r.clips);
+        out.onto = true;
+        out.styles = std::move(r.styles);
+        out.replaced = std::move(r.replaced);
+        return out;
+      },
+      tr("Fitting %n file(s) onto the model…", nullptr, static_cast<int>(files.size())));
+}
+
+void DataPanel::start(std::function<Outcome(const Progress&)> job, const QString& what) {
   cancel_flag_ = std::make_shared<std::atomic<bool>>(false);
   auto flag = cancel_flag_;
   DataPanel* self = this;  // outlives the job: the destructor cancels and waits
   learn_->setEnabled(false);
+  add_to_model_->setEnabled(false);
   cancel_->setEnabled(true);
   setProgress(0);
-  status_->setText(tr("Learning from %n file(s)…", nullptr, static_cast<int>(files.size())));
-  watcher_.setFuture(QtConcurrent::run([files, options, flag, self]() -> Outcome {
-    Outcome out;
+  status_->setText(what);
+  watcher_.setFuture(QtConcurrent::run([job = std::move(job), flag, self]() -> Outcome {
     try {
       auto progress = [flag, self](double fraction) {
         QMetaObject::invokeMethod(self, [self, fraction] { self->setProgress(fraction); },
                                   Qt::QueuedConnection);
         return !flag->load();
       };
-      out.model = std::make_shared<const Model>(learn_model(files, options, progress));
+      return job(progress);
     } catch (const Cancelled&) {
+      Outcome out;
       out.cancelled = true;
+      return out;
     } catch (const std::exception& e) {
+      Outcome out;
       out.error = QString::fromStdString(e.what());
+      return out;
     }
-    return out;
   }));
 }
 
@@ -249,12 +306,13 @@ void DataPanel::waitForLearning() { watcher_.waitForFinished(); }
 
 void DataPanel::finished() {
   learn_->setEnabled(true);
+  add_to_model_->setEnabled(model_ != nullptr);
   cancel_->setEnabled(false);
   const Outcome out = watcher_.result();
   if (out.cancelled) {
     setProgress(0);
-    status_->setText(tr("Learning cancelled."));
-    Q_EMIT message(tr("Learning cancelled"));
+    status_->setText(out.onto ? tr("Adding to the model cancelled.") : tr("Learning cancelled."));
+    Q_EMIT message(out.onto ? tr("Adding to the model cancelled") : tr("Learning cancelled"));
     return;
   }
   if (!out.model) {
@@ -263,11 +321,43 @@ void DataPanel::finished() {
     return;
   }
   setProgress(1);
+  int skipped = 0;
+  for (const ClipUse& c : out.clips)
+    if (!c.used()) {
+      ++skipped;
+      Q_EMIT message(tr("Skipped %1: %2")
+                         .arg(QFileInfo(QString::fromStdString(c.path)).fileName(),
+                              QString::fromStdString(c.skipped_because)));
+    }
+  const QString skipped_text =
+      skipped ? tr(" %n clip(s) skipped (see Messages).", nullptr, skipped) : QString();
+  if (out.onto) {
+    QStringList fitted;
+    for (const std::string& name : out.styles) {
+      const StyleModel& st = out.model->styles[static_cast<size_t>(out.model->find_style(name))];
+      const bool replaced =
+          std::find(out.replaced.begin(), out.replaced.end(), name) != out.replaced.end();
+      fitted << tr("%1 VAF %2").arg(QString::fromStdString(name)).arg(st.vaf, 0, 'f', 4);
+      Q_EMIT message(replaced ? tr("Style %1 replaced by the fit of its new clips: VAF %2")
+                                    .arg(QString::fromStdString(name))
+                                    .arg(st.vaf, 0, 'f', 4)
+                              : tr("Style %1 added: VAF %2")
+                                    .arg(QString::fromStdString(name))
+                                    .arg(st.vaf, 0, 'f', 4));
+    }
+    status_->setText(tr("Added %n style(s) on the model's sources and delays: %1.", nullptr,
+                        static_cast<int>(out.styles.size()))
+                         .arg(fitted.join(QStringLiteral(", "))) +
+                     skipped_text);
+    Q_EMIT added(out.model, static_cast<int>(out.styles.size()));
+    return;
+  }
   status_->setText(tr("Learned %1 styles, %2 sources: VAF %3 (%4 iterations).")
                        .arg(out.model->styles.size())
                        .arg(out.model->source_count())
                        .arg(out.model->vaf, 0, 'f', 4)
-                       .arg(out.model->iterations));
+                       .arg(out.model->iterations) +
+                   skipped_text);
   Q_EMIT learned(out.model);
 }
 

@@ -1,11 +1,15 @@
 // The Data panel: capture files (BVH, ASF/AMC) with their editable style labels, added by
 // dialog or drag and drop, and "Learn", which runs the whole learning (load, analyse, demix,
-// baselines) in a background thread with progress and cancel while the window stays responsive.
+// baselines) in a background thread with progress and cancel while the window stays responsive;
+// "Add to model" fits the clips as new styles on the open model's sources and delays
+// (learn_onto, synergy learn --onto) the same way. Clips without a usable gait cycle are
+// skipped, each named with its reason in message().
 #pragma once
 
 #include <QFutureWatcher>
 #include <QWidget>
 #include <atomic>
+#include <functional>
 #include <memory>
 
 #include "model/model.h"
@@ -37,6 +41,10 @@ class DataPanel : public QWidget {
 
   // Starts learning from the listed files (no-op while one runs). Emits learned() or failed().
   void learn();
+  // Starts fitting the listed files as new styles of the model (setModel's) on its sources and
+  // delays; a style of the same name is replaced, and message() says so. No-op while a job
+  // runs. Emits added() or failed().
+  void addToModel();
   void cancel();
   bool learning() const { return watcher_.isRunning(); }
   // Waits for a running learn to finish (tests and shutdown).
@@ -50,6 +58,7 @@ class DataPanel : public QWidget {
 
  Q_SIGNALS:
   void learned(std::shared_ptr<const Model> model);
+  void added(std::shared_ptr<const Model> model, int new_styles);
   void failed(const QString& message);  // learning failed, or a clip could not be previewed
   void message(const QString& text);
 
@@ -60,12 +69,24 @@ class DataPanel : public QWidget {
  private:
   void addWithDialog();
   void finished();
+  struct Outcome {
+    std::shared_ptr<const Model> model;
+    std::vector<ClipUse> clips;
+    bool onto = false;                          // from addToModel
+    std::vector<std::string> styles, replaced;  // addToModel's
+    QString error;
+    bool cancelled = false;
+  };
+  // Runs `job` in the background with progress and cancel; `what` is the status line meanwhile.
+  void start(std::function<Outcome(const Progress&)> job, const QString& what);
+  LearnOptions listedOptions(std::vector<std::string>& files) const;
   void setProgress(double fraction);
 
   QTableWidget* table_;
   QPushButton* add_;
   QPushButton* remove_;
   QPushButton* learn_;
+  QPushButton* add_to_model_;
   QPushButton* cancel_;
   QSpinBox* sources_;
   QCheckBox* balance_;
@@ -73,11 +94,6 @@ class DataPanel : public QWidget {
   QLabel* status_;
   ClipPreview* preview_;
   std::shared_ptr<const Model> model_;
-  struct Outcome {
-    std::shared_ptr<const Model> model;
-    QString error;
-    bool cancelled = false;
-  };
   QFutureWatcher<Outcome> watcher_;
   std::shared_ptr<std::atomic<bool>> cancel_flag_;
 };

@@ -20,8 +20,8 @@ namespace {
 // The synthesis issue's targets over the evaluated styles.
 struct EvaluationSummary {
   double pooled_synthesis_vaf = 0, min_vaf = 1;
-  std::string min_vaf_style, skate_misses, speed_misses;
-  int vaf_ok = 0, skate_ok = 0, speed_ok = 0;
+  std::string min_vaf_style, skate_misses, speed_misses, direction_misses;
+  int vaf_ok = 0, skate_ok = 0, speed_ok = 0, direction_ok = 0;
   struct Turn {
     std::string name;
     double synthesized_deg = 0, captured_deg = 0, relative_error = 0;
@@ -34,6 +34,14 @@ std::string skate_text(const std::optional<double>& cm_s) {
   if (!cm_s) return "n/a";
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", *cm_s);
+  return b;
+}
+
+// A direction that may be missing: "-" in the table.
+std::string degrees_text(const std::optional<double>& v) {
+  if (!v) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f°", *v);
   return b;
 }
 
@@ -67,6 +75,18 @@ EvaluationSummary summarize(const std::vector<StyleEvaluation>& styles) {
       std::snprintf(b, sizeof b, "%s %s %.3f", s.speed_misses.empty() ? "; outside:" : ",", e.name.c_str(), e.speed_ratio);
       s.speed_misses += b;
     }
+    // A direction that was not measured is not within the target.
+    if (e.direction_deg && e.reference_direction_deg &&
+        std::abs(std::remainder(*e.direction_deg - *e.reference_direction_deg, 360.0)) <= 10) {
+      ++s.direction_ok;
+    } else {
+      if (e.direction_deg && e.reference_direction_deg)
+        std::snprintf(b, sizeof b, "%s %s %+.1f°", s.direction_misses.empty() ? "; outside:" : ",", e.name.c_str(),
+                      std::remainder(*e.direction_deg - *e.reference_direction_deg, 360.0));
+      else
+        std::snprintf(b, sizeof b, "%s %s not measured", s.direction_misses.empty() ? "; outside:" : ",", e.name.c_str());
+      s.direction_misses += b;
+    }
     // A curved walk: the capture turns at least 10 degrees a cycle.
     if (std::abs(e.reference_turn_deg_per_cycle) >= 10)
       s.turns.push_back({e.name, e.turn_deg_per_cycle, e.reference_turn_deg_per_cycle,
@@ -85,8 +105,8 @@ int run_evaluate(const Args& a) {
   const TrialSet set = build_trials(clips, &model.reference_rotations);
   nlohmann::json styles = nlohmann::json::array();
   if (!a.flag("--json"))
-    std::printf("%-16s %7s %7s %9s %7s %6s %7s %7s %7s %6s %6s %7s\n", "style", "model", "synth", "synth-tab",
-                "svr", "speed", "turn", "captured", "skate", "clip", "cyc-sp", "cyc-turn");
+    std::printf("%-16s %7s %7s %9s %7s %6s %7s %7s %7s %6s %6s %7s %7s %7s\n", "style", "model", "synth", "synth-tab",
+                "svr", "speed", "turn", "captured", "skate", "clip", "cyc-sp", "cyc-turn", "dir", "clip-dir");
   int skipped = 0;
   std::vector<StyleEvaluation> done;
   for (size_t t = 0; t < set.trials.size(); ++t) {
@@ -101,6 +121,8 @@ int run_evaluate(const Args& a) {
                       {"svr_rms_max", e.svr_rms_max}, {"speed_ratio", e.speed_ratio},
                       {"turn_deg_per_cycle", e.turn_deg_per_cycle},
                       {"reference_turn_deg_per_cycle", e.reference_turn_deg_per_cycle},
+                      {"direction_deg", or_null(e.direction_deg)},
+                      {"reference_direction_deg", or_null(e.reference_direction_deg)},
                       {"foot_skate_cm_s", or_null(e.foot_skate_cm_s)},
                       {"reference_foot_skate_cm_s", or_null(e.reference_foot_skate_cm_s)},
                       {"captured_cycle_speed_ratio", e.captured_cycle_speed_ratio},
@@ -108,11 +130,12 @@ int run_evaluate(const Args& a) {
     if (!e.foot_skate_cm_s) styles.back()["foot_skate_reason"] = e.foot_skate_reason;
     if (!e.reference_foot_skate_cm_s) styles.back()["reference_foot_skate_reason"] = e.reference_foot_skate_reason;
     if (!a.flag("--json"))
-      std::printf("%-16s %7.4f %7.4f %9.4f %7.4f %6.3f %6.1f° %7.1f° %7s %6s %6.3f %6.1f°\n", e.name.c_str(),
+      std::printf("%-16s %7.4f %7.4f %9.4f %7.4f %6.3f %6.1f° %7.1f° %7s %6s %6.3f %6.1f° %8s %9s\n", e.name.c_str(),
                   e.model_vaf, e.synthesis_vaf, e.synthesis_vaf_table, e.svr_rms_max, e.speed_ratio,
                   e.turn_deg_per_cycle, e.reference_turn_deg_per_cycle, skate_text(e.foot_skate_cm_s).c_str(),
                   skate_text(e.reference_foot_skate_cm_s).c_str(), e.captured_cycle_speed_ratio,
-                  e.captured_cycle_turn_deg_per_cycle);
+                  e.captured_cycle_turn_deg_per_cycle, degrees_text(e.direction_deg).c_str(),
+                  degrees_text(e.reference_direction_deg).c_str());
   }
   if (!a.flag("--json"))
     for (const StyleEvaluation& e : done) {
@@ -137,6 +160,7 @@ int run_evaluate(const Args& a) {
                                   {"styles_vaf_at_least_0_90", sum.vaf_ok},
                                   {"styles_skate_within_target", sum.skate_ok},
                                   {"styles_speed_within_target", sum.speed_ok},
+                                  {"styles_direction_within_target", sum.direction_ok},
                                   {"curved_walks", turns}}}}
                      .dump(2)
               << "\n";
@@ -150,6 +174,8 @@ int run_evaluate(const Args& a) {
               sum.min_vaf_style.c_str());
   std::printf("  foot skate <= 2 cm/s and <= the clip's + 1: %d of %d%s\n", sum.skate_ok, n, sum.skate_misses.c_str());
   std::printf("  speed_ratio within 0.9-1.1: %d of %d%s\n", sum.speed_ok, n, sum.speed_misses.c_str());
+  std::printf("  direction of travel within 10° of the capture's: %d of %d%s\n", sum.direction_ok, n,
+              sum.direction_misses.c_str());
   for (const auto& t : sum.turns)
     std::printf("  %s: turns %.1f° a cycle, the capture %.1f° (%+.0f %%; within 20 %%: %s)\n", t.name.c_str(),
                 t.synthesized_deg, t.captured_deg, 100 * t.relative_error,
@@ -169,7 +195,9 @@ const Command& evaluate_command() {
           "oscillators, the SVR phase maps, synthesis and stance-foot propagation to steady state and prints: "
           "model_vaf (the model's eq. 1 reconstruction vs the clips' averaged cycle), synthesis_vaf (one synthesized "
           "cycle vs the same), svr_rms_max, speed_ratio (synthesized / captured speed, each per hip height and "
-          "measured over whole gait cycles), the turn per cycle of both, and foot_skate_cm_s (mean horizontal speed "
+          "measured over whole gait cycles), the turn per cycle of both, direction_deg and reference_direction_deg "
+          "(the direction of travel relative to the way the hips face, degrees, positive to the left, 180 "
+          "backwards, of the synthesized walk and of the clips), and foot_skate_cm_s (mean horizontal speed "
           "of the point a foot holds while it is in stance: its lowest point within 0.02 hip heights of the floor, "
           "moving up or down slower than 0.3 hip heights/s and not forward relative to the pelvis, however fast it "
           "slides over the floor) with reference_foot_skate_cm_s "
@@ -178,11 +206,12 @@ const Command& evaluate_command() {
           "averaged cycle the same way: what the propagation makes of the capture without the synergies.\n"
           "\n"
           "Then the targets over the styles evaluated: synthesis_vaf pooled over them (>= 0.95) and per style (>= "
-          "0.90), foot skate (<= 2 cm/s and <= the clip's + 1; a skate not measured is not within it), speed_ratio (0.9-1.1) and, for curved walks "
+          "0.90), foot skate (<= 2 cm/s and <= the clip's + 1; a skate not measured is not within it), speed_ratio (0.9-1.1), "
+          "direction_deg (within 10 deg of the clips') and, for curved walks "
           "(captured turn >= 10 deg a cycle), the turn relative to the capture's (within 20 %). --json adds them as "
           "\"summary\": {\"styles\", \"pooled_synthesis_vaf\", \"min_synthesis_vaf\", "
           "\"min_synthesis_vaf_style\", \"styles_vaf_at_least_0_90\", \"styles_skate_within_target\", "
-          "\"styles_speed_within_target\", \"curved_walks\": [{\"name\", \"relative_error\"}]}.\n"
+          "\"styles_speed_within_target\", \"styles_direction_within_target\", \"curved_walks\": [{\"name\", \"relative_error\"}]}.\n"
           "\n"
           "The cycles are resampled to the model's samples per cycle; --label and the feet are as for synergy learn.",
       .options = Options{model_option(),

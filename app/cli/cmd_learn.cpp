@@ -1,4 +1,5 @@
-// synergy learn: learn a synergy model from capture files and save it.
+// synergy learn: learn a synergy model from capture files and save it, or (--onto) add styles
+// to a learned model on its sources and delays.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -8,29 +9,153 @@
 #include "commands.h"
 #include "learn_args.h"
 #include "progress.h"
+#include "util/file_io.h"
 
 namespace synergy::cli {
 
 namespace {
 
+// Every input file: its gait cycles, and whether it was used (--json "clips").
+nlohmann::json clips_json(const std::vector<ClipUse>& clips) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ClipUse& c : clips) {
+    nlohmann::json rejected = nlohmann::json::object();
+    for (const auto& [kind, n] : c.rejected) rejected[kind] = n;
+    nlohmann::json j{{"file", file_name_of(c.path)},       {"label", c.label},
+                     {"cycles_found", c.cycles_found}, {"cycles_accepted", c.cycles_accepted},
+                     {"rejected", rejected},           {"used", c.used()}};
+    if (!c.used()) j["skipped_because"] = c.skipped_because;
+    out.push_back(j);
+  }
+  return out;
+}
+
+// The skipped files with their reasons (--json "skipped").
+nlohmann::json skipped_json(const std::vector<ClipUse>& clips) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ClipUse& c : clips)
+    if (!c.used()) out.push_back({{"file", file_name_of(c.path)}, {"reason", c.skipped_because}});
+  return out;
+}
+
+// Each skipped file on stderr once learning is done, whatever the summary's format.
+void warn_skipped(const std::vector<ClipUse>& clips) {
+  for (const ClipUse& c : clips)
+    if (!c.used())
+      std::fprintf(stderr, "synergy learn: skipped %s: %s\n", c.path.c_str(), c.skipped_because.c_str());
+}
+
+// The per-clip table of the text summary: cycles found and accepted, or why it was skipped.
+void print_clips(const std::vector<ClipUse>& clips) {
+  size_t used = 0, width = 4, label_width = 5;
+  for (const ClipUse& c : clips) {
+    used += c.used();
+    width = std::max(width, file_name_of(c.path).size());
+    label_width = std::max(label_width, c.label.size());
+  }
+  std::printf("\nclips      %zu of %zu used\n", used, clips.size());
+  const int w = static_cast<int>(width), lw = static_cast<int>(label_width);
+  std::printf("  %-*s %-*s %s\n", w, "clip", lw, "style", "cycles");
+  for (const ClipUse& c : clips)
+    std::printf("  %-*s %-*s %s\n", w, file_name_of(c.path).c_str(), lw, c.label.empty() ? "-" : c.label.c_str(),
+                cycles_summary(c).c_str());
+}
+
+nlohmann::json style_json(const StyleModel& s) {
+  return {{"name", s.name}, {"vaf", s.vaf}, {"frequency_hz", s.frequency_hz},
+          {"files", s.files.size()}, {"turn_deg_per_cycle", s.turn_deg_per_cycle}};
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The fitting options say how sources and delays are learnt; --onto keeps the model's.
+void refuse_fit_options(const Args& a) {
+  for (const Option& o : fit_options_table())
+    if (o.kind == Option::Kind::flag ? a.flag(o.name) : a.has(o.name))
+      throw UsageError(o.name + ": not with --onto (the model's sources, delays and samples are kept)");
+}
+
+int run_onto(const Args& a, const std::string& out) {
+  refuse_fit_options(a);
+  const std::string model_path = a.value("--onto");
+  const Model model = load_model(model_path);
+  LearnOptions o = learn_options(a, a.positional());
+  o.strict = a.flag("--strict");
+  const auto t0 = std::chrono::steady_clock::now();
+  OntoResult r;
+  {
+    ProgressLine progress("fitting");
+    try {
+      r = learn_onto(model, a.positional(), o, a.flag("--replace"), [&](double f) { return progress(f); });
+    } catch (const StyleExistsError& e) {
+      throw StyleExistsError(model_path + ": " + e.what() + " with --replace");
+    }
+  }
+  const double seconds = seconds_since(t0);
+  warn_skipped(r.clips);
+  save_model(r.model, out);
+  auto replaced = [&](const std::string& name) {
+    return std::find(r.replaced.begin(), r.replaced.end(), name) != r.replaced.end();
+  };
+
+  if (a.flag("--json")) {
+    nlohmann::json styles = nlohmann::json::array();
+    for (const std::string& name : r.styles) {
+      nlohmann::json s = style_json(r.model.styles[static_cast<size_t>(r.model.find_style(name))]);
+      s["replaced"] = replaced(name);
+      styles.push_back(s);
+    }
+    std::cout << nlohmann::json{{"onto", model_path},
+                                {"sources", r.model.source_count()},
+                                {"signals", r.model.signal_count()},
+                                {"samples", r.model.sample_count()},
+                                {"styles", styles},
+                                {"model_styles", r.model.styles.size()},
+                                {"clips", clips_json(r.clips)},
+                                {"skipped", skipped_json(r.clips)},
+                                {"seconds", seconds},
+                                {"output", out}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  std::printf("model      %s: %s with %zu new style(s) (%zu replaced), %zu in all\n", out.c_str(),
+              model_path.c_str(), r.styles.size(), r.replaced.size(), r.model.styles.size());
+  std::printf("sources    %d held with their delays, %d signals, %d samples per cycle, %.2f s\n",
+              r.model.source_count(), r.model.signal_count(), r.model.sample_count(), seconds);
+  std::printf("\n  %-24s %6s %8s %6s %10s\n", "style", "VAF", "freq Hz", "clips", "turn/cycle");
+  for (const std::string& name : r.styles) {
+    const StyleModel& s = r.model.styles[static_cast<size_t>(r.model.find_style(name))];
+    std::printf("  %-24s %6.4f %8.3f %6zu %9.1f°%s\n", s.name.c_str(), s.vaf, s.frequency_hz, s.files.size(),
+                s.turn_deg_per_cycle, replaced(name) ? "  (replaced the model's)" : "");
+  }
+  print_clips(r.clips);
+  return 0;
+}
+
 int run_learn(const Args& a) {
   const std::string out = a.value("--output");
   if (a.positional().empty()) throw UsageError("no input file");
-  const LearnOptions o = learn_options(a, a.positional());
+  if (a.has("--onto")) return run_onto(a, out);
+  if (a.flag("--replace")) throw UsageError("--replace: only with --onto");
+  LearnOptions o = learn_options(a, a.positional());
+  o.strict = a.flag("--strict");
   const auto t0 = std::chrono::steady_clock::now();
-  Model m;
+  LearnResult r;
   {
     ProgressLine progress("learning");
-    m = learn_model(a.positional(), o, [&](double f) { return progress(f); });
+    r = learn_from_files(a.positional(), o, [&](double f) { return progress(f); });
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds = seconds_since(t0);
+  warn_skipped(r.clips);
+  const Model& m = r.model;
   save_model(m, out);
 
   if (a.flag("--json")) {
     nlohmann::json styles = nlohmann::json::array();
-    for (const auto& s : m.styles)
-      styles.push_back({{"name", s.name}, {"vaf", s.vaf}, {"frequency_hz", s.frequency_hz},
-                        {"files", s.files.size()}, {"turn_deg_per_cycle", s.turn_deg_per_cycle}});
+    for (const auto& s : m.styles) styles.push_back(style_json(s));
     std::cout << nlohmann::json{{"vaf", m.vaf},
                                 {"sources", m.source_count()},
                                 {"signals", m.signal_count()},
@@ -40,6 +165,8 @@ int run_learn(const Args& a) {
                                 {"vaf_table", {{"anechoic", m.vaf_table.anechoic}, {"pca", m.vaf_table.pca},
                                                {"ica", m.vaf_table.ica}, {"fourier", m.vaf_table.fourier}}},
                                 {"balance_styles", m.parameters.balance_styles},
+                                {"clips", clips_json(r.clips)},
+                                {"skipped", skipped_json(r.clips)},
                                 {"seconds", seconds},
                                 {"output", out}}
                      .dump(2)
@@ -64,6 +191,7 @@ int run_learn(const Args& a) {
   for (const auto& s : m.styles)
     std::printf("  %-24s %6.4f %8.3f %6zu %9.1f°\n", s.name.c_str(), s.vaf, s.frequency_hz,
                 s.files.size(), s.turn_deg_per_cycle);
+  print_clips(r.clips);
   return 0;
 }
 
@@ -76,14 +204,28 @@ const Command& learn_command() {
       .operands = "FILE...",
       .about = "Learns an anechoic mixture model (paper eq. 1): J sources and delays shared by all styles, weights "
                "and mean angles per style. Clips with the same style label (from file names of the form "
-               "<dataset>_<content>_<style>_<id>.bvh, or --label) are averaged into one style.\n"
-               "Progress goes to stderr; the summary table (or with --json one object {\"vaf\", \"sources\", "
-               "\"styles\", \"seconds\", ...}) to stdout. The model is saved atomically.",
+               "<dataset>_<content>_<style>_<id>.bvh, or --label) are averaged into one style. A clip that gives "
+               "no accepted gait cycle, or whose analysis fails, is reported on stderr and skipped (--strict: an "
+               "error); the model's provenance lists the clips used.\n"
+               "With --onto MODEL the clips become new styles of MODEL: their signals are expressed against the "
+               "model's reference rotations, and each style's weights are the least-squares fit on the model's "
+               "sources and delays, which are kept (the fitting options do not apply). A style the model already "
+               "has is an error unless --replace. The clips need the model's skeleton; their feet are the model's unless --left-foot "
+               "and --right-foot name others.\n"
+               "Progress goes to stderr; the summary (styles with their VAF, every clip's gait cycles found and "
+               "accepted or why it was skipped), or with --json one object {\"vaf\", \"sources\", \"styles\", "
+               "\"clips\", \"skipped\", \"seconds\", ...} (with --onto {\"onto\", \"styles\" (the new ones), "
+               "\"model_styles\", \"clips\", \"skipped\", \"output\", ...}), to stdout. The model is saved atomically; --onto "
+               "writes it to --output, MODEL is left as it is unless --output names it.",
       .options = Options{text("--output", "MODEL", "Model file to write (MODEL.synergy.json)")
                              .with_alias("-o")
                              .required("no output file")
                              .completes(Complete::file),
-                         flag("--json", "Print the summary as JSON")} +
+                         flag("--json", "Print the summary as JSON"),
+                         flag("--strict", "A clip without an accepted gait cycle, or whose analysis fails, is an error"),
+                         text("--onto", "MODEL", "Add the clips' styles to this model on its sources and delays")
+                             .completes(Complete::json),
+                         flag("--replace", "With --onto: a style the model has is replaced by the clips' fit")} +
                  fit_options_table() + load_options_table(),
       .run = run_learn,
       .operand_completion = {Complete::capture}};

@@ -110,7 +110,7 @@ ClipAnalysis analyse_clip(const Clip& clip, const AnalysisOptions& o) {
     }
   }
   const double window = periods.empty() ? 1.0 / dt : median_of(periods) / dt;
-  a.signals = extract_signals(clip, positions, orientations, window, mean_frames);
+  a.signals = extract_signals(clip, positions, orientations, window, a.feet, mean_frames);
 
   for (const auto& c : a.cycles)
     if (c.accepted)

@@ -54,14 +54,41 @@ Eigen::Vector2d ground_of(const Eigen::Vector3d& p, int up) {
   return {p((up + 1) % 3), p((up + 2) % 3)};
 }
 
+std::array<int, 2> hip_joints(const Skeleton& sk, int pelvis, const Feet& feet,
+                              const std::vector<Eigen::Vector3d>& pose) {
+  std::array<int, 2> hips{-1, -1};
+  const std::array<int, 2> foot{feet.left, feet.right};
+  for (size_t side = 0; side < 2; ++side) {
+    if (foot[side] < 0 || pelvis < 0 || !is_ancestor(sk, pelvis, foot[side])) continue;
+    std::vector<int> path;  // foot up to the pelvis's child
+    for (int j = foot[side]; j != pelvis; j = sk.joints[static_cast<size_t>(j)].parent) path.push_back(j);
+    const Eigen::Vector3d& p = pose[static_cast<size_t>(pelvis)];
+    const double leg = (pose[static_cast<size_t>(foot[side])] - p).norm();
+    hips[side] = foot[side];
+    for (auto it = path.rbegin(); it != path.rend(); ++it)
+      if ((pose[static_cast<size_t>(*it)] - p).norm() > 0.01 * leg) {
+        hips[side] = *it;
+        break;
+      }
+  }
+  return hips;
+}
+
+double facing_heading(const Eigen::Vector3d& left_hip, const Eigen::Vector3d& right_hip, int up) {
+  return heading_of((left_hip - right_hip).cross(Eigen::Vector3d::Unit(up)), up);
+}
+
 Signals extract_signals(const Clip& clip, const std::vector<Eigen::Vector3d>& positions,
                         const std::vector<Eigen::Quaterniond>& orientations, double heading_window,
+                        const Feet& feet,
                         const std::vector<int>& mean_frames_in) {
   const Skeleton& sk = clip.skeleton;
   const int nf = clip.frame_count(), nj = clip.joint_count(), up = clip.up_axis;
   Signals s;
   s.pelvis = find_pelvis(clip);
   auto at = [nj](int f, int j) { return static_cast<size_t>(f) * nj + j; };
+  if (nf > 0)
+    s.hips = hip_joints(sk, s.pelvis, feet, std::vector<Eigen::Vector3d>(positions.begin(), positions.begin() + nj));
 
   std::vector<int> mean_frames = mean_frames_in;
   if (mean_frames.empty())
@@ -85,6 +112,19 @@ Signals extract_signals(const Clip& clip, const std::vector<Eigen::Vector3d>& po
     for (int a = 1; a < 3; ++a)
       if (std::abs(up_local(a)) < std::abs(up_local(axis))) axis = a;
     forward_local = Eigen::Vector3d::Unit(axis);
+  } else if (nf > 0) {
+    // Backwards: the direction of travel points away from where the hips face on most frames.
+    if (s.hips[0] >= 0 && s.hips[1] >= 0 && s.hips[0] != s.hips[1]) {
+      double along = 0;
+      for (int f = 0; f < nf; ++f) {
+        const double travel = heading_of(orientations[at(f, s.pelvis)] * forward_local, up);
+        along += std::cos(travel - facing_heading(positions[at(f, s.hips[0])], positions[at(f, s.hips[1])], up));
+      }
+      if (along < 0) {
+        forward_local = -forward_local;
+        s.travel_rad = std::numbers::pi;
+      }
+    }
   }
 
   // Raw heading per frame, unwrapped, then averaged over about one gait cycle.

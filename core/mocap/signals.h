@@ -9,14 +9,22 @@
 // apart, because propagation re-creates them (section 4.1). Its signal is its world orientation
 // relative to the heading, so pitch, roll and the yaw swing within a cycle stay in the signals,
 // and one more signal holds the pelvis height.
+//
+// The heading is the direction of travel, turned half a turn where the figure walks backwards
+// (travels away from where it faces: the hips' left-to-right line says which way it faces).
+// So the pelvis's orientation relative to the heading stays within a quarter turn of straight
+// ahead for every gait, and the rotation vectors of all styles stay continuous and comparable;
+// `travel_rad` (0 or pi) records the direction of travel relative to the heading.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <vector>
 
 #include "mocap/clip.h"
+#include "mocap/feet.h"
 
 namespace synergy {
 
@@ -28,6 +36,8 @@ struct Signals {
   Eigen::MatrixXd values;           // frames x signals (3 per rotating joint + pelvis height)
   std::vector<double> heading_rad;  // per frame: smoothed walking direction about the up axis
   std::vector<Eigen::Vector2d> ground;  // per frame: pelvis position on the floor plane
+  double travel_rad = 0;            // direction of travel relative to the heading: 0, or pi backwards
+  std::array<int, 2> hips{-1, -1};  // hip_joints: where the legs leave the pelvis
 
   int signal_count() const { return static_cast<int>(values.cols()); }
   int height_signal() const { return signal_count() - 1; }
@@ -45,11 +55,22 @@ double heading_of(const Eigen::Vector3d& direction, int up_axis);
 // Floor-plane coordinates (the two non-up axes, in heading order) of a world point.
 Eigen::Vector2d ground_of(const Eigen::Vector3d& p, int up_axis);
 
+// The joints where the legs leave the pelvis, left and right: per foot the first joint on the
+// way down from the pelvis that lies away from it in `pose` (CMU's hip joints sit on the root,
+// so their children are taken). -1 for a foot that is not below the pelvis.
+std::array<int, 2> hip_joints(const Skeleton& skeleton, int pelvis, const Feet& feet,
+                              const std::vector<Eigen::Vector3d>& pose_positions);
+
+// Heading (heading_of) of the way a figure faces: the floor direction of (left hip - right
+// hip) x up, i.e. a quarter turn right of the line from the right hip to the left.
+double facing_heading(const Eigen::Vector3d& left_hip, const Eigen::Vector3d& right_hip, int up_axis);
+
 // Builds the signals. `orientations` and `positions` are the world joint frames of every frame
 // (frame * joints + joint), `heading_window` the smoothing window in frames (about one gait
-// cycle), and `mean_frames` the frames the means are taken over (all frames when empty).
+// cycle), `feet` the clip's feet (their hips tell which way the figure faces), and
+// `mean_frames` the frames the means are taken over (all frames when empty).
 Signals extract_signals(const Clip& clip, const std::vector<Eigen::Vector3d>& positions,
                         const std::vector<Eigen::Quaterniond>& orientations, double heading_window,
-                        const std::vector<int>& mean_frames = {});
+                        const Feet& feet, const std::vector<int>& mean_frames = {});
 
 }  // namespace synergy

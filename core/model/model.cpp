@@ -141,11 +141,16 @@ std::string model_to_json(const Model& m) {
   ordered refs = ordered::array();
   for (const auto& q : m.reference_rotations) refs.push_back(ordered::array({q.w(), q.x(), q.y(), q.z()}));
   ordered styles = ordered::array();
-  for (const StyleModel& s : m.styles)
-    styles.push_back({{"name", s.name}, {"files", s.files}, {"frequency_hz", s.frequency_hz},
-                      {"speed", s.speed}, {"turn_deg_per_cycle", s.turn_deg_per_cycle},
-                      {"hip_height", s.hip_height}, {"vaf", s.vaf}, {"means", vec(s.means)},
-                      {"weights", rows(s.weights)}});
+  for (const StyleModel& s : m.styles) {
+    ordered style = {{"name", s.name}, {"files", s.files}, {"frequency_hz", s.frequency_hz},
+                     {"speed", s.speed}, {"turn_deg_per_cycle", s.turn_deg_per_cycle}};
+    if (s.travel_deg != 0) style["travel_deg"] = s.travel_deg;  // absent: forwards
+    style["hip_height"] = s.hip_height;
+    style["vaf"] = s.vaf;
+    style["means"] = vec(s.means);
+    style["weights"] = rows(s.weights);
+    styles.push_back(std::move(style));
+  }
   ordered inputs = ordered::array();
   for (const auto& f : m.inputs) inputs.push_back({{"name", f.name}, {"sha256", f.sha256}});
   const LearnParameters& p = m.parameters;
@@ -234,6 +239,7 @@ Model model_from_json(const std::string& text, const std::string& file) {
     st.frequency_hz = f["frequency_hz"].number(0.05, 20);
     st.speed = f["speed"].number(0, 1e9);
     st.turn_deg_per_cycle = f["turn_deg_per_cycle"].number(-360, 360);
+    st.travel_deg = f["travel_deg"].number_or(0, -180, 180);
     st.hip_height = f["hip_height"].number(0, 1e9);
     st.vaf = f["vaf"].number(-1e9, 1);
     st.means = read_vector(f["means"], I, -1e6, 1e6);

@@ -29,6 +29,9 @@ struct StyleModel {
   double speed = 0;                // walking speed of the capture, skeleton units per second
   double turn_deg_per_cycle = 0;   // heading change per cycle (positive: left turn, Y up)
   double hip_height = 0;           // of the captured actor, units
+  // Direction of travel relative to the heading the synthesis walks (mocap/signals.h): 0 for
+  // walking forwards, 180 backwards.
+  double travel_deg = 0;
   Eigen::VectorXd means;           // I: mean of every signal over the cycle (m_i^s)
   Eigen::MatrixXd weights;         // I x J (w_ij^s)
   double vaf = 0;                  // the model's VAF on this style alone

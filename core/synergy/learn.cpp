@@ -1,6 +1,8 @@
 #include "synergy/learn.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "mocap/error.h"
 #include "synergy/baselines.h"
@@ -55,37 +57,212 @@ AnechoicFit fit_trials(const std::vector<Eigen::MatrixXd>& data, const LearnPara
   return f;
 }
 
-}  // namespace
+// analyse_clip, its AnalysisError naming the file once (some analysis messages already start
+// with the clip's source).
+ClipAnalysis analyse_named(const Clip& clip, const AnalysisOptions& analysis,
+                           const std::string& path) {
+  try {
+    return analyse_clip(clip, analysis);
+  } catch (const AnalysisError& e) {
+    const std::string what = e.what(), prefix = path + ": ";
+    if (what.rfind(prefix, 0) == 0) throw;
+    throw AnalysisError(prefix + what);
+  }
+}
 
-std::vector<LabelledClip> load_clips(const std::vector<std::string>& paths, const LearnOptions& o) {
+// The analysis the options ask for: samples per cycle and the feet they name.
+AnalysisOptions analysis_options(const LearnOptions& o) {
   AnalysisOptions analysis;
   analysis.samples = o.parameters.samples;
   analysis.left_foot = o.left_foot;
   analysis.right_foot = o.right_foot;
+  return analysis;
+}
+
+std::string label_of(const LearnOptions& o, size_t i, const ClipAnalysis& a) {
+  return i < o.labels.size() && !o.labels[i].empty() ? o.labels[i] : a.label.label;
+}
+
+std::vector<InputFile> inputs_of(const std::vector<std::string>& paths) {
+  std::vector<InputFile> inputs;
+  for (const auto& p : paths) inputs.push_back({file_name_of(p), sha256_hex(read_text_file(p))});
+  return inputs;
+}
+
+// The clip's skeleton against the model's: joint count, then each joint's name and parent.
+void check_model_skeleton(const Model& m, const Clip& clip, const std::string& path) {
+  const auto &want = m.skeleton.joints, &have = clip.skeleton.joints;
+  if (have.size() != want.size())
+    throw AnalysisError(path + ": skeleton has " + std::to_string(have.size()) +
+                        " joints, the model's " + std::to_string(want.size()));
+  for (size_t j = 0; j < have.size(); ++j) {
+    if (have[j].name != want[j].name)
+      throw AnalysisError(path + ": joint " + std::to_string(j) + " is '" + have[j].name +
+                          "', in the model '" + want[j].name + "'");
+    if (have[j].parent != want[j].parent) {
+      auto name = [](const std::vector<Joint>& js, int p) {
+        return p < 0 ? std::string("none") : "'" + js[static_cast<size_t>(p)].name + "'";
+      };
+      throw AnalysisError(path + ": joint '" + have[j].name + "' has parent " +
+                          name(have, have[j].parent) + ", in the model " +
+                          name(want, want[j].parent));
+    }
+  }
+}
+
+// Why a clip without an accepted cycle gives none.
+std::string no_cycle_reason(const ClipUse& use, const ClipAnalysis& a) {
+  const std::string why = "no accepted gait cycle to learn from";
+  if (use.cycles_found == 0)
+    return why + " (no complete cycle: " + std::to_string(a.touchdowns_left.size()) +
+           " touch-down(s) of the left foot)";
+  return why + " (" + cycles_summary(use) + ")";
+}
+
+// load_usable_clips; with `onto`, every clip must have the model's skeleton and rotating
+// joints, and is analysed with its samples per cycle and (unless the options name others) feet.
+// `progress` gets the fraction of the files done before each (false cancels).
+UsableClips load_usable(const std::vector<std::string>& paths, const LearnOptions& o,
+                        const Model* onto, const Progress& progress) {
+  AnalysisOptions analysis = analysis_options(o);
+  if (onto) {
+    analysis.samples = onto->sample_count();
+    const auto& joints = onto->skeleton.joints;
+    auto name = [&](int j) {
+      return j >= 0 && j < static_cast<int>(joints.size()) ? joints[static_cast<size_t>(j)].name
+                                                           : "";
+    };
+    if (analysis.left_foot.empty()) analysis.left_foot = name(onto->feet.left);
+    if (analysis.right_foot.empty()) analysis.right_foot = name(onto->feet.right);
+  }
+  UsableClips out;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (progress && !progress(static_cast<double>(i) / static_cast<double>(paths.size())))
+      throw Cancelled();
+    const std::string& path = paths[i];
+    ClipUse use;
+    use.path = path;
+    LabelledClip c;
+    c.clip = load_clip(path, o.load);
+    if (onto) check_model_skeleton(*onto, c.clip, path);
+    try {
+      c.analysis = analyse_named(c.clip, analysis, path);
+    } catch (const AnalysisError& e) {
+      if (o.strict) throw;
+      use.skipped_because = e.what();
+      if (use.skipped_because.rfind(path + ": ", 0) == 0)
+        use.skipped_because.erase(0, path.size() + 2);
+      out.uses.push_back(std::move(use));
+      continue;
+    }
+    const ClipAnalysis& a = c.analysis;
+    c.label = use.label = label_of(o, i, a);
+    use.cycles_found = static_cast<int>(a.cycles.size());
+    use.cycles_accepted = a.accepted_cycles();
+    for (const GaitCycle& cy : a.cycles) {
+      if (cy.accepted) continue;
+      const std::string kind = rejection_kind(cy.rejected_because);
+      auto it = std::find_if(use.rejected.begin(), use.rejected.end(),
+                             [&](const auto& r) { return r.first == kind; });
+      if (it == use.rejected.end())
+        use.rejected.emplace_back(kind, 1);
+      else
+        ++it->second;
+    }
+    if (a.accepted_cycles() == 0) {
+      if (o.strict) throw AnalysisError(path + ": no accepted gait cycle to learn from");
+      use.skipped_because = no_cycle_reason(use, a);
+      out.uses.push_back(std::move(use));
+      continue;
+    }
+    if (onto && a.signals.joints != onto->joints)
+      throw AnalysisError(path + ": expected the model's " + std::to_string(onto->joints.size()) +
+                          " rotating joints, found " +
+                          (a.signals.joints.size() == onto->joints.size()
+                               ? std::string("others")
+                               : std::to_string(a.signals.joints.size())));
+    out.uses.push_back(std::move(use));
+    out.clips.push_back(std::move(c));
+    out.paths.push_back(path);
+  }
+  if (out.clips.empty()) {
+    std::string list;
+    for (const ClipUse& u : out.uses)
+      list += (list.empty() ? "" : "; ") + u.path + ": " + u.skipped_because;
+    throw AnalysisError(paths.empty() ? "expected a clip to learn from, found none"
+                                      : "no clip to learn from: " + list);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<LabelledClip> load_clips(const std::vector<std::string>& paths, const LearnOptions& o) {
+  const AnalysisOptions analysis = analysis_options(o);
   std::vector<LabelledClip> out;
   for (size_t i = 0; i < paths.size(); ++i) {
     LabelledClip c;
     c.clip = load_clip(paths[i], o.load);
-    try {
-      c.analysis = analyse_clip(c.clip, analysis);
-    } catch (const AnalysisError& e) {
-      // Name the file once: some analysis messages already start with the clip's source.
-      const std::string what = e.what(), prefix = paths[i] + ": ";
-      if (what.rfind(prefix, 0) == 0) throw;
-      throw AnalysisError(prefix + what);
-    }
-    c.label = i < o.labels.size() && !o.labels[i].empty() ? o.labels[i] : c.analysis.label.label;
+    c.analysis = analyse_named(c.clip, analysis, paths[i]);
+    c.label = label_of(o, i, c.analysis);
     out.push_back(std::move(c));
   }
   return out;
 }
 
-Model learn_model(const std::vector<std::string>& paths, const LearnOptions& o, const Progress& progress) {
-  std::vector<InputFile> inputs;
-  for (const auto& p : paths) inputs.push_back({file_name_of(p), sha256_hex(read_text_file(p))});
-  const std::vector<LabelledClip> clips = load_clips(paths, o);
+std::string rejection_kind(const std::string& why) {
+  auto starts = [&](const char* p) { return why.rfind(p, 0) == 0; };
+  auto has = [&](const char* p) { return why.find(p) != std::string::npos; };
+  if (starts("slower than")) return "too slow";
+  if (starts("period") && has("far from the median")) return "period far from the median";
+  if (starts("period") && has("outside")) return "period out of range";
+  if (const char* p = "the other foot touched down "; starts(p)) {
+    const size_t from = std::string(p).size(), to = why.find(" instead of once");
+    if (to != std::string::npos) return "other foot touched down " + why.substr(from, to - from);
+  }
+  return why;
+}
+
+std::string cycles_summary(const ClipUse& c) {
+  if (!c.used()) return "skipped: " + c.skipped_because;
+  std::string s =
+      std::to_string(c.cycles_accepted) + " of " + std::to_string(c.cycles_found) + " accepted";
+  for (size_t k = 0; k < c.rejected.size(); ++k)
+    s += (k == 0 ? "; " : ", ") + std::to_string(c.rejected[k].second) + " " + c.rejected[k].first;
+  return s;
+}
+
+UsableClips load_usable_clips(const std::vector<std::string>& paths, const LearnOptions& o,
+                              const Progress& progress) {
+  return load_usable(paths, o, nullptr, progress);
+}
+
+StyleModel measured_style(const Trial& t) {
+  StyleModel st;
+  st.name = t.name;
+  for (const auto& f : t.files) st.files.push_back(file_name_of(f));
+  st.frequency_hz = t.frequency_hz;
+  st.speed = t.speed;
+  st.turn_deg_per_cycle = t.turn_deg_per_cycle;
+  st.hip_height = t.hip_height;
+  st.travel_deg = t.travel_deg;
+  return st;
+}
+
+LearnResult learn_from_files(const std::vector<std::string>& paths, const LearnOptions& o,
+                             const Progress& progress) {
+  UsableClips usable = load_usable_clips(paths, o, part(progress, 0, 0.05));
   if (progress && !progress(0.05)) throw Cancelled();
-  return learn_model(build_trials(clips), inputs, o, part(progress, 0.05, 1.0));
+  LearnResult r;
+  r.model = learn_model(build_trials(usable.clips), inputs_of(usable.paths), o,
+                        part(progress, 0.05, 1.0));
+  r.clips = std::move(usable.uses);
+  return r;
+}
+
+Model learn_model(const std::vector<std::string>& paths, const LearnOptions& o,
+                  const Progress& progress) {
+  return learn_from_files(paths, o, progress).model;
 }
 
 Model learn_model(const TrialSet& set, const std::vector<InputFile>& inputs, const LearnOptions& o,
@@ -124,13 +301,7 @@ Model learn_model(const TrialSet& set, const std::vector<InputFile>& inputs, con
   m.iterations = fit.iterations;
   for (size_t s = 0; s < set.trials.size(); ++s) {
     const Trial& t = set.trials[s];
-    StyleModel st;
-    st.name = t.name;
-    for (const auto& f : t.files) st.files.push_back(file_name_of(f));
-    st.frequency_hz = t.frequency_hz;
-    st.speed = t.speed;
-    st.turn_deg_per_cycle = t.turn_deg_per_cycle;
-    st.hip_height = t.hip_height;
+    StyleModel st = measured_style(t);
     st.means = trial_mean(t);
     st.weights = weights[s];
     st.vaf = vaf({averaged[s]}, {model_cycles[s]});
@@ -146,6 +317,51 @@ Model learn_model(const TrialSet& set, const std::vector<InputFile>& inputs, con
   m.software_version = SYNERGY_VERSION;
   if (progress && !progress(1.0)) throw Cancelled();
   return m;
+}
+
+OntoResult learn_onto(const Model& m, const std::vector<std::string>& paths, const LearnOptions& o,
+                      bool replace, const Progress& progress) {
+  UsableClips usable = load_usable(paths, o, &m, part(progress, 0, 0.9));
+  if (progress && !progress(0.9)) throw Cancelled();
+  const TrialSet set = build_trials(usable.clips, &m.reference_rotations);
+  // Eq. 1 with the sources and delays held: per signal the weights that fit the trial's
+  // mean-free averaged cycle best in least squares, the means those of the cycle.
+  AnechoicFit held;
+  held.sources = m.sources;
+  held.delays = m.delays;
+  const std::vector<Eigen::MatrixXd> cycles = trial_cycles(set);
+  held.weights = fit_weights(held, cycles);
+  const std::vector<Eigen::MatrixXd> fitted = reconstruct(held);
+  OntoResult r;
+  r.model = m;
+  for (size_t s = 0; s < set.trials.size(); ++s) {
+    const Trial& t = set.trials[s];
+    StyleModel st = measured_style(t);
+    st.means = trial_mean(t);
+    st.weights = held.weights[s];
+    st.vaf = vaf({cycles[s]}, {fitted[s]});
+    r.styles.push_back(st.name);
+    if (const int k = r.model.find_style(st.name); k >= 0) {
+      if (!replace) {
+        std::string from;
+        for (const auto& f : r.model.styles[static_cast<size_t>(k)].files)
+          from += (from.empty() ? "" : ", ") + f;
+        throw StyleExistsError("style \"" + st.name + "\" is already in the model (learned from " +
+                               from + "): give the new clips another label, or replace it");
+      }
+      r.model.styles[static_cast<size_t>(k)] = std::move(st);
+      r.replaced.push_back(r.styles.back());
+    } else {
+      r.model.styles.push_back(std::move(st));
+    }
+  }
+  for (InputFile& f : inputs_of(usable.paths))
+    if (std::none_of(r.model.inputs.begin(), r.model.inputs.end(),
+                     [&](const InputFile& g) { return g.name == f.name && g.sha256 == f.sha256; }))
+      r.model.inputs.push_back(std::move(f));
+  r.clips = std::move(usable.uses);
+  if (progress && !progress(1.0)) throw Cancelled();
+  return r;
 }
 
 VafTable compare_models(const TrialSet& set, int max_components, bool per_cycle,

@@ -1,6 +1,7 @@
 #include "synergy/trials.h"
 
 #include <map>
+#include <numbers>
 
 #include "mocap/error.h"
 #include "mocap/rotation.h"
@@ -96,8 +97,16 @@ TrialSet build_trials(const std::vector<LabelledClip>& clips,
     }
     const size_t s = it->second;
     Trial& t = set.trials[s];
-    t.files.push_back(c.clip.source);
     const ClipAnalysis& a = c.analysis;
+    const double travel_deg = a.signals.travel_rad * 180 / std::numbers::pi;
+    if (fresh)
+      t.travel_deg = travel_deg;
+    else if (travel_deg != t.travel_deg)
+      throw AnalysisError(c.clip.source + ": walks " + (travel_deg != 0 ? "backwards" : "forwards") +
+                          " while the other clips of style \"" + c.label + "\" walk " +
+                          (travel_deg != 0 ? "forwards" : "backwards") +
+                          "; give it a style label of its own (--label)");
+    t.files.push_back(c.clip.source);
     for (const auto& cyc : a.cycle_samples)
       t.cycles.push_back(to_reference(cyc, a.signals, set.reference_rotations, a.hip_height));
     periods_sum[s] += a.period_mean_s * a.accepted_cycles();

@@ -27,6 +27,7 @@ struct Trial {
   double speed = 0;                  // mean walking speed, units/s
   double turn_deg_per_cycle = 0;     // mean heading change per cycle (positive: left, Y up)
   double hip_height = 0;             // units
+  double travel_deg = 0;             // direction of travel relative to the heading: 0, or 180 backwards
 };
 
 struct TrialSet {

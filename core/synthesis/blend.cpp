@@ -37,6 +37,7 @@ void blend_mixes(const StyleMix& a, const StyleMix& b, const StyleMix& l, const 
   blend4(a.means.data(), b.means.data(), l.means.data(), r.means.data(), c[0], c[1], c[2], c[3], out.means.data(),
          a.means.size());
   out.omega0 = c[0] * a.omega0 + c[1] * b.omega0 + c[2] * l.omega0 + c[3] * r.omega0;
+  out.travel = c[0] * a.travel + c[1] * b.travel + c[2] * l.travel + c[3] * r.travel;
 }
 
 }  // namespace synergy

@@ -11,7 +11,7 @@
 
 namespace synergy {
 
-// out = c[0] a + c[1] b + c[2] l + c[3] r for the weights, the means and omega0, each element
+// out = c[0] a + c[1] b + c[2] l + c[3] r for the weights, the means, omega0 and the travel, each element
 // summed left to right: the numbers of the Eigen expression written that way, to the bit (the
 // file is built without fused multiply-adds), on four lanes where the processor has AVX2. `out`
 // must have the mixes' sizes (no allocation).

@@ -30,29 +30,67 @@ std::array<FootTrack, 2> foot_tracks(const FootContacts& fc, const std::vector<P
   return out;
 }
 
+// Accumulates the direction of travel relative to the facing over gait cycles: each cycle's
+// displacement turned into the frame of its mean facing, summed (so longer cycles weigh more).
+struct DirectionSum {
+  Eigen::Vector2d sum{0, 0};
+  void add(const Eigen::Vector2d& displacement, double facing_rad) {
+    const double c = std::cos(facing_rad), s = std::sin(facing_rad);
+    sum += Eigen::Vector2d(c * displacement.x() + s * displacement.y(), -s * displacement.x() + c * displacement.y());
+  }
+  std::optional<double> degrees() const {
+    if (!(sum.squaredNorm() > 0)) return std::nullopt;
+    return std::atan2(sum.y(), sum.x()) * 180 / std::numbers::pi;
+  }
+};
+
+// Circular mean of headings (radians).
+double mean_heading(const std::vector<double>& h) {
+  double c = 0, s = 0;
+  for (double x : h) c += std::cos(x), s += std::sin(x);
+  return std::atan2(s, c);
+}
+
 // Walking speed of a clip as the synthesis's is measured: the pelvis's floor displacement over
-// each accepted gait cycle divided by its period, averaged (units/s).
-double captured_cycle_speed(const LabelledClip& c) {
+// each accepted gait cycle divided by its period, averaged (units/s); and the direction of
+// travel relative to the facing over the same cycles (DirectionSum).
+struct CapturedMotion {
+  double speed = 0;
+  DirectionSum direction;
+};
+CapturedMotion captured_cycle_motion(const LabelledClip& c) {
   const auto& a = c.analysis;
   const int last = c.clip.frame_count() - 1;
   const int pelvis = find_pelvis(c.clip);
+  const int up = c.clip.up_axis;
+  const std::array<int, 2> hips = a.signals.hips;
   Pose p;
   auto ground_at = [&](double frame) {
     const int f0 = std::clamp(static_cast<int>(std::floor(frame)), 0, last), f1 = std::min(f0 + 1, last);
     const double u = std::clamp(frame - f0, 0.0, 1.0);
     forward_kinematics(c.clip, f0, p);
-    const Eigen::Vector2d g0 = ground_of(p.positions[static_cast<size_t>(pelvis)], c.clip.up_axis);
+    const Eigen::Vector2d g0 = ground_of(p.positions[static_cast<size_t>(pelvis)], up);
     forward_kinematics(c.clip, f1, p);
-    return Eigen::Vector2d((1 - u) * g0 + u * ground_of(p.positions[static_cast<size_t>(pelvis)], c.clip.up_axis));
+    return Eigen::Vector2d((1 - u) * g0 + u * ground_of(p.positions[static_cast<size_t>(pelvis)], up));
   };
+  CapturedMotion out;
   double sum = 0;
   int count = 0;
   for (const auto& cyc : a.cycles) {
     if (!cyc.accepted) continue;
-    sum += (ground_at(cyc.end) - ground_at(cyc.start)).norm() / cyc.period_s(c.clip.frame_time_s);
+    const Eigen::Vector2d d = ground_at(cyc.end) - ground_at(cyc.start);
+    sum += d.norm() / cyc.period_s(c.clip.frame_time_s);
     ++count;
+    if (hips[0] < 0 || hips[1] < 0) continue;
+    std::vector<double> facing;
+    for (int f = static_cast<int>(std::ceil(cyc.start)); f <= cyc.end && f <= last; ++f) {
+      forward_kinematics(c.clip, f, p);
+      facing.push_back(facing_heading(p.positions[static_cast<size_t>(hips[0])], p.positions[static_cast<size_t>(hips[1])], up));
+    }
+    if (!facing.empty()) out.direction.add(d, mean_heading(facing));
   }
-  return count ? sum / count : 0;
+  out.speed = count ? sum / count : 0;
+  return out;
 }
 
 // A walk propagated from joint signals, `cycles` cycles of N frames each (`signals(c, k)` gives
@@ -60,12 +98,13 @@ double captured_cycle_speed(const LabelledClip& c) {
 struct PropagatedWalk {
   double speed = 0;            // units/s: whole-cycle displacements (a curved path's arc)
   double turn_deg_per_cycle = 0;
+  std::optional<double> direction_deg;  // of travel relative to the facing (DirectionSum)
   FootSkate skate;             // measure_foot_skate over the measured cycles
 };
 
 template <class Signals>
-PropagatedWalk propagate_walk(const Model& m, const FootContacts& fc, double period, int cycles, int settle,
-                              Signals&& signals) {
+PropagatedWalk propagate_walk(const Model& m, const FootContacts& fc, const Eigen::Vector2d& travel, double period,
+                              int cycles, int settle, Signals&& signals) {
   const int N = m.sample_count();
   const double dt = period / N;
   Clip clip;
@@ -74,22 +113,39 @@ PropagatedWalk propagate_walk(const Model& m, const FootContacts& fc, double per
   clip.frame_time_s = dt;
   clip.resize(1);
   PropagationState ps;
+  ps.travel = travel;
   std::vector<Pose> poses;
   Pose pose;
   Eigen::Vector2d cycle_start(0, 0);
   double start_heading = 0, path = 0;
+  const std::array<int, 2> hips = hip_joints(m.skeleton, m.pelvis, m.feet, [&] {
+    forward_kinematics(clip, 0, pose);
+    return pose.positions;
+  }());
+  const bool has_hips = hips[0] >= 0 && hips[1] >= 0;
+  DirectionSum direction;
+  std::vector<double> facing;  // over the cycle walked
   for (int c = 0; c < cycles; ++c)
     for (int k = 0; k < N; ++k) {
       propagate_frame(m, fc, signals(c, k), ps, clip, 0, pose);
       if (c == settle && k == 0) start_heading = ps.heading_rad;
       if (k == 0) {
-        if (c > settle) path += (ps.ground - cycle_start).norm();
+        if (c > settle) {
+          path += (ps.ground - cycle_start).norm();
+          if (has_hips) direction.add(ps.ground - cycle_start, mean_heading(facing));
+        }
         cycle_start = ps.ground;
+        facing.clear();
       }
+      if (has_hips)
+        facing.push_back(facing_heading(pose.positions[static_cast<size_t>(hips[0])],
+                                        pose.positions[static_cast<size_t>(hips[1])], m.up_axis));
       if (c >= settle) poses.push_back(pose);
     }
   path += (ps.ground - cycle_start).norm();  // the last cycle (one frame short)
+  if (has_hips) direction.add(ps.ground - cycle_start, mean_heading(facing));
   PropagatedWalk w;
+  w.direction_deg = direction.degrees();
   w.speed = path / ((cycles - settle) * period);
   w.turn_deg_per_cycle = (ps.heading_rad - start_heading) * 180 / std::numbers::pi / (cycles - settle);
   const std::array<FootTrack, 2> feet = foot_tracks(fc, poses);
@@ -140,7 +196,7 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   Eigen::VectorXd x(I), xt(I);
   Eigen::MatrixXd scratch, scratch_t, synth(N, I), synth_t(N, I);
   const int cycles = 6, settle = 2;
-  const PropagatedWalk walk = propagate_walk(m, fc, period, cycles, settle, [&](int c, int k) -> const Eigen::VectorXd& {
+  const PropagatedWalk walk = propagate_walk(m, fc, mix.travel, period, cycles, settle, [&](int c, int k) -> const Eigen::VectorXd& {
     if (c > 0 || k > 0)
       for (int n = 0; n < sub; ++n)
         for (auto& o : st) o = step_vdp(o, osc, dt);
@@ -159,16 +215,19 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   // The captured averaged cycle, propagated the same way: what the propagation makes of the
   // capture itself, without the synergies.
   Eigen::VectorXd xc(I);
-  const PropagatedWalk captured = propagate_walk(m, fc, period, cycles, settle, [&](int, int k) -> const Eigen::VectorXd& {
+  const PropagatedWalk captured = propagate_walk(m, fc, mix.travel, period, cycles, settle, [&](int, int k) -> const Eigen::VectorXd& {
     xc = trial.cycle.row(k).transpose();
     return xc;
   });
 
   double ref_speed = 0, ref_hip = 0, ref_skate = 0;
   int ref_n = 0, ref_skate_n = 0;
+  DirectionSum ref_direction;
   for (const auto& c : clips)
     if (c.label == trial.name) {
-      ref_speed += captured_cycle_speed(c);
+      const CapturedMotion motion = captured_cycle_motion(c);
+      ref_speed += motion.speed;
+      ref_direction.sum += motion.direction.sum;
       ref_hip += c.analysis.hip_height;
       if (const FootSkate& sk = c.analysis.foot_skate; sk.skate_cm_s) {
         ref_skate += *sk.skate_cm_s;
@@ -183,6 +242,8 @@ StyleEvaluation evaluate_style(const Model& m, const TrialSet& set, int t,
   e.speed_ratio = ratio(walk.speed);
   e.turn_deg_per_cycle = walk.turn_deg_per_cycle;
   e.reference_turn_deg_per_cycle = trial.turn_deg_per_cycle;
+  e.direction_deg = walk.direction_deg;
+  e.reference_direction_deg = ref_direction.degrees();
   e.foot_skate_cm_s = walk.skate.skate_cm_s;
   if (!e.foot_skate_cm_s) e.foot_skate_reason = walk.skate.reason;
   // The mean over the clips measured; without one, every clip's reason.

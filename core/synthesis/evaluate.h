@@ -20,6 +20,12 @@ struct StyleEvaluation {
   double speed_ratio = 0;      // synthesized / captured walking speed, both per hip height
   double turn_deg_per_cycle = 0;           // of the synthesized walk (positive: left)
   double reference_turn_deg_per_cycle = 0; // of the capture
+  // Direction of travel relative to the way the figure faces (facing_heading, mocap/signals.h:
+  // from the hips), degrees, positive to the left, 180 backwards: the pelvis's displacement over
+  // each gait cycle against the mean facing over the cycle, averaged weighted by the
+  // displacement. Of the synthesized walk and of the clips (over their accepted cycles); empty
+  // where it cannot be measured (no hips: hip_joints; no displacement).
+  std::optional<double> direction_deg, reference_direction_deg;
   // Foot skate (measure_foot_skate, mocap/foot_contact.h): the mean horizontal speed of a
   // foot's held point in stance, of the synthesized walk over the model's contact points
   // (FootContacts) and of the clips (their mean, each over its feet's joints and End Sites).

@@ -302,11 +302,14 @@ void propagate_posed(const Model& m, const FootContacts& fc, PropagationState& s
   std::array<double, 2> forward{};
   std::array<bool, 2> planted{};
   const Eigen::Vector2d ahead(std::cos(s.heading_rad), std::sin(s.heading_rad));
+  // The direction of travel: `ahead` turned by the gait's travel (exactly `ahead` for (1, 0)).
+  const Eigen::Vector2d along(ahead.x() * s.travel.x() - ahead.y() * s.travel.y(),
+                              ahead.y() * s.travel.x() + ahead.x() * s.travel.y());
   for (int f = 0; f < 2; ++f) {
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (size_t k = 0; k < fc.points[static_cast<size_t>(f)].size(); ++k) centre += point_at(f, k);
     centre /= std::max<double>(1, static_cast<double>(fc.points[static_cast<size_t>(f)].size()));
-    forward[static_cast<size_t>(f)] = (ground_of(centre, up) - s.ground).dot(ahead);
+    forward[static_cast<size_t>(f)] = (ground_of(centre, up) - s.ground).dot(along);
     // Not moving forward (NaN on the first frame compares false: every foot may stand).
     planted[static_cast<size_t>(f)] = !(forward[static_cast<size_t>(f)] > s.forward[static_cast<size_t>(f)]);
   }

@@ -6,6 +6,8 @@
 // does not move forward relative to the pelvis (a planted foot moves backward relative to it
 // at the walking speed); when both swing, among both. Height alone is not enough: in a
 // shuffling gait the swinging foot passes lower than the planted one's heel or toe.
+// "Forward" is the direction of travel of the gait being walked (PropagationState::travel: a
+// backward walk's planted foot moves forward relative to the pelvis, its swinging foot back).
 // Each frame first holds the contact of the frame before:
 // the pelvis gets the horizontal translation that puts that point back where it touched the
 // floor and, while the same foot stays the stance foot, the rotation about the vertical axis
@@ -82,12 +84,16 @@ Eigen::Vector3d contact_position(const FootContacts& contacts, const Pose& pose,
 struct PropagationState {
   Eigen::Vector2d ground{0, 0};  // pelvis position on the floor (the two non-up axes)
   double heading_rad = 0;
+  // The direction of travel relative to the heading of the gait being walked (StyleMix::travel),
+  // set by the caller before each frame: the swing test looks along it (only its direction
+  // counts; at exactly zero no foot counts as swinging).
+  Eigen::Vector2d travel{1, 0};
   int stance = -1;               // joint index of the stance foot; -1 before the first frame
   int side = -1;                 // 0 left, 1 right foot (FootContacts index)
   int point = -1;                // the contact point of that foot being held
   Eigen::Vector2d anchor{0, 0};  // where that point is held
   double anchor_yaw = 0;         // how the stance foot is turned (heel to toe heading)
-  // Each foot's centre relative to the pelvis, along the heading, in the frame before (units);
+  // Each foot's centre relative to the pelvis, along the direction of travel, in the frame before (units);
   // NaN before the first frame.
   std::array<double, 2> forward{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   // Foot locking, per foot: where the legs' IK puts the foot relative to where the pelvis's

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <numbers>
 #include <stdexcept>
 
 #include "mocap/rotation.h"
@@ -71,19 +72,21 @@ StyleMix style_mix(const Model& model, int style, const DriveParameters& drive) 
     throw std::out_of_range("style_mix: expected a style index below " + std::to_string(model.styles.size()) +
                             " (the model's style count), found " + std::to_string(style));
   const StyleModel& s = model.styles[static_cast<size_t>(style)];
-  return {s.weights, s.means, omega0_for_period(1.0 / s.frequency_hz, drive.lambda, drive.k)};
+  const double travel = s.travel_deg * std::numbers::pi / 180;
+  return {s.weights, s.means, omega0_for_period(1.0 / s.frequency_hz, drive.lambda, drive.k),
+          Eigen::Vector2d(std::cos(travel), std::sin(travel))};
 }
 
 StyleMix morph(const StyleMix& a, const StyleMix& b, double mu) {
   return {mu * a.weights + (1 - mu) * b.weights, mu * a.means + (1 - mu) * b.means,
-          mu * a.omega0 + (1 - mu) * b.omega0};
+          mu * a.omega0 + (1 - mu) * b.omega0, mu * a.travel + (1 - mu) * b.travel};
 }
 
 StyleMix balanced_mix(const StyleMix& e, const StyleMix& l, const StyleMix& r, double beta) {
   beta = std::clamp(beta, -1.0, 1.0);
   const double we = 0.75, wl = (1 + beta) / 8, wr = (1 - beta) / 8;
   return {we * e.weights + wl * l.weights + wr * r.weights, we * e.means + wl * l.means + wr * r.means,
-          we * e.omega0 + wl * l.omega0 + wr * r.omega0};
+          we * e.omega0 + wl * l.omega0 + wr * r.omega0, we * e.travel + wl * l.travel + wr * r.travel};
 }
 
 StyleMix turn_mix(const StyleMix& balanced, const StyleMix& left, const StyleMix& right, double turn) {

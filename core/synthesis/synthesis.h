@@ -22,6 +22,11 @@ struct StyleMix {
   Eigen::MatrixXd weights;  // I x J
   Eigen::VectorXd means;    // I
   double omega0 = 0;        // rad/s
+  // The direction of travel relative to the heading (x along it, y to its left), blended like
+  // the rest: (1, 0) for a forward walk, (-1, 0) backwards (StyleModel::travel_deg), shorter
+  // where the blend's gaits travel in different directions. The propagation's swing test
+  // (propagation.h) looks along its direction.
+  Eigen::Vector2d travel{1, 0};
 };
 
 // The oscillator parameters of the synthesis (the same lambda and k for every source).

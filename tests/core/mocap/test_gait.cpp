@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "mocap/analysis.h"
+#include "mocap/asf_amc.h"
 #include "mocap/bvh.h"
 #include "mocap/error.h"
 #include "mocap/kinematics.h"
@@ -265,6 +266,57 @@ class TestGait : public QObject {
       const double typical = (cyc.bottomRows(99) - cyc.topRows(99)).cwiseAbs().maxCoeff();
       QVERIFY(wrap <= 1.5 * typical);
     }
+  }
+
+  // Which way a figure faces comes from its hips: the joints where the legs leave the pelvis
+  // (Bandai's UpperLeg_L/R; in the shared ASF/AMC capture the hip joints, below "_dum" joints that sit on the root).
+  void hipsAndFacing() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    const Clip bandai = read_bvh(test::bandai_dir() + "/dataset-1_walk_normal_001.bvh");
+    const ClipAnalysis a = analyse_clip(bandai);
+    QCOMPARE(bandai.skeleton.joints[static_cast<size_t>(a.signals.hips[0])].name, std::string("UpperLeg_L"));
+    QCOMPARE(bandai.skeleton.joints[static_cast<size_t>(a.signals.hips[1])].name, std::string("UpperLeg_R"));
+    const std::string cmu = test::shared_data_dir() + "/asf-amc/walking";
+    const Clip c = read_asf_amc(cmu + ".asf", cmu + ".amc");
+    const ClipAnalysis ca = analyse_clip(c);
+    QCOMPARE(c.skeleton.joints[static_cast<size_t>(ca.signals.hips[0])].name, std::string("LeftHipJoint"));
+    QCOMPARE(c.skeleton.joints[static_cast<size_t>(ca.signals.hips[1])].name, std::string("RightHipJoint"));
+    // Facing +Z (Y up: heading 0) with the left hip at +X.
+    QCOMPARE(facing_heading({10, 0, 0}, {-10, 0, 0}, 1), 0.0);
+    QVERIFY(std::abs(facing_heading({0, 0, -10}, {0, 0, 10}, 1) - std::numbers::pi / 2) < 1e-12);
+  }
+
+  // The heading is the direction of travel, turned half a turn for backward walks, so that the
+  // pelvis faces along it in every gait (signals.h): the backward clips travel at pi to it, the
+  // forward and sideways ones along it, and in all of them the pelvis's mean yaw against the
+  // heading stays within a quarter turn.
+  void backwardWalksTravelAgainstTheHeading() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    int backward = 0, others = 0;
+    for (const std::string& path : test::bandai_clips("dataset-1_walk")) {
+      const bool back = path.find("walk-back_") != std::string::npos;
+      if (path.find("walk-back_normal") != std::string::npos) continue;  // one step: no heading to speak of
+      const Clip clip = read_bvh(path);
+      const ClipAnalysis a = analyse_clip(clip);
+      QVERIFY2(a.signals.travel_rad == (back ? std::numbers::pi : 0.0), path.c_str());
+      const std::array<int, 2> hips = a.signals.hips;
+      QVERIFY(hips[0] >= 0 && hips[1] >= 0);
+      double along = 0;  // mean cosine between the heading and the way the hips face
+      Pose pose;
+      for (int f = 0; f < clip.frame_count(); ++f) {
+        forward_kinematics(clip, f, pose);
+        along += std::cos(a.signals.heading_rad[static_cast<size_t>(f)] -
+                          facing_heading(pose.positions[static_cast<size_t>(hips[0])],
+                                         pose.positions[static_cast<size_t>(hips[1])], clip.up_axis));
+      }
+      along /= clip.frame_count();
+      // Forward walks face within a few degrees of the heading; the sideways clips' pelvis turns
+      // up to about 45 degrees from the direction of travel (cos 0.7).
+      QVERIFY2(along > 0.6, (path + ": mean cos " + std::to_string(along)).c_str());
+      (back ? backward : others) += 1;
+    }
+    QCOMPARE(backward, 11);
+    QVERIFY(others >= 39);
   }
 
   void tooShortClip() {

@@ -99,6 +99,28 @@ class TestModel : public QObject {
     QVERIFY(a.styles[3].weights == b.styles[3].weights);
   }
 
+  // A style's direction of travel (StyleModel::travel_deg) is written only where it is not
+  // forwards, and read back; a file without it walks forwards.
+  void travelDirectionRoundTrips() {
+    Model a = load_model(default_model_path());
+    QCOMPARE(a.styles[0].travel_deg, 0.0);
+    QVERIFY(model_to_json(a).find("travel_deg") == std::string::npos);
+    a.styles[1].travel_deg = 180;
+    const std::string text = model_to_json(a);
+    const Model b = model_from_json(text, "back.json");
+    QCOMPARE(b.styles[1].travel_deg, 180.0);
+    QCOMPARE(b.styles[0].travel_deg, 0.0);
+    const std::string bad = replace_once(text, "\"travel_deg\": 180.0", "\"travel_deg\": 270");
+    QVERIFY(bad != text);
+    try {
+      model_from_json(bad, "m.json");
+      QFAIL("no error");
+    } catch (const ModelError& e) {
+      QVERIFY2(std::string(e.what()).rfind("m.json: styles[1].travel_deg: expected a number in -180 .. 180, found 270", 0) == 0,
+               e.what());
+    }
+  }
+
   void validationNamesTheField_data() {
     QTest::addColumn<QString>("from");
     QTest::addColumn<QString>("to");
