@@ -55,6 +55,13 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   avatars_->setRange(1, 10000);
   avatars_->setToolTip(tr("Number of avatars (generated scenarios: circle-swap, plaza)"));
   scene_form->addRow(tr("Avatars"), avatars_);
+  navigation_ = new QComboBox(scene_box);
+  navigation_->addItem(tr("heading (paper)"), QStringLiteral("heading"));
+  navigation_->addItem(tr("planner (ORCA)"), QStringLiteral("planner"));
+  navigation_->setToolTip(tr("How the avatars choose where to walk: the paper's heading dynamics (eq. 11–13) or a "
+                             "velocity planner (reciprocal velocity obstacles) the legs follow. Starts at the scenario's "
+                             "\"navigation\"; choosing the other restarts the scene in it."));
+  scene_form->addRow(tr("Navigation"), navigation_);
   auto* buttons = new QHBoxLayout;
   play_ = new QPushButton(tr("Pause"), scene_box);
   step_ = new QPushButton(tr("Step"), scene_box);
@@ -81,6 +88,11 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   view_row->addWidget(aa, 1, 0);
   view_row->addWidget(camera, 1, 1);
   scene_form->addRow(view_row);
+  figure_ = new QComboBox(scene_box);
+  figure_->addItem(tr("mannequins"), QStringLiteral("mannequin"));
+  figure_->addItem(tr("skeletons"), QStringLiteral("skeleton"));
+  figure_->setToolTip(tr("Shaded bodies (far figures drawn as lines), or every figure as lines and dots"));
+  scene_form->addRow(tr("Figures"), figure_);
   layout->addWidget(scene_box);
 
   auto* method_box = new QGroupBox(tr("Synergies and oscillators"), this);
@@ -142,6 +154,12 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   connect(scenario_, &QComboBox::activated, this,
           [this](int index) { Q_EMIT scenarioChosen(scenario_->itemData(index).toString()); });
   connect(avatars_, &QSpinBox::editingFinished, this, [this] { Q_EMIT avatarCountChosen(avatars_->value()); });
+  connect(navigation_, &QComboBox::activated, this, [this](int index) {
+    const Navigation mode =
+        navigation_->itemData(index).toString() == QLatin1String("planner") ? Navigation::planner : Navigation::heading;
+    if (mode != driver_->navigation()) driver_->setNavigation(mode);
+    refresh();  // a failed restart shows the mode still running
+  });
   connect(play_, &QPushButton::clicked, this, [this] {
     if (driver_->playing()) driver_->pause(); else driver_->play();
     refresh();
@@ -155,6 +173,9 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   connect(sim_speed_, &QSlider::valueChanged, this, [this] {
     driver_->setSpeedFactor(std::exp2(to_value(sim_speed_, -3, 2)));
     refresh();
+  });
+  connect(figure_, &QComboBox::currentIndexChanged, this, [this](int index) {
+    driver_->setFigureMode(parse_figure_mode(figure_->itemData(index).toString().toStdString()).value_or(FigureMode::mannequin));
   });
   connect(trails, &QCheckBox::toggled, this, &ControlPanel::trailsToggled);
   connect(aa, &QCheckBox::toggled, this, &ControlPanel::antiAliasingToggled);
@@ -273,6 +294,10 @@ void ControlPanel::refresh() {
     const QSignalBlocker block(avatars_);
     if (!avatars_->hasFocus()) avatars_->setValue(sim->size());
     avatars_->setEnabled(sim->scenario().generator.has_value());
+  }
+  {
+    const QSignalBlocker block(navigation_);
+    navigation_->setCurrentIndex(sim->navigation() == Navigation::planner ? 1 : 0);
   }
   // A scenario without couplings has nothing to switch on: the controls say so instead of
   // showing a lock-step that does nothing.

@@ -1,4 +1,4 @@
-// The live controls of the running scene: scenario and avatar count, play / pause / step /
+// The live controls of the running scene: scenario, avatar count and navigation mode, play / pause / step /
 // reset and simulation speed, and the method's parameters — emotion morph mu, omega0 scale
 // (gait speed), coupling alpha within an avatar and between avatars (lock-step) — applied to the
 // selected avatar or to all. Every value is clamped to its documented range by its slider.
@@ -46,6 +46,11 @@ class ControlPanel : public QWidget {
   QRadioButton* applyToSelected() const { return selected_; }
   QComboBox* styleFrom() const { return style_from_; }
   QComboBox* styleTo() const { return style_to_; }
+  // The figures' display mode: "mannequin" or "skeleton" (item data: the mode's name).
+  QComboBox* figureMode() const { return figure_; }
+  // Navigation: heading (the paper's eq. 11-13) or planner (ORCA); item data: "heading" or
+  // "planner". Shows the running mode; choosing the other restarts the scene in it.
+  QComboBox* navigation() const { return navigation_; }
 
  Q_SIGNALS:
   void scenarioChosen(const QString& path);
@@ -68,7 +73,9 @@ class ControlPanel : public QWidget {
 
   SceneDriver* driver_;
   QComboBox* scenario_;
+  QComboBox* figure_;
   QSpinBox* avatars_;
+  QComboBox* navigation_;
   QPushButton* play_;
   QPushButton* step_;
   QPushButton* reset_;

@@ -30,6 +30,8 @@ std::string formatted(const std::optional<double>& v, const char* format) {
 int run_simulate(const Args& args) {
   if (args.positional().size() != 1) throw UsageError("expected one scenario file");
   const std::string path = args.positional()[0];
+  BvhExport bvh;
+  bvh.file_units_per_m = bvh_file_units_per_m(args);
   Scenario scenario = load_scenario(path);
   if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0), path);
   if (args.has("--duration")) scenario.duration_s = args.number("--duration", 0);
@@ -48,14 +50,15 @@ int run_simulate(const Args& args) {
   const char* navigation =
       scenario.navigation.value_or(options.navigation.mode) == Navigation::planner ? "planner" : "heading";
   Simulation sim(model, scenario, maps, options);
+  bvh.model_units_per_m = options.units_per_m;
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = args.integer("--threads", hw);
   const long long steps = std::llround(scenario.duration_s / scenario.dt_s);
   std::optional<CrowdRecorder> recorder;
   if (args.has("--out")) {
     const double fps = args.number("--fps");
-    const int every = std::max(1, static_cast<int>(std::lround(1 / (fps * scenario.dt_s))));
-    recorder.emplace(sim, every, steps / every + 2);
+    recorder.emplace(sim, fps, std::llround(scenario.duration_s * fps) + 2);
+    recorder->record(sim);  // frame 0: the start state
   }
   const auto t0 = std::chrono::steady_clock::now();
   for (long long k = 0; k < steps; ++k) {
@@ -63,7 +66,7 @@ int run_simulate(const Args& args) {
     if (recorder) recorder->record(sim);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (recorder) recorder->write(sim, args.value("--out"));
+  if (recorder) recorder->write(sim, args.value("--out"), bvh);
   const SimulationMetrics m = sim.metrics();
   // The crowd's foot skate, from the recorded walks (the captures' rule, crowd_skate.h).
   std::optional<CrowdSkate> skate;
@@ -76,6 +79,7 @@ int run_simulate(const Args& args) {
                                 {"navigation", navigation},
                                 {"collisions", m.collisions},
                                 {"close_events", m.close_events},
+                                {"wall_contacts", m.wall_contacts},
                                 {"min_distance_m", optional_number(m.min_distance_m)},
                                 {"deepest_penetration_m", optional_number(m.deepest_penetration_m)},
                                 {"goals_reached", m.goals_reached},
@@ -106,6 +110,7 @@ int run_simulate(const Args& args) {
   std::printf("collisions             %lld (pair events of roots closer than 0.5 m, counted at every step)\n",
               m.collisions);
   std::printf("close_events           %lld (pair events closer than 0.45 m)\n", m.close_events);
+  std::printf("wall_contacts          %lld (times a root came closer than 0.25 m to a wall)\n", m.wall_contacts);
   std::printf("min_distance_m         %s\n", formatted(m.min_distance_m, "%.3f").c_str());
   std::printf("deepest_penetration_m  %s (0.5 m - min_distance_m)\n", formatted(m.deepest_penetration_m, "%.3f").c_str());
   std::printf("goals_reached          %d of %d\n", m.goals_reached, m.goals_total);
@@ -142,7 +147,8 @@ const Command& simulate_command() {
                "synergy model, navigating to their goals, avoiding each other and the obstacles, synchronising and "
                "changing emotion as the scenario says. Prints the metrics, counted at every step whatever the "
                "sensing rate: collisions (two roots closer than 0.5 m, counted per pair and approach), close_events "
-               "(the same closer than 0.45 m), min_distance_m (the closest two roots ever were, within 2.5 m), "
+               "(the same closer than 0.45 m), wall_contacts (times a root came closer than 0.25 m to one of the "
+               "scenario's walls, counted per avatar and approach), min_distance_m (the closest two roots ever were, within 2.5 m), "
                "deepest_penetration_m (0.5 m - min_distance_m, 0 if none touched), goals_reached (of goals_total "
                "avatars with goals), home_95_s (seconds until 95 % of them reached their last goal; null if not "
                "within the run), path_ratio (mean of the root's path to its last goal over the straight line, over "
@@ -157,9 +163,11 @@ const Command& simulate_command() {
                "evaluate measure it): foot_skate_worst_cm_s and its avatar, foot_skate_mean_cm_s, and "
                "foot_skate_measured (avatars with a figure).",
       .options = {model_option(), scenario_avatars_option(), duration_option(1e6),
-                  text("--out", "DIR", "Write avatar_<i>.bvh per avatar and paths.csv of the root paths to DIR")
+                  text("--out", "DIR",
+                       "Write avatar_<i>.bvh per avatar (standard BVH: Y up, the floor's x along X and its y along "
+                       "-Z, a T-pose rest pose, docs/export.md) and paths.csv of the root paths to DIR")
                       .completes(Complete::directory),
-                  number("--fps", "HZ", 1, 1000, 30, "Frame rate of the exported animation"), threads_option(),
+                  export_fps_option(), bvh_units_option(), threads_option(),
                   sensing_hz_option(),
                   text("--navigation", "MODE",
                        "How the avatars navigate: heading (eq. 11-13 and the speed rule) or planner (the velocity "
@@ -167,7 +175,7 @@ const Command& simulate_command() {
                       .completes(Complete::words, "heading planner"),
                   flag("--json",
                        "One JSON object: {\"scenario\", \"model\", \"avatars\", \"steps\", \"navigation\", "
-                       "\"collisions\", \"close_events\", \"min_distance_m\", \"deepest_penetration_m\", "
+                       "\"collisions\", \"close_events\", \"wall_contacts\", \"min_distance_m\", \"deepest_penetration_m\", "
                        "\"goals_reached\", \"goals_total\", \"home_95_s\", \"path_ratio\", \"sync_cycles\", "
                        "\"follow_distance_error\", \"oscillator_resets\", \"substepped_steps\", \"sensing_hz\", "
                        "\"seconds\", \"wall_seconds\"} and with --out \"foot_skate_worst_cm_s\", "

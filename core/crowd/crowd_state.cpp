@@ -53,6 +53,7 @@ void resize(CrowdState& s, int avatars) {
   std::array<int, kContactSlots> none_yet;
   none_yet.fill(-1);
   c.partners.resize(n, none_yet);
+  c.at_wall.resize(n, 0);
   c.path_m.resize(n, 0);
   c.straight_m.resize(n, 0);
 
@@ -114,7 +115,7 @@ std::size_t bytes_per_avatar(const CrowdState& s) {
   const Sensed& se = s.sensed;
   entry(se.rate_rad_s, se.speed, se.emotion_m);
   const StepContacts& c = s.contacts;
-  entry(c.nearest_m, c.new_collisions, c.new_close, c.partners, c.path_m, c.straight_m);
+  entry(c.nearest_m, c.new_collisions, c.new_close, c.partners, c.at_wall, c.path_m, c.straight_m);
   const Social& so = s.social;
   entry(so.group, so.rule, so.mu_target, so.mu_override, so.leader, so.follow_distance_m, so.follow_integral,
         so.follow_scale, so.follow_scale_lp, so.follow_ff, so.caught_up, so.follow_error, so.oc1_force,

@@ -65,7 +65,7 @@ struct Goals {
 // held in between.
 struct Sensed {
   std::vector<double> rate_rad_s;  // the avoidance and predicted-collision part of eq. 11's rate
-  std::vector<double> speed;       // the speed rule's scale, min_speed .. 1
+  std::vector<double> speed;       // the speed rule's or planner's scale, 0 .. 1 (heading mode: min_speed .. 1)
   std::vector<double> emotion_m;   // nearest distance that drives the emotion rule
 };
 
@@ -79,6 +79,9 @@ struct StepContacts {
   std::vector<int> new_close;       // partners j > a that came closer than close_m this step
   // Partners j > a closer than collision_m: 2 j, plus 1 if also closer than close_m (-1: none).
   std::vector<std::array<int, kContactSlots>> partners;
+  // Closer than wall_contact_m to a wall (scenario.h Wall): 0 no, 1 yes, 2 yes and not at the
+  // step before (a wall contact began).
+  std::vector<char> at_wall;
   std::vector<double> path_m;       // root path walked until the avatar reached its last goal
   std::vector<double> straight_m;   // the straight line of that walk (measure.h)
 };
@@ -115,8 +118,10 @@ struct CouplingState {
 // Running totals of the metrics (measure.h).
 struct CrowdMetricsState {
   double collision_m = 0.5, close_m = 0.45;  // the pair distances counted (SimulationOptions)
+  double wall_contact_m = 0.25;                // and a root's distance to a wall
   long long collisions = 0;    // pair events closer than collision_m
   long long close_events = 0;  // pair events closer than close_m
+  long long wall_contacts = 0; // times a root came closer than wall_contact_m to a wall
   double min_distance_m = 1e300;
   double max_follow_error = -1;
   double home_95_s = -1;       // when 95 % of the avatars with goals had reached them (-1: not yet)
@@ -154,7 +159,7 @@ struct CrowdState {
   std::vector<Eigen::Vector2d> position_m, next_position_m, velocity_m_s;
 
   // Navigation: the heading controller's state (navigation.h), the speed modulation's omega0
-  // scale (min_speed .. 1), and the goals.
+  // scale (0 .. 1; below min_speed the stride shortens: synthesize.h), and the goals.
   std::vector<HeadingState> heading;
   std::vector<double> speed_scale;
   // The velocity planner's choice (plan.h; planner navigation only): what the legs follow.

@@ -30,9 +30,11 @@ void advance(CrowdState& s) {
   ++s.steps;
 }
 
-void measure_contacts(CrowdState& s, const UniformGrid& g, double radius_m, int begin, int end) {
+void measure_contacts(CrowdState& s, const UniformGrid& g, double radius_m, const std::vector<Wall>& walls, int begin,
+                      int end) {
   StepContacts& c = s.contacts;
   const double c2 = s.metrics.collision_m * s.metrics.collision_m, close2 = s.metrics.close_m * s.metrics.close_m;
+  const double wall2 = s.metrics.wall_contact_m * s.metrics.wall_contact_m;
   for (int a = begin; a < end; ++a) {
     const size_t i = static_cast<size_t>(a);
     const Eigen::Vector2d p = s.position_m[i];
@@ -57,6 +59,9 @@ void measure_contacts(CrowdState& s, const UniformGrid& g, double radius_m, int 
     c.new_collisions[i] = hits;
     c.new_close[i] = close_hits;
     c.partners[i] = now;
+    bool at_wall = false;
+    for (const Wall& w : walls) at_wall = at_wall || (nearest_point(w, p) - p).squaredNorm() < wall2;
+    c.at_wall[i] = at_wall ? (c.at_wall[i] ? 1 : 2) : 0;
   }
 }
 
@@ -67,6 +72,7 @@ void measure(CrowdState& s, double sync_threshold_rad) {
   for (size_t a = 0; a < static_cast<size_t>(s.size); ++a) {
     m.collisions += c.new_collisions[a];
     m.close_events += c.new_close[a];
+    m.wall_contacts += c.at_wall[a] == 2;
     m.min_distance_m = std::min(m.min_distance_m, c.nearest_m[a]);
     m.max_follow_error = std::max(m.max_follow_error, s.social.follow_error[a]);
     if (has_own_goals(s, a)) ++total, home += s.goals.reached[a] != 0;
@@ -83,6 +89,7 @@ SimulationMetrics metrics(const CrowdState& s, double sync_threshold_rad, const 
   m.seconds = s.time_s;
   m.collisions = s.metrics.collisions;
   m.close_events = s.metrics.close_events;
+  m.wall_contacts = s.metrics.wall_contacts;
   if (s.metrics.min_distance_m < 1e299) {
     m.min_distance_m = s.metrics.min_distance_m;
     m.deepest_penetration_m = std::max(0.0, s.metrics.collision_m - s.metrics.min_distance_m);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "crowd/crowd_state.h"
+#include "crowd/scenario.h"
 #include "crowd/sense.h"
 #include "drive/guard.h"
 
@@ -30,6 +31,10 @@ struct SimulationMetrics {
   // every step.
   long long collisions = 0;
   long long close_events = 0;
+  // Wall contacts: times a root came closer than wall_contact_m (0.25 m, the contact disc's
+  // radius) to a wall (scenario.h Wall), counted once per avatar and approach, at every step
+  // (an avatar touching two walls at once counts once).
+  long long wall_contacts = 0;
   std::optional<double> min_distance_m;         // closest two roots ever were (empty: never within contact_search_m)
   std::optional<double> deepest_penetration_m;  // collision_m - min_distance_m, 0 if they never touched
   int goals_reached = 0;        // avatars that reached their last goal
@@ -60,10 +65,11 @@ double straight_line_m(const Eigen::Vector2d& start_m, const std::vector<Eigen::
 void advance(CrowdState& s);
 
 // Every-step contacts of the avatars in [begin, end) (StepContacts), from the grid `g` of the
-// current positions (cells at least radius_m wide): the nearest other root within radius_m, and
-// the pairs with higher-index avatars closer than s.metrics' collision_m and close_m that were
-// not so at the last call.
-void measure_contacts(CrowdState& s, const UniformGrid& g, double radius_m, int begin, int end);
+// current positions (cells at least radius_m wide): the nearest other root within radius_m, the
+// pairs with higher-index avatars closer than s.metrics' collision_m and close_m that were not
+// so at the last call, and whether the root is closer than wall_contact_m to one of `walls`.
+void measure_contacts(CrowdState& s, const UniformGrid& g, double radius_m, const std::vector<Wall>& walls, int begin,
+                      int end);
 
 // Adds the avatars' contacts of this step, their follower errors, the time when 95 % were home
 // and the coupling's synchronisation to the running metrics (serial; after measure_contacts).

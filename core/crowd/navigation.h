@@ -47,6 +47,17 @@ struct PlannerParams {
   // and the walkers, who cannot stop, meet in the middle. Each turning a little to the same
   // side makes them a roundabout.
   double keep_right_rad = 0.75;
+  // Standing (ours): the planner may slow an avatar below min_speed down to standing, not only
+  // to min_speed. Below min_speed the legs shorten their stride at min_speed's cadence
+  // (crowd/synthesize.h SynthesisContext::min_cadence), down to the style's posture with the feet
+  // planted at 0. A planned speed below stand_below of the natural pace stands at once instead:
+  // strides shorter than about 0.2 of the pace barely lift the swinging foot, which then
+  // shuffles over the floor while such a pace is held (tests/core/crowd/test_plan.cpp
+  // strideShortensDownToStanding prints the skate of each pace); in crowds such paces pass in a
+  // fraction of a cycle, and standing at once lets walkers come closer (circle-swap).
+  // false: min_speed .. 1.
+  bool stand = true;
+  double stand_below = 0;
 };
 
 struct NavigationParams {

@@ -16,6 +16,7 @@ struct SimulationOptions {
   double emotion_time_constant_cycles = 1;  // mu follows g(d) through this low-pass
   double collision_m = 0.5;                 // roots closer than this: a collision
   double close_m = 0.45;                    // and closer than this: a close event (metrics)
+  double wall_contact_m = 0.25;             // a root closer than this to a wall: a wall contact
   double contact_search_m = 2.5;            // the metrics' closest distance is searched this far
   double sync_threshold_rad = 0.1;          // Oc1 phase spread below this: synchronised
   // Off: the avatars only walk (synthesis and propagation); nobody senses, steers, couples or

@@ -10,11 +10,13 @@ namespace synergy {
 namespace {
 
 constexpr double kEps = 1e-9;
-// Half-planes per avatar: the legs' three, the nearest static obstacles, the nearest neighbours.
+// Half-planes per avatar: the legs' three, the nearest static obstacles and walls, the nearest
+// neighbours.
 constexpr int kLegLines = 3;
 constexpr int kMaxObstacles = 16;
+constexpr int kMaxWalls = 16;
 constexpr int kMaxNeighbours = 32;
-constexpr int kMaxLines = kLegLines + kMaxObstacles + kMaxNeighbours;
+constexpr int kMaxLines = kLegLines + kMaxObstacles + 2 * kMaxWalls + kMaxNeighbours;
 
 double det(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -150,6 +152,14 @@ HalfPlane orca_half_plane(const Eigen::Vector2d& p, const Eigen::Vector2d& own_v
   return h;
 }
 
+HalfPlane wall_half_plane(const Eigen::Vector2d& p, double R, double tau) {
+  const double d = p.norm();
+  const Eigen::Vector2d n = d > kEps ? Eigen::Vector2d(p / d) : Eigen::Vector2d::UnitX();
+  // v . n <= (d - R) / tau: the line through n (d - R) / tau along n turned by +90 degrees,
+  // whose left is -n (toward the avatar).
+  return {n * ((d - R) / tau), Eigen::Vector2d(-n.y(), n.x())};
+}
+
 Eigen::Vector2d best_velocity(std::span<const HalfPlane> lines, int fixed, double max_speed,
                               const Eigen::Vector2d& preferred, std::span<HalfPlane> scratch) {
   Eigen::Vector2d v;
@@ -176,7 +186,7 @@ Eigen::Vector2d motion_direction(const CrowdState& s, int a) {
 }
 
 void plan(CrowdState& s, const NeighbourGrid& g, const NavigationParams& nav, const std::vector<Obstacle>& obstacles,
-          double units_per_m, int begin, int end) {
+          const std::vector<Wall>& walls, double units_per_m, int begin, int end) {
   const PlannerParams& pp = nav.planner;
   const int max_neighbours = std::clamp(pp.max_neighbours, 0, kMaxNeighbours);
   const double theta = std::min(nav.max_turn_rate_rad_s * pp.turn_horizon_s, 80.0 * std::numbers::pi / 180);
@@ -196,7 +206,7 @@ void plan(CrowdState& s, const NeighbourGrid& g, const NavigationParams& nav, co
     const Eigen::Vector2d vi = planned_or_actual(s.planned_velocity_m_s[i], s.velocity_m_s[i]);
     const Eigen::Vector2d h = motion_direction(s, a);
     const double v_max = std::max(natural_pace_m_s(s, a, units_per_m), 1e-3);
-    const double v_min = nav.min_speed * v_max;
+    const double v_min = pp.stand ? 0.0 : nav.min_speed * v_max;
 
     // Preferred: toward the goal (a follower's: its leader) at the natural pace; straight on
     // without one, or while breaking an orbit (steer.h).
@@ -242,6 +252,23 @@ void plan(CrowdState& s, const NeighbourGrid& g, const NavigationParams& nav, co
                                    s.dt_s, 1.0);
       ++obstacles_used;
     }
+    // Walls within range (the first kMaxWalls of the scenario's order), from their nearest points.
+    int walls_used = 0;
+    for (const Wall& w : walls) {
+      if (walls_used == kMaxWalls) break;
+      const Eigen::Vector2d d = nearest_point(w, p) - p;
+      if (d.squaredNorm() > range2) continue;
+      lines[n++] = wall_half_plane(d, pp.radius_m, pp.obstacle_horizon_s);
+      // The legs walk along h for about a cycle before they follow a new direction: facing the
+      // wall (h . n > 0), the speed along h is held to what closes in no faster,
+      // v . h <= (|p| - R) / (tau h . n).
+      const double dn = d.norm(), hn = dn > 1e-9 ? h.dot(d) / dn : 0.0;
+      if (hn > kEps) {
+        const double cap = (dn - pp.radius_m) / (pp.obstacle_horizon_s * hn);
+        lines[n++] = {cap * h, Eigen::Vector2d(-h.y(), h.x())};
+      }
+      ++walls_used;
+    }
 
     // The nearest neighbours within range, nearest first (ties in the grid's order).
     int count = 0;
@@ -282,8 +309,10 @@ void plan(CrowdState& s, const NeighbourGrid& g, const NavigationParams& nav, co
     }
     const Eigen::Vector2d v = best_velocity(std::span<const HalfPlane>(lines.data(), n), kLegLines, v_max, want,
                                             std::span<HalfPlane>(scratch.data(), scratch.size()));
-    s.planned_velocity_m_s[i] = v;
-    s.sensed.speed[i] = std::clamp(v.norm() / v_max, nav.min_speed, 1.0);
+    // Standing: a speed too short for a clean stride stands instead (PlannerParams::stand_below).
+    const bool stands = pp.stand && v.norm() < pp.stand_below * v_max;
+    s.planned_velocity_m_s[i] = stands ? Eigen::Vector2d::Zero() : v;
+    s.sensed.speed[i] = stands ? 0.0 : std::clamp(v.norm() / v_max, pp.stand ? 0.0 : nav.min_speed, 1.0);
   }
 }
 

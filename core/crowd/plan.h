@@ -18,11 +18,26 @@
 // before (ORCA's current velocity is the one last chosen; the legs realise it over a cycle). A static obstacle is a neighbour
 // that does not move and takes no share (r = 1 for the avatar, horizon obstacle_horizon_s).
 // Discs that already overlap get the half-plane that separates them within one step.
+// A wall (a segment) within range_m constrains from its point nearest the avatar, q, with
+// p = q - p_i, R = radius_m, tau = obstacle_horizon_s and the full share:
+//   { v : v . p / |p| <= (|p| - R) / tau }
+// (wall_half_plane): the avatar may close in on q's side by no more than it can still stop
+// short of R within tau. The segment lies beyond the line through q normal to p (q is its
+// nearest point), so every velocity that comes within R of any of its points within tau is
+// excluded, a walker sliding along it keeps its velocity, and one that already overlaps (|p| <
+// R) moves away at (R - |p|) / tau. ORCA's half-plane of a radius-0 obstacle at q, the tangent
+// to q's velocity obstacle at the current velocity, would let a walker heading obliquely at the
+// wall pass beside q, into the rest of the wall. The legs walk along their facing h for about a
+// cycle before they follow a new direction, so a wall the avatar faces (h . n > 0, n = p / |p|)
+// also bounds the speed along h: { v : v . h <= (|p| - R) / (tau h . n) }. Both are soft.
+// Corridors and doors are walls; a door's jambs are the walls' ends, the nearest points there.
 //
-// The legs (our addition): an avatar walks forward only, at min_speed .. 1 of its natural pace
-// v_nat (the style's captured speed scaled like its eigenfrequency), and turns at most about
+// The legs (our addition): an avatar walks forward only, at 0 .. 1 of its natural pace v_nat
+// (the style's captured speed scaled like its eigenfrequency; below min_speed by shorter strides,
+// down to standing: PlannerParams::stand; without it min_speed .. 1), and turns at most about
 // 30 degrees a cycle. The chosen velocity must lie in the convex set
-//   |v| <= v_nat,  v . h >= min_speed v_nat,  angle(v, h) <= theta,
+//   |v| <= v_nat,  v . h >= v_min,  angle(v, h) <= theta,
+// (v_min 0 with standing, else min_speed v_nat),
 // h the direction of motion, theta = max_turn_rate_rad_s x turn_horizon_s: these are hard
 // constraints, the half-planes soft. The preferred velocity goes toward the goal at v_nat: at
 // the cone's edge for a goal outside it, straight on for a goal inside the circle the legs walk
@@ -58,6 +73,10 @@ struct HalfPlane {
 HalfPlane orca_half_plane(const Eigen::Vector2d& offset, const Eigen::Vector2d& own_v, const Eigen::Vector2d& other_v,
                           double radius_m, double horizon_s, double dt_s, double share);
 
+// The wall's half-plane { v : v . p / |p| <= (|p| - R) / tau } for its nearest point at `offset`
+// p from the avatar (see above); any direction for p = 0.
+HalfPlane wall_half_plane(const Eigen::Vector2d& offset, double radius_m, double horizon_s);
+
 // The velocity nearest `preferred` with |v| <= max_speed in every half-plane of `lines`; if
 // there is none, the one whose worst violation of lines[fixed ..] is least, within
 // lines[0 .. fixed) (which must leave some velocity within max_speed). `scratch` holds at least
@@ -78,6 +97,6 @@ Eigen::Vector2d motion_direction(const CrowdState& s, int a);
 // Sensed::speed (its length over the natural pace, which steer follows as it does the speed
 // rule's). The others hold their plan.
 void plan(CrowdState& s, const NeighbourGrid& g, const NavigationParams& nav, const std::vector<Obstacle>& obstacles,
-          double units_per_m, int begin, int end);
+          const std::vector<Wall>& walls, double units_per_m, int begin, int end);
 
 }  // namespace synergy

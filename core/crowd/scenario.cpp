@@ -35,6 +35,13 @@ Eigen::Vector2d read_point(const JsonField& f) {
   return p;
 }
 
+// A wall {"from": [x, y], "to": [x, y]}: two distinct points.
+Wall read_wall(const JsonField& f) {
+  Wall w{read_point(f["from"]), read_point(f["to"])};
+  if ((w.to_m - w.from_m).norm() < 1e-3) f["to"].reject("a point at least 1 mm from \"from\"");
+  return w;
+}
+
 void read_avatar(const JsonField& f, ScenarioAvatar& a) {
   a.start_m = read_point(f["start"]);
   if (f["heading_deg"].present()) a.heading_rad = f["heading_deg"].number(-3600, 3600) * std::numbers::pi / 180;
@@ -158,12 +165,21 @@ Scenario scenario_from_json(const std::string& text, const std::string& file) {
       const JsonField o = obstacles.at(i);
       s.obstacles.push_back({read_point(o["center"]), o["radius_m"].number(0.01, 1000)});
     }
+  if (const JsonField walls = root["walls"]; walls.present())
+    for (size_t i = 0, n = walls.size(); i < n; ++i) s.walls.push_back(read_wall(walls.at(i)));
   if (const JsonField couplings = root["couplings"]; couplings.present())
     for (size_t i = 0, n = couplings.size(); i < n; ++i) read_coupling(couplings.at(i), s.couplings.emplace_back());
   if (const JsonField emotions = root["emotions"]; emotions.present())
     for (size_t i = 0, n = emotions.size(); i < n; ++i) read_emotion(emotions.at(i), s.emotions.emplace_back());
   check_references(s, root);
   return s;
+}
+
+Eigen::Vector2d nearest_point(const Wall& w, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d = w.to_m - w.from_m;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - w.from_m).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return w.from_m + t * d;
 }
 
 Scenario load_scenario(const std::string& path) {

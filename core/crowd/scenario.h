@@ -1,6 +1,6 @@
 // Scenario files (*.json, see docs/scenarios.md): the avatars of a crowd simulation with their
 // start, goals, styles, size and group; the couplings between avatars' oscillators; the emotion
-// rules; static obstacles; duration and seed. One place knows the format: this file.
+// rules; static obstacles (circles and walls); duration and seed. One place knows the format: this file.
 #pragma once
 
 #include <Eigen/Core>
@@ -40,6 +40,17 @@ struct Obstacle {
   Eigen::Vector2d center_m{0, 0};
   double radius_m = 0.5;
 };
+
+// A wall: the straight segment from `from_m` to `to_m` (metres; "walls" in the file). The
+// planner and the heading mode avoid its nearest point (plan.h, steer.h); the metrics count a
+// root closer than SimulationOptions::wall_contact_m to it (measure.h).
+struct Wall {
+  Eigen::Vector2d from_m{0, 0};
+  Eigen::Vector2d to_m{0, 0};
+};
+
+// The point of `w` nearest `p`.
+Eigen::Vector2d nearest_point(const Wall& w, const Eigen::Vector2d& p);
 
 // Coupling of the lowest-frequency oscillators (Oc1) between the avatars of a group (section 3.3):
 // "symmetric" (every member to the group's mean Oc1 velocity, i.e. all-to-all divided by the
@@ -101,6 +112,7 @@ struct Scenario {
   std::optional<Navigation> navigation;  // "heading" or "planner" (default: NavigationParams)
   std::vector<ScenarioAvatar> avatars;
   std::vector<Obstacle> obstacles;
+  std::vector<Wall> walls;
   std::vector<Coupling> couplings;
   std::vector<EmotionRule> emotions;
   // Generated scenarios (circle-swap, plaza) can be regenerated with another avatar count.

@@ -29,6 +29,13 @@ void add_styles(CrowdState& s, const StyleSource& src) {
       for (const auto& st : src.model.styles) have += (have.empty() ? "" : ", ") + st.name;
       throw ScenarioError(file, field, "expected a style of the model (" + have + "), found \"" + name + "\"");
     }
+    // The crowd's steering takes the heading for the direction of travel (steer.h, plan.h): a
+    // style that walks backwards would turn on the spot. Refused until the legs are told apart.
+    if (const StyleModel& st = src.model.styles[static_cast<size_t>(src.model.find_style(name))]; st.travel_deg != 0)
+      throw ScenarioError(file, field,
+                          "expected a style that walks forwards, found \"" + name + "\", which travels at " +
+                              std::to_string(static_cast<int>(std::lround(st.travel_deg))) +
+                              " degrees to its heading (backward styles walk in synergy evaluate, not yet in crowds)");
     return k;
   };
   s.styles.left = add(sc.left_style, "turn_left_style");

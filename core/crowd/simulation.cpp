@@ -57,8 +57,9 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
   s_ = make_crowd_state({model_, feet_, maps_, scenario_, options_.drive}, options_);
   s_.metrics.collision_m = options_.collision_m;
   s_.metrics.close_m = options_.close_m;
+  s_.metrics.wall_contact_m = options_.wall_contact_m;
   // The start is drawn posed (a pose at the start state, not a step).
-  const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_};
+  const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_, nav.min_speed};
   for_chunks(1, [&](int begin, int end, int t) {
     pose_in_place(s_, context, *scratch_[static_cast<size_t>(t)], begin, end);
   });
@@ -66,7 +67,7 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
   if (options_.interaction) {
     build_neighbour_grid(s_, nav.neighbour_radius_m, grid_, nav.mode == Navigation::planner);
     contact_grid_.build(s_.position_m, options_.contact_search_m);
-    measure_contacts(s_, contact_grid_, options_.contact_search_m, 0, s_.size);
+    measure_contacts(s_, contact_grid_, options_.contact_search_m, scenario_.walls, 0, s_.size);
   }
   measure(s_, options_.sync_threshold_rad);
 }
@@ -115,15 +116,15 @@ void Simulation::step(int threads) {
     const bool planner = nav.mode == Navigation::planner;
     for_chunks(threads, [&](int begin, int end, int) {
       sense(s_, grid_, nav, scenario_.emotions, begin, end);
-      if (planner) plan(s_, grid_, nav, scenario_.obstacles, options_.units_per_m, begin, end);
-      steer(s_, nav, scenario_.obstacles, begin, end);
+      if (planner) plan(s_, grid_, nav, scenario_.obstacles, scenario_.walls, options_.units_per_m, begin, end);
+      steer(s_, nav, scenario_.obstacles, scenario_.walls, begin, end);
       social(s_, social_params, begin, end);
     });
   }
   timing_.navigation_s += seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_};
+  const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_, nav.min_speed};
   for_chunks(threads, [&](int begin, int end, int t) {
     synthesize(s_, context, *scratch_[static_cast<size_t>(t)], begin, end);
   });
@@ -138,7 +139,9 @@ void Simulation::step(int threads) {
   if (options_.interaction) {
     contact_grid_.build(s_.position_m, options_.contact_search_m);
     const double r = options_.contact_search_m;
-    for_chunks(threads, [&](int begin, int end, int) { measure_contacts(s_, contact_grid_, r, begin, end); });
+    for_chunks(threads, [&](int begin, int end, int) {
+      measure_contacts(s_, contact_grid_, r, scenario_.walls, begin, end);
+    });
   }
   measure(s_, options_.sync_threshold_rad);
   timing_.metrics_s += seconds_since(t0);
@@ -204,6 +207,11 @@ void Simulation::set_styles(int a, const std::string& from, const std::string& t
     for (const auto& st : model_.styles) have += (have.empty() ? "" : ", ") + st.name;
     throw std::invalid_argument("expected a style of the model (" + have + "), found \"" + (f < 0 ? from : to) + "\"");
   }
+  // As for a scenario's styles (setup.cpp): the crowd steers forward walks only.
+  for (const std::string& name : {from, to})
+    if (model_.styles[static_cast<size_t>(model_.find_style(name))].travel_deg != 0)
+      throw std::invalid_argument("expected a style that walks forwards, found \"" + name +
+                                  "\", which walks backwards (backward styles walk in synergy evaluate, not yet in crowds)");
   s_.style_a.at(idx(a)) = f;
   s_.style_b.at(idx(a)) = t;
   s_.social.rule.at(idx(a)) = -1;

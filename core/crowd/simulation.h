@@ -74,6 +74,7 @@ class Simulation {
   // How often each avatar senses the others (NavigationParams::sensing_hz rounded to whole steps).
   double sensing_hz() const { return 1 / (s_.sensing_every * s_.dt_s); }
   double dt_s() const { return s_.dt_s; }
+  Navigation navigation() const { return options_.navigation.mode; }  // the options' mode after the scenario's
   int size() const { return s_.size; }
 
   // --- per avatar, for drawing ---
@@ -91,7 +92,7 @@ class Simulation {
   const Triple& oscillators(int a) const { return s_.oscillators[idx(a)]; }
   double oc1_phase_rad(int a) const { return synergy::oc1_phase_rad(s_, a); }  // atan2(-y'/omega0, y)
   double omega0(int a) const { return s_.omega0[idx(a)]; }
-  double speed_scale(int a) const { return s_.speed_scale[idx(a)]; }  // speed modulation, min_speed .. 1
+  double speed_scale(int a) const { return s_.speed_scale[idx(a)]; }  // speed modulation, 0 .. 1 (below min_speed: shorter strides)
   double cycle_s(int a) const { return s_.cycle_s[idx(a)]; }          // current gait period
   const std::vector<Eigen::Vector2d>& goals(int a) const { return s_.goals.points_m[idx(a)]; }
   int current_goal(int a) const { return s_.goals.index[idx(a)]; }  // == goals(a).size() when done

@@ -10,6 +10,8 @@ namespace synergy {
 
 namespace {
 
+constexpr double kSteerMinPlanned_m_s = 0.05;  // planned speeds below this keep the heading
+
 // The goal part of eq. 11's rate for avatar i (0 without a goal), advancing its goals and the
 // orbit breaking on the way.
 double goal_rate(CrowdState& s, const NavigationParams& nav, size_t i, const Eigen::Vector2d& p,
@@ -50,7 +52,8 @@ double goal_rate(CrowdState& s, const NavigationParams& nav, size_t i, const Eig
 
 }  // namespace
 
-void steer(CrowdState& s, const NavigationParams& nav, const std::vector<Obstacle>& obstacles, int begin, int end) {
+void steer(CrowdState& s, const NavigationParams& nav, const std::vector<Obstacle>& obstacles,
+           const std::vector<Wall>& walls, int begin, int end) {
   for (int a = begin; a < end; ++a) {
     const size_t i = static_cast<size_t>(a);
     const Eigen::Vector2d p = s.position_m[i];
@@ -66,7 +69,11 @@ void steer(CrowdState& s, const NavigationParams& nav, const std::vector<Obstacl
       // The desired heading goes to the planned velocity's direction (plan.h; it has the goal,
       // the others and the obstacles in it), through a shorter low-pass than eq. 11's.
       const Eigen::Vector2d v = s.planned_velocity_m_s[i];
-      rate = v.squaredNorm() > 1e-12 ? wrap_angle(std::atan2(v.y(), v.x()) - phi) / s.dt_s : 0;
+      // An avatar that stands or nearly so (plan.h PlannerParams::stand) keeps its heading: the
+      // direction of a very short velocity says little.
+      rate = v.squaredNorm() > kSteerMinPlanned_m_s * kSteerMinPlanned_m_s
+                 ? wrap_angle(std::atan2(v.y(), v.x()) - phi) / s.dt_s
+                 : 0;
       filter_s = nav.planner.heading_cycles * s.cycle_s[i];
     } else {
       rate += s.sensed.rate_rad_s[i];
@@ -74,6 +81,11 @@ void steer(CrowdState& s, const NavigationParams& nav, const std::vector<Obstacl
         const Eigen::Vector2d d = o.center_m - p;
         const double surface = std::max(0.0, d.norm() - o.radius_m);
         rate += nav.avoid_gain * h_avoid(hv, d, surface, nav, o.radius_m + nav.avoid_clearance_m);
+      }
+      // A wall: eq. 12 on its nearest point, as for a circle of radius 0.
+      for (const Wall& w : walls) {
+        const Eigen::Vector2d d = nearest_point(w, p) - p;
+        rate += nav.avoid_gain * h_avoid(hv, d, d.norm(), nav, nav.avoid_clearance_m);
       }
     }
     // Slow down at once, speed up over about a cycle.

@@ -1,6 +1,7 @@
 // Stage 2 of a crowd step: where each avatar heads and how fast (paper sections 4.2, 4.3).
 // Eq. 11's heading rate from the goal (a follower's goal is its leader), what the avatar sensed
-// of the others (sense.h) and the static obstacles (eq. 12 to their surface); the heading
+// of the others (sense.h) and the static obstacles (eq. 12 to their surface; a wall is an
+// obstacle of radius 0 at its point nearest the avatar); the heading
 // controller turns it into the turn morph (heading_control); the speed modulation follows the
 // sensed speed scale (slowing down at once, speeding up over about a cycle).
 // With the velocity planner (NavigationParams::mode) the desired heading is the planned
@@ -23,6 +24,7 @@ namespace synergy {
 
 // Steers the avatars in [begin, end): goals (reached, next, orbit breaking), heading state and
 // turn, speed scale. Reads the step's positions and velocities and the avatars' Sensed.
-void steer(CrowdState& s, const NavigationParams& nav, const std::vector<Obstacle>& obstacles, int begin, int end);
+void steer(CrowdState& s, const NavigationParams& nav, const std::vector<Obstacle>& obstacles,
+           const std::vector<Wall>& walls, int begin, int end);
 
 }  // namespace synergy

@@ -29,8 +29,9 @@ void SynthesisScratch::fit(const Model& model, const StyleMix& any_mix) {
 
 namespace {
 
-// The joint signals of avatars [g, g + count) into the scratch and their pose requests; writes
-// omega0 and cycle_s only when `step` (the start pose leaves the state as it is).
+// The joint signals of avatars [g, g + count) into the scratch and their pose requests, and each
+// one's propagation its mix's direction of travel; writes omega0 and cycle_s only when `step`
+// (the start pose leaves them as they are).
 void group_signals(CrowdState& s, const SynthesisContext& c, SynthesisScratch& sc, int g, int count, bool step) {
   const StyleTable& st = s.styles;
   const auto at = [](int k) { return static_cast<size_t>(k); };
@@ -49,15 +50,23 @@ void group_signals(CrowdState& s, const SynthesisContext& c, SynthesisScratch& s
     const double omega_mix = k[0] * A.omega0 + k[1] * B.omega0 + k[2] * L.omega0 + k[3] * R.omega0;
     const double period_mix = k[0] * st.period_s[ia] + k[1] * st.period_s[ib] + k[2] * st.period_s[at(st.left)] +
                               k[3] * st.period_s[at(st.right)];
-    const double omega =
-        omega_mix * s.speed[i] * s.social.follow_scale[i] * s.social.phase_scale[i] * s.speed_scale[i];
+    // Below the slowest cadence the stride shortens instead (SynthesisContext::min_cadence).
+    const double pace = s.speed_scale[i];
+    const double cadence = pace < c.min_cadence ? c.min_cadence : pace;
+    const double omega = omega_mix * s.speed[i] * s.social.follow_scale[i] * s.social.phase_scale[i] * cadence;
     mix.omega0 = omega;  // the maps' input scale for this avatar (not part of the blend's key)
     if (step) {
       s.omega0[i] = omega;
       s.cycle_s[i] = period_mix * omega_mix / omega;
     }
+    s.propagation[i].travel = mix.travel;
     for (size_t j = 0; j < 3; ++j) sc.states[j] = s.oscillators[i][j];
     joint_signals_table(c.maps, mix, sc.states, sc.signals[at(l)], sc.maps);
+    if (pace < c.min_cadence) {
+      const double stride = std::max(pace, 0.0) / c.min_cadence;
+      Eigen::VectorXd& x = sc.signals[at(l)];
+      x = mix.means + stride * (x - mix.means);
+    }
     sc.group[at(l)] = {&sc.signals[at(l)], s.propagation[i].ground, s.propagation[i].heading_rad, g + l, &s.poses[i]};
   }
 }

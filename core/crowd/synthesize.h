@@ -36,6 +36,11 @@ struct SynthesisContext {
   DriveParameters drive;
   double units_per_m = 100;
   OscillatorGuard& guard;  // every oscillator step goes through it (thread-safe counts)
+  // The slowest cadence (NavigationParams::min_speed): a speed scale at or above it runs the
+  // oscillators that much slower; below it the cadence stays here and the stride shortens
+  // instead, x = m + a (x_walk - m) with a = speed scale / min_cadence, down to standing in the
+  // style's mean posture at 0 (feet planted: the propagation holds the stance foot as ever).
+  double min_cadence = 0.3;
 };
 
 // A thread's working memory: its last blends of the style mixes (blend.h), the joint signals

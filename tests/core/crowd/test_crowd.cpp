@@ -99,7 +99,8 @@ class TestCrowd : public QObject {
       options.interaction = false;
       options.lock_feet = lock;
       Simulation crowd(m, grid, maps, options);
-      CrowdRecorder rec(crowd, 4, 2000);  // 30 frames a second, as synergy simulate --out
+      CrowdRecorder rec(crowd, 30, 2000);  // as synergy simulate --out
+      rec.record(crowd);
       for (int k = 0; k < 6 * 120; ++k) {
         crowd.step(1);
         rec.record(crowd);
@@ -114,6 +115,26 @@ class TestCrowd : public QObject {
     QCOMPARE(free.measured, 6);
     QVERIFY2(*locked.worst_cm_s <= 2.0, qPrintable(QString::number(*locked.worst_cm_s)));
     QVERIFY(*free.mean_cm_s > *locked.mean_cm_s);
+  }
+
+  void backwardStylesAreRefusedInCrowds() {
+    // The crowd's steering takes the heading for the direction of travel, so a style that walks
+    // backwards (StyleModel::travel_deg 180) is refused by name, in a scenario and live.
+    Model m = load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json");
+    m.styles[static_cast<size_t>(m.find_style("sad"))].travel_deg = 180;
+    const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, m.find_style("normal")));
+    SimulationOptions options;
+    options.interaction = false;
+    try {
+      Simulation crowd(m, walking_grid_scenario({"happy", "sad"}, 2, 1.5, 3), maps, options);
+      QFAIL("no error");
+    } catch (const ScenarioError& e) {
+      QVERIFY2(std::string(e.what()).find("expected a style that walks forwards, found \"sad\"") != std::string::npos,
+               e.what());
+    }
+    Simulation crowd(m, walking_grid_scenario({"happy"}, 2, 1.5, 3), maps, options);
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, crowd.set_styles("happy", "sad"));
+    crowd.set_styles("happy", "normal");  // forward styles still switch
   }
 
   void startIsPosedWhereTheAvatarStands() {

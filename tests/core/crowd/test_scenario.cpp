@@ -41,11 +41,25 @@ class TestScenario : public QObject {
   Q_OBJECT
  private Q_SLOTS:
   void bundledScenariosLoad() {
-    for (const char* name : {"lockstep-crowd", "follow-the-leader", "meeting-emotions", "crossing-groups", "circle-swap", "plaza"}) {
+    for (const char* name : {"lockstep-crowd", "follow-the-leader", "meeting-emotions", "crossing-groups", "circle-swap",
+                             "plaza", "corridor", "bottleneck"}) {
       const Scenario s = load_scenario(std::string(SYNERGY_RESOURCES_DIR "/scenarios/") + name + ".json");
       QCOMPARE(s.name, std::string(name));
       QVERIFY(!s.avatars.empty());
     }
+    // The two with walls: a 4 m wide corridor of 2 x 40, and 60 before a 1.2 m door.
+    const std::string dir = SYNERGY_RESOURCES_DIR "/scenarios/";
+    const Scenario corridor = load_scenario(dir + "corridor.json");
+    QCOMPARE(corridor.avatars.size(), size_t(80));
+    QCOMPARE(corridor.walls.size(), size_t(2));
+    QCOMPARE((corridor.walls[1].from_m - corridor.walls[0].from_m).norm(), 4.0);
+    QCOMPARE((corridor.walls[0].to_m - corridor.walls[0].from_m).norm(), 30.0);
+    QVERIFY(*corridor.navigation == Navigation::planner);
+    const Scenario bottleneck = load_scenario(dir + "bottleneck.json");
+    QCOMPARE(bottleneck.avatars.size(), size_t(60));
+    QCOMPARE(bottleneck.walls.size(), size_t(2));
+    QCOMPARE((bottleneck.walls[1].from_m - bottleneck.walls[0].to_m).norm(), 1.2);
+    QVERIFY(*bottleneck.navigation == Navigation::planner);
   }
 
   void couplingPhaseGainAndSpeedFields() {

@@ -8,6 +8,7 @@
 #include "crowd/export.h"
 #include "crowd/simulation.h"
 #include "mocap/bvh.h"
+#include "mocap/kinematics.h"
 
 using namespace synergy;
 
@@ -435,52 +436,91 @@ class TestSimulation : public QObject {
   }
 
   void exportedBvhReimports() {
+    // synergy simulate --out: frame 0 is the start state (the pose the constructor sets), then
+    // 30 frames a second (every 4th step at 120 Hz). Each file, read back, puts every joint
+    // where the simulation had it: in metres, the floor's x along X and its y along -Z.
     Scenario s;
     s.avatars = {walker({0, 0}, 0, {{10, 0}}, 0), walker({0, 3}, 0, {{10, 3}}, 1)};
     s.avatars[1].scale = 0.8;
     Simulation sim(*model_, s, *maps_);
-    CrowdRecorder rec(sim, 4, 100);
-    std::vector<Eigen::Vector3d> last_recorded(2);
-    for (int k = 0; k < 120; ++k) {
+    CrowdRecorder rec(sim, 30, 100);
+    std::vector<std::vector<Pose>> poses;  // per recorded frame, per avatar: the world pose
+    const auto keep = [&] { poses.push_back({sim.pose(0), sim.pose(1)}); };
+    rec.record(sim);
+    keep();
+    for (int k = 1; k <= 120; ++k) {
       sim.step(1);
       rec.record(sim);
-      // Every 4th call is recorded: the 30th and last frame is the call after step 117.
-      if (k == 116)
-        for (int a = 0; a < 2; ++a) last_recorded[static_cast<size_t>(a)] = sim.pose(a).positions[static_cast<size_t>(model_->pelvis)];
+      if (k % 4 == 0) keep();
     }
+    QCOMPARE(rec.frames(), 31);
     QTemporaryDir dir;
     rec.write(sim, dir.path().toStdString() + "/out");
+    const int joints = static_cast<int>(model_->skeleton.joints.size());
     for (int a = 0; a < 2; ++a) {
       const Clip c = read_bvh(dir.path().toStdString() + "/out/avatar_" + std::to_string(a) + ".bvh");
-      QCOMPARE(c.frame_count(), 30);
-      QCOMPARE(c.joint_count(), static_cast<int>(model_->skeleton.joints.size()));
+      QCOMPARE(c.frame_count(), 31);
+      QVERIFY(std::abs(c.frame_time_s - 1.0 / 30) < 1e-9);
+      QCOMPARE(c.joint_count(), joints - 1);  // joint_Root left out, Hips the root
+      double worst = 0;
       Pose p;
-      forward_kinematics(c, c.frame_count() - 1, p);
-      // The file's last frame puts the pelvis where the simulation had it after step 117, to
-      // the BVH text's precision (as the single-frame check below).
-      const double off = (p.positions[static_cast<size_t>(model_->pelvis)] - last_recorded[static_cast<size_t>(a)]).norm();
-      QVERIFY2(off < 0.01, qPrintable(QString("avatar %1: pelvis %2 units off").arg(a).arg(off)));
+      for (int f = 0; f < c.frame_count(); ++f) {
+        forward_kinematics(c, f, p);
+        for (int j = 1; j < joints; ++j) {
+          const Eigen::Vector3d& q = poses[static_cast<size_t>(f)][static_cast<size_t>(a)].positions[static_cast<size_t>(j)];
+          // The runtime's floor is (Z, X) of the model's axes (propagation.h), in centimetres.
+          const Eigen::Vector3d expected = Eigen::Vector3d(q.z(), q.y(), -q.x()) / 100;
+          worst = std::max(worst, (p.positions[static_cast<size_t>(j - 1)] - expected).norm());
+        }
+      }
+      qInfo("avatar %d: every joint of every frame within %.2g m of the simulation's", a, worst);
+      // 1e-6 m: the text's 9 significant digits (standardFormKeepsEveryWorldPosition).
+      QVERIFY2(worst < 1e-6, qPrintable(QString::number(worst)));
     }
-    // The last frame of a re-imported clip equals the simulation's pose (recorded after the
-    // final step when the step count is a multiple of the recording interval plus one).
-    Simulation sim2(*model_, s, *maps_);
-    CrowdRecorder rec2(sim2, 1, 10);
-    for (int k = 0; k < 10; ++k) {
-      sim2.step(1);
-      rec2.record(sim2);
-    }
-    rec2.write(sim2, dir.path().toStdString() + "/out2");
-    const Clip c = read_bvh(dir.path().toStdString() + "/out2/avatar_1.bvh");
-    Pose p;
-    forward_kinematics(c, 9, p);
-    double worst = 0;
-    for (size_t j = 0; j < p.positions.size(); ++j) worst = std::max(worst, (p.positions[j] - sim2.pose(1).positions[j]).norm());
-    qInfo("re-imported pose within %.2g units of the simulation's", worst);
-    QVERIFY(worst < 0.01);
-    const QString csv = QString::fromStdString(dir.path().toStdString() + "/out2/paths.csv");
+    const QString csv = QString::fromStdString(dir.path().toStdString() + "/out/paths.csv");
     QFile f(csv);
     QVERIFY(f.open(QIODevice::ReadOnly));
-    QCOMPARE(f.readAll().count('\n'), 1 + 10 * 2);
+    const QStringList lines = QString(f.readAll()).trimmed().split('\n');
+    QCOMPARE(lines.size(), 1 + 31 * 2);
+    QVERIFY2(lines[1].startsWith("0.0000,0,0.0000,0.0000,"), qPrintable(lines[1]));
+    QVERIFY2(lines.last().startsWith("1.0000,1,"), qPrintable(lines.last()));
+  }
+
+  void exportResamplesAnyRate() {
+    // 25 frames a second from 120 Hz steps: frame k at 0.04 k s is 4.8 k steps in, between two
+    // steps: rotations slerped, the root moved linearly; frame 5 is step 24 itself.
+    Scenario s;
+    s.avatars = {walker({0, 0}, 0, {{10, 2}}, 0)};
+    Simulation sim(*model_, s, *maps_);
+    CrowdRecorder r25(sim, 25, 40), r120(sim, 120, 200);
+    r25.record(sim);
+    r120.record(sim);
+    for (int k = 0; k < 120; ++k) {
+      sim.step(1);
+      r25.record(sim);
+      r120.record(sim);
+    }
+    QCOMPARE(r25.frames(), 26);
+    QCOMPARE(r120.frames(), 121);
+    const Clip c = r25.clip(sim, 0), steps = r120.clip(sim, 0);
+    const int pelvis = model_->pelvis;
+    double worst_rad = 0, worst_units = 0;
+    for (int k = 0; k < c.frame_count(); ++k) {
+      const double u = 4.8 * k;
+      const int s0 = std::min(static_cast<int>(std::floor(u + 1e-9)), 119);
+      const double w = u - s0;
+      for (int j = 0; j < c.joint_count(); ++j)
+        worst_rad = std::max(worst_rad, c.rotation(k, j).angularDistance(steps.rotation(s0, j).slerp(w, steps.rotation(s0 + 1, j))));
+      const Eigen::Vector3d t = (1 - w) * steps.translation(s0, pelvis) + w * steps.translation(s0 + 1, pelvis);
+      worst_units = std::max(worst_units, (c.translation(k, pelvis) - t).norm());
+    }
+    qInfo("25 fps frames within %.2g rad and %.2g units of the steps interpolated", worst_rad, worst_units);
+    // 1e-9: the interpolation weights computed two ways (4.8 k here, k / (25 dt) there).
+    QVERIFY2(worst_rad < 1e-9, qPrintable(QString::number(worst_rad)));
+    QVERIFY2(worst_units < 1e-9, qPrintable(QString::number(worst_units)));
+    for (int j = 0; j < c.joint_count(); ++j) QVERIFY(c.rotation(5, j).coeffs() == steps.rotation(24, j).coeffs());
+    QVERIFY(c.translation(5, pelvis) == steps.translation(24, pelvis));
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, CrowdRecorder(sim, 0, 10));
   }
 
   void stiffSettingsKeepTheOscillatorsFinite() {

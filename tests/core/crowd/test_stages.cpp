@@ -78,7 +78,7 @@ class TestStages : public QObject {
     s.steps = 1;
     UniformGrid g;
     g.build(s.position_m, 2.5);
-    measure_contacts(s, g, 2.5, 0, 3);
+    measure_contacts(s, g, 2.5, {}, 0, 3);
     QCOMPARE(s.contacts.nearest_m[0], 0.3);
     QCOMPARE(s.contacts.nearest_m[1], 1e300);  // nobody within 2.5 m
     QCOMPARE(s.contacts.new_collisions[0], 1);  // counted once, by the lower index
@@ -86,20 +86,69 @@ class TestStages : public QObject {
     QCOMPARE(s.contacts.partners[0][0], 2 * 2 + 1);  // avatar 2, closer than close_m
     QCOMPARE(s.contacts.new_collisions[2], 0);
     // Still in contact at the next step: not a new event.
-    measure_contacts(s, g, 2.5, 0, 3);
+    measure_contacts(s, g, 2.5, {}, 0, 3);
     QCOMPARE(s.contacts.new_collisions[0], 0);
     QCOMPARE(s.contacts.new_close[0], 0);
     // 0.47 m apart: still a contact, no longer close; back to 0.3 m: a new close event only.
     s.position_m[2] = {0, 0.47};
     g.build(s.position_m, 2.5);
-    measure_contacts(s, g, 2.5, 0, 3);
+    measure_contacts(s, g, 2.5, {}, 0, 3);
     QCOMPARE(s.contacts.new_collisions[0], 0);
     QCOMPARE(s.contacts.partners[0][0], 2 * 2);
     s.position_m[2] = {0, 0.3};
     g.build(s.position_m, 2.5);
-    measure_contacts(s, g, 2.5, 0, 3);
+    measure_contacts(s, g, 2.5, {}, 0, 3);
     QCOMPARE(s.contacts.new_collisions[0], 0);
     QCOMPARE(s.contacts.new_close[0], 1);
+  }
+
+  void wallContactsAreCountedAtEveryStep() {
+    CrowdState s = crowd(3);
+    // A wall along y = 0 from x = 0 to 10: 0 is 0.2 m off it (a contact), 1 is 0.3 m off
+    // (none), 2 is 0.1 m beyond its end (a contact, with the end point).
+    s.position_m = {{5, 0.2}, {3, -0.3}, {10.1, 0}};
+    const std::vector<Wall> walls = {{{0, 0}, {10, 0}}};
+    UniformGrid g;
+    g.build(s.position_m, 2.5);
+    measure_contacts(s, g, 2.5, walls, 0, 3);
+    QCOMPARE(s.contacts.at_wall, (std::vector<char>{2, 0, 2}));  // two contacts began
+    measure(s, 0.1);
+    QCOMPARE(s.metrics.wall_contacts, 2LL);
+    // Still there: not new. 0 leaves and comes back: a new one.
+    measure_contacts(s, g, 2.5, walls, 0, 3);
+    QCOMPARE(s.contacts.at_wall, (std::vector<char>{1, 0, 1}));
+    measure(s, 0.1);
+    QCOMPARE(s.metrics.wall_contacts, 2LL);
+    s.position_m[0] = {5, 0.3};
+    g.build(s.position_m, 2.5);
+    measure_contacts(s, g, 2.5, walls, 0, 3);
+    QCOMPARE(s.contacts.at_wall[0], char(0));
+    s.position_m[0] = {5, -0.2};
+    g.build(s.position_m, 2.5);
+    measure_contacts(s, g, 2.5, walls, 0, 3);
+    measure(s, 0.1);
+    QCOMPARE(metrics(s, 0.1, {}).wall_contacts, 3LL);
+    QCOMPARE(metrics(s, 0.1, {}).collisions, 0LL);  // the pair metrics do not see walls
+  }
+
+  void steerTurnsAwayFromAWall() {
+    // Heading mode: a walker heading east with a wall ahead slightly to its left (a segment
+    // from (3, 0.2) to (3, 10), its nearest point (3, 0.2)) turns right, away from it; without
+    // the wall it keeps straight on to its goal straight ahead.
+    NavigationParams nav;
+    CrowdState s = crowd(2);
+    s.goals.points_m = {{{10, 0}}, {{10, 0}}};
+    s.goals.current_m = {{10, 0}, {10, 0}};
+    s.goals.count = {1, 1};
+    s.position_m = {{0, 0}, {0, 0}};
+    s.velocity_m_s = {{1.2, 0}, {1.2, 0}};
+    steer(s, nav, {}, {}, 0, 1);
+    const std::vector<Wall> walls = {{{3, 0.2}, {3, 10}}};
+    steer(s, nav, {}, walls, 1, 2);
+    qInfo("desired heading without the wall %.4f rad, with it %.4f rad", s.heading[0].desired_rad,
+          s.heading[1].desired_rad);
+    QCOMPARE(s.heading[0].desired_rad, 0.0);
+    QVERIFY(s.heading[1].desired_rad < 0);
   }
 
   void senseIsStaggered() {
@@ -131,11 +180,11 @@ class TestStages : public QObject {
     s.goals.count = {1, 1};
     s.position_m = {{0, 0}, {0, 5}};
     s.velocity_m_s = {{1.2, 0}, {1.2, 0}};
-    steer(s, nav, {}, 0, 1);
+    steer(s, nav, {}, {}, 0, 1);
     QVERIFY(s.heading[0].desired_rad > 0);  // eq. 11's goal term: sin(pi/4) > 0, turn left
     QVERIFY(s.turn[0] > 0);
     const std::vector<Obstacle> obstacles = {{{3, 4.9}, 0.5}};
-    steer(s, nav, obstacles, 1, 2);
+    steer(s, nav, obstacles, {}, 1, 2);
     QVERIFY2(s.heading[1].desired_rad > 0, qPrintable(QString::number(s.heading[1].desired_rad)));
   }
 
@@ -145,12 +194,12 @@ class TestStages : public QObject {
     s.goals.points_m = {{{0.5, 0}, {10, 0}}};
     s.goals.current_m = {{0.5, 0}};
     s.goals.count = {2};
-    steer(s, nav, {}, 0, 1);  // within goal_radius_m of the first goal
+    steer(s, nav, {}, {}, 0, 1);  // within goal_radius_m of the first goal
     QCOMPARE(s.goals.index[0], 1);
     QCOMPARE(s.goals.current_m[0], Eigen::Vector2d(10, 0));
     QVERIFY(!s.goals.reached[0]);
     s.position_m[0] = {9.5, 0};
-    steer(s, nav, {}, 0, 1);
+    steer(s, nav, {}, {}, 0, 1);
     QCOMPARE(s.goals.index[0], 2);
     QVERIFY(s.goals.reached[0]);
   }
@@ -161,11 +210,11 @@ class TestStages : public QObject {
     NavigationParams nav;
     CrowdState s = crowd(1);
     s.sensed.speed[0] = 0.3;
-    steer(s, nav, {}, 0, 1);
+    steer(s, nav, {}, {}, 0, 1);
     QCOMPARE(s.speed_scale[0], low_pass(1.0, 0.3, nav.slow_down_cycles * 1.0, kDt));
     const double slowed = s.speed_scale[0];
     s.sensed.speed[0] = 1;
-    steer(s, nav, {}, 0, 1);
+    steer(s, nav, {}, {}, 0, 1);
     QCOMPARE(s.speed_scale[0], low_pass(slowed, 1.0, nav.speed_up_cycles * 1.0, kDt));
   }
 
