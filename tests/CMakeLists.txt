@@ -34,6 +34,7 @@ synergy_add_test(core/mocap/test_bvh.cpp LABELS core)
 synergy_add_test(core/mocap/test_gait.cpp LABELS core)
 synergy_add_test(core/mocap/test_foot_contact.cpp LABELS core)
 synergy_add_test(core/synergy/test_anechoic.cpp LABELS core)
+synergy_add_test(core/synergy/test_learn.cpp LABELS core)
 synergy_add_test(core/model/test_model.cpp LABELS core)
 synergy_add_test(core/drive/test_oscillator.cpp LABELS core)
 synergy_add_test(core/drive/test_guard.cpp LABELS core)
@@ -61,14 +62,15 @@ if(SYNERGY_BUILD_GUI)
   target_include_directories(test_studio SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   synergy_add_test(widgets/test_monkey.cpp LABELS widgets gui LIBS synergy_widgets)
   synergy_add_test(widgets/test_crowd_view.cpp LABELS widgets LIBS synergy_widgets)
+  synergy_add_test(widgets/test_bodies.cpp LABELS widgets gui LIBS synergy_widgets)
   if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
     # Under ASan the GUI tests (and the studio test_about_panel starts) keep every shared library
     # loaded to the end: see keep_loaded.cpp. ASan must then be told that it is not first in the
     # preload list.
     add_library(synergy_keep_loaded SHARED keep_loaded.cpp)
-    set_tests_properties(test_about_panel test_plots test_studio test_monkey test_crowd_view PROPERTIES ENVIRONMENT
+    set_tests_properties(test_about_panel test_plots test_studio test_monkey test_crowd_view test_bodies PROPERTIES ENVIRONMENT
       "LD_PRELOAD=$<TARGET_FILE:synergy_keep_loaded>;ASAN_OPTIONS=detect_leaks=1:verify_asan_link_order=0")
-    foreach(t test_about_panel test_plots test_studio test_monkey test_crowd_view)
+    foreach(t test_about_panel test_plots test_studio test_monkey test_crowd_view test_bodies)
       add_dependencies(${t} synergy_keep_loaded)
     endforeach()
   endif()

@@ -20,12 +20,29 @@ SceneDriver::SceneDriver(QObject* parent) : QObject(parent) {
 
 SceneDriver::~SceneDriver() = default;
 
+void SceneDriver::setScene(CrowdScene* scene) {
+  scene_ = scene;
+  if (scene_) scene_->setFigureMode(figure_mode_);
+}
+
+void SceneDriver::setFigureMode(FigureMode mode) {
+  figure_mode_ = mode;
+  if (!scene_) return;
+  scene_->setFigureMode(mode);
+  pushFrame();
+  Q_EMIT redrawn();
+}
+
 void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
   if (!data.model || !data.maps) throw std::invalid_argument("no model or maps to run the scene with");
   SimulationOptions options;
   units_per_m_ = 1.0 / guess_metres_per_unit(data.model->hip_height);
   options.units_per_m = units_per_m_;
-  auto sim = std::make_unique<Simulation>(*data.model, scenario, *data.maps, options);
+  // The scenario's "navigation" wins over the options' mode (Simulation), so the user's mode goes
+  // into the copy the simulation runs; scenario_ keeps the file's own for the next start.
+  Scenario run = scenario;
+  if (navigation_) run.navigation = *navigation_;
+  auto sim = std::make_unique<Simulation>(*data.model, run, *data.maps, options);
   data_ = data;
   scenario_ = scenario;
   sim_ = std::move(sim);
@@ -34,7 +51,7 @@ void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
   if (!coupling_touched_) coupling_on_ = sim_->coupling_on();
   applySettings();
   if (scene_) {
-    setup_scene(*scene_, *sim_, skeleton_);
+    setup_scene(*scene_, *sim_, skeleton_, units_per_m_);
     scene_->clearTrails();
   }
   backlog_s_ = 0;
@@ -49,6 +66,7 @@ void SceneDriver::forgetSettings() {
   coupling_touched_ = false;
   coupling_phase_gain_ = -1;
   emotion_.reset();
+  navigation_.reset();
   omega_scale_ = 1;
 }
 
@@ -60,6 +78,7 @@ void SceneDriver::restoreSettings(const Settings& s) {
   coupling_on_ = s.coupling_on;
   coupling_touched_ = s.coupling_touched;
   emotion_ = s.emotion;
+  navigation_ = s.navigation;
 }
 
 void SceneDriver::applySettings() {
@@ -90,17 +109,35 @@ void SceneDriver::stepOnce() {
   advance(sim_->dt_s());
 }
 
-void SceneDriver::reset() {
-  if (!sim_) return;
+void SceneDriver::reset() { restart(); }
+
+bool SceneDriver::restart() {
+  if (!sim_) return false;
   const bool was_playing = playing();
   pause();
+  bool ok = true;
   try {
     start(data_, scenario_);
   } catch (const std::exception& e) {
     Q_EMIT error(QString::fromStdString(e.what()));
-    return;
+    ok = false;  // start() replaces nothing before the new simulation exists: the old one goes on
   }
   if (was_playing) play();
+  return ok;
+}
+
+bool SceneDriver::setNavigation(Navigation mode) {
+  const std::optional<Navigation> before = navigation_;
+  navigation_ = mode;
+  if (!sim_) return true;
+  if (restart()) return true;
+  navigation_ = before;
+  return false;
+}
+
+Navigation SceneDriver::navigation() const {
+  if (sim_) return sim_->navigation();
+  return navigation_.value_or(scenario_.navigation.value_or(NavigationParams{}.mode));
 }
 
 void SceneDriver::setSpeedFactor(double factor) { speed_factor_ = std::clamp(factor, 0.05, 8.0); }
@@ -217,7 +254,8 @@ void SceneDriver::advance(double seconds) {
 void SceneDriver::pushFrame() {
   if (!sim_ || !scene_) return;
   fill_figures(*sim_, *data_.model, skeleton_, units_per_m_, positions_, colours_);
-  scene_->setFigures(positions_, colours_);
+  fill_contacts(*sim_, skeleton_, stance_, scales_);
+  scene_->setFigures(positions_, colours_, stance_, scales_);
   const double now = sim_->time_s();
   scene_->updateView(view_time_s_ < 0 ? 0 : now - view_time_s_);
   view_time_s_ = now;

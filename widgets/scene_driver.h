@@ -13,12 +13,11 @@
 
 #include "crowd/scenario.h"
 #include "crowd/simulation.h"
+#include "render/crowd_scene.h"
 #include "render/figures.h"
 #include "render/model_data.h"
 
 namespace synergy {
-
-class CrowdScene;
 
 class SceneDriver : public QObject {
   Q_OBJECT
@@ -27,12 +26,12 @@ class SceneDriver : public QObject {
   ~SceneDriver() override;
 
   // The scene to draw into (may be null: the driver then only simulates).
-  void setScene(CrowdScene* scene) { scene_ = scene; }
+  void setScene(CrowdScene* scene);
 
   // Starts `scenario` with the model and maps (maps must be trained). Throws ScenarioError
   // (scenario does not fit the model) or std::exception from the simulation.
-  // The live settings the user changed (alpha, lock-step on/off, phase coupling gain, emotion
-  // override, omega0 scale) are applied to the new scene, as Reset and a new avatar count keep
+  // The live settings the user changed (navigation mode, alpha, lock-step on/off, phase coupling
+  // gain, emotion override, omega0 scale) are applied to the new scene, as Reset and a new avatar count keep
   // them; forgetSettings() first returns to the scenario's own (a different scenario).
   void start(const ModelData& data, const Scenario& scenario);
   void forgetSettings();
@@ -41,9 +40,11 @@ class SceneDriver : public QObject {
     double alpha = 0.5, coupling_phase_gain = -1, omega_scale = 1;
     bool alpha_touched = false, coupling_on = false, coupling_touched = false;
     std::optional<double> emotion;
+    std::optional<Navigation> navigation;
   };
   Settings settings() const {
-    return {alpha_, coupling_phase_gain_, omega_scale_, alpha_touched_, coupling_on_, coupling_touched_, emotion_};
+    return {alpha_,         coupling_phase_gain_, omega_scale_, alpha_touched_,
+            coupling_on_,   coupling_touched_,    emotion_,     navigation_};
   }
   void restoreSettings(const Settings& s);
   bool running() const { return sim_ != nullptr; }
@@ -68,6 +69,15 @@ class SceneDriver : public QObject {
   // Worker threads for the crowd step.
   void setThreads(int threads) { threads_ = std::max(1, threads); }
 
+  // How the avatars choose where to walk: the paper's heading dynamics or the velocity planner.
+  // The scenario's "navigation" until set; setting it restarts the scene in that mode (as
+  // Reset does, keeping the other live settings) and keeps it over Reset and avatar counts.
+  // Returns false, with error() and the scene before going on, if the scene cannot start.
+  bool setNavigation(Navigation mode);
+  // The running scene's mode (the override, else the scenario's, else NavigationParams').
+  Navigation navigation() const;
+  std::optional<Navigation> navigationOverride() const { return navigation_; }
+
   // Live controls; `avatar` < 0 applies to all.
   void setAlpha(double alpha, int avatar = -1);
   void setCoupling(bool on);
@@ -83,6 +93,11 @@ class SceneDriver : public QObject {
   std::optional<double> emotion() const { return emotion_; }
   double omegaScale() const { return omega_scale_; }
 
+  // How the figures are drawn (mannequins by default); redraws the current frame and says so
+  // (redrawn) so a paused view updates.
+  void setFigureMode(FigureMode mode);
+  FigureMode figureMode() const { return figure_mode_; }
+
   void select(int avatar);
   int selected() const { return selected_; }
 
@@ -97,11 +112,13 @@ class SceneDriver : public QObject {
   void stepped();  // after every tick that advanced the simulation
   void finished();  // the scenario's duration was reached and the scene paused
   void error(const QString& message);
+  void redrawn();  // the figures changed without a step (figure mode)
 
  private:
   void tick();
   void pushFrame();
   void applySettings();
+  bool restart();  // start() again with the same model and scenario; false (and error()) if it throws
 
   ModelData data_;
   Scenario scenario_;
@@ -118,15 +135,19 @@ class SceneDriver : public QObject {
   double speed_factor_ = 1;
   int threads_ = 2;
   int selected_ = 0;
+  FigureMode figure_mode_ = FigureMode::mannequin;
   double alpha_ = 0.5;
   double coupling_phase_gain_ = -1;  // < 0: the scenario's own
   bool coupling_on_ = false;
   bool coupling_touched_ = false;
   bool alpha_touched_ = false;  // the user set alpha: keep it until forgetSettings()
   std::optional<double> emotion_;
+  std::optional<Navigation> navigation_;  // the user's mode; none: the scenario's
   double omega_scale_ = 1;
   std::vector<Eigen::Vector3f> positions_;
   std::vector<Rgb> colours_;
+  std::vector<int> stance_;
+  std::vector<float> scales_;
   QElapsedTimer rate_clock_;
   long long rate_steps_ = 0;
   double steps_per_s_ = 0;

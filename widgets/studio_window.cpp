@@ -25,6 +25,7 @@
 #include <QHBoxLayout>
 #include <QVBoxLayout>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSpinBox>
 #include <QStatusBar>
@@ -76,6 +77,7 @@ StudioWindow::StudioWindow(const StudioOptions& options, QWidget* parent)
     view_->requestRender();
   });
   connect(driver_, &SceneDriver::error, this, [this](const QString& m) { report(m, true); });
+  connect(driver_, &SceneDriver::redrawn, view_, &VtkView::requestRender);
   connect(view_, &VtkView::clicked, this, [this](QPoint p) {
     const double ratio = view_->devicePixelRatioF();
     const int picked = scene_->pick(p.x() * ratio, (view_->height() - p.y() - 1) * ratio);
@@ -168,10 +170,18 @@ QScrollArea* scrolling(QWidget* panel, QWidget* parent) {
 
 void StudioWindow::showEvent(QShowEvent* event) {
   QMainWindow::showEvent(event);
+  // The Controls never narrower than their widest row (buttons, sliders with their values) —
+  // they scroll vertically, never clip on the right; the 3D view gives up the room — as far as
+  // the Synergies dock (220 px) and the view (320 px) keep their minimums, so that a narrow
+  // window keeps the size asked for (the Controls then scroll sideways).
+  if (auto* area = qobject_cast<QScrollArea*>(findChild<QDockWidget*>(QStringLiteral("controls"))->widget())) {
+    const int needed = controls_->minimumSizeHint().width() + area->verticalScrollBar()->sizeHint().width() + 2;
+    area->setMinimumWidth(std::min(needed, std::max(220, width() - 220 - 320 - 20)));  // 20: frames, splitters
+  }
   if (docks_sized_) return;
   docks_sized_ = true;
   // Each side dock as wide as its panel needs (plus a scroll bar), at most 30 % of the window
-  // (the panel then scrolls), and the bottom row a quarter of its height: the 3D view keeps
+  // (the panel then scrolls), and the bottom row two ninths of its height: the 3D view keeps
   // the middle at every size.
   auto* inspect = findChild<QDockWidget*>(QStringLiteral("synergies"));
   auto* controls = findChild<QDockWidget*>(QStringLiteral("controls"));
@@ -180,11 +190,11 @@ void StudioWindow::showEvent(QShowEvent* event) {
   const auto side = [w](QDockWidget* dock) {
     const auto* area = qobject_cast<QScrollArea*>(dock->widget());
     const int wanted = (area ? area->widget()->minimumSizeHint().width() : 300) + 24;
-    return std::clamp(wanted, 230, std::max(230, w * 3 / 10));
+    return std::max(area ? area->minimumWidth() : 0, std::clamp(wanted, 230, std::max(230, w * 3 / 10)));
   };
   resizeDocks({inspect, controls}, {std::max(side(inspect), 430 * std::min(w, 1400) / 1400), side(controls)},
               Qt::Horizontal);
-  resizeDocks({portraits}, {std::clamp(h / 4, 140, 210)}, Qt::Vertical);
+  resizeDocks({portraits}, {std::clamp(h * 2 / 9, 140, 210)}, Qt::Vertical);
 }
 
 void StudioWindow::buildDocks() {
@@ -203,7 +213,9 @@ void StudioWindow::buildDocks() {
   weights_ = new WeightsPanel(tabs);
   vaf_ = new VafPanel(tabs);
   svr_ = new SvrPanel(tabs);
-  tabs->addTab(data_, tr("Data"));
+  // The Data tab's file table and buttons need more width than a plot: it scrolls sideways by
+  // itself, so the other tabs (a tab widget is as wide as its widest page) fit the dock.
+  tabs->addTab(scrolling(data_, tabs), tr("Data"));
   tabs->addTab(sources_, tr("Sources"));
   tabs->addTab(delays_, tr("Delays"));
   tabs->addTab(weights_, tr("Weights"));
@@ -237,6 +249,11 @@ void StudioWindow::buildDocks() {
   connect(data_, &DataPanel::failed, this, [this](const QString& m) { report(m, true); });
   connect(data_, &DataPanel::learned, this, [this](std::shared_ptr<const Model> m) {
     useModel(std::move(m), tr("learned from %n file(s)", nullptr, static_cast<int>(data_->files().size())));
+  });
+  // Styles fitted onto the running model: it is handed to the scene as a learned one is, so the
+  // Controls' style boxes offer them once its maps are trained.
+  connect(data_, &DataPanel::added, this, [this](std::shared_ptr<const Model> m, int new_styles) {
+    useModel(std::move(m), tr("%1 with %n added style(s)", nullptr, new_styles).arg(model_origin_));
   });
   connect(controls_, &ControlPanel::scenarioChosen, this, [this](const QString& path) { openScenario(path); });
   connect(controls_, &ControlPanel::avatarCountChosen, this, [this](int n) {
@@ -624,6 +641,7 @@ void StudioWindow::exportVideoWithDialog() {
   s.duration_s = duration->value();
   s.codec = codec->currentData().toString().toStdString();
   s.alpha = driver_->alpha();
+  s.figure = driver_->figureMode();  // the figures as the view draws them
   exportVideo(s, true);
 }
 

@@ -52,8 +52,9 @@ int run_render(const Args& args) {
   const std::string scenario_path = args.positional()[0];
   Scenario scenario = load_scenario(scenario_path);
   if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0), scenario_path);
-  require_display();
   VideoSettings s;
+  s.figure = parse_figure(args.value("--figure"));  // a usage error before the display's
+  require_display();
   s.path = output;
   parse_size(args.value("--size"), s.width, s.height);
   s.fps = args.number("--fps");
@@ -84,6 +85,7 @@ int run_render(const Args& args) {
   if (args.flag("--json")) {
     std::cout << nlohmann::json{{"output", output},       {"frames", r.frames}, {"width", s.width},
                                 {"height", s.height},     {"fps", s.fps},       {"codec", s.codec},
+                                {"figure", figure_mode_name(s.figure)},
                                 {"seconds", r.seconds},   {"render_fps", r.render_fps()},
                                 {"cancelled", r.cancelled}, {"frames_planned", r.frames_planned}}
                      .dump()
@@ -120,7 +122,7 @@ const Command& render_command() {
                       .with_alias("-o")
                       .required("no output file")
                       .completes(Complete::file),
-                  model_option(), size_option(), number("--fps", "F", 1, 240, 30, "Frames per second"),
+                  model_option(), size_option(), figure_option(), number("--fps", "F", 1, 240, 30, "Frames per second"),
                   duration_option(3600),
                   text("--codec", "FOURCC", std::string("Video codec: ") + kCodecs)
                       .default_is("by the extension")

@@ -41,6 +41,11 @@ void parse_size(const std::string& text, int& w, int& h) {
   }
 }
 
+FigureMode parse_figure(const std::string& text) {
+  if (const auto mode = parse_figure_mode(text)) return *mode;
+  throw UsageError("--figure: expected mannequin or skeleton, got '" + text + "'");
+}
+
 ModelData load_model_data(const std::string& path) {
   auto model = std::make_shared<const Model>(load_crowd_model(path));
   const int reference = neutral_style(*model);

@@ -10,6 +10,7 @@
 #include "args.h"
 
 #ifdef SYNERGY_WITH_RENDER
+#include "render/crowd_scene.h"
 #include "render/model_data.h"
 #endif
 
@@ -18,6 +19,12 @@ namespace synergy::cli {
 // The codecs offered for --codec (FourCC).
 inline constexpr const char* kCodecs = "avc1 mp4v MJPG VP80 FFV1";
 
+// --figure mannequin|skeleton, default mannequin.
+inline Option figure_option() {
+  return text("--figure", "MODE", "mannequin", "Figures: mannequin (shaded bodies) or skeleton (lines and dots)")
+      .completes(Complete::words, "mannequin skeleton");
+}
+
 // --size WxH, default 1280x720.
 inline Option size_option() { return text("--size", "WxH", "1280x720", "Frame size, even numbers"); }
 
@@ -25,6 +32,9 @@ inline Option size_option() { return text("--size", "WxH", "1280x720", "Frame si
 
 // "1280x720" -> 1280, 720; UsageError naming --size otherwise.
 void parse_size(const std::string& text, int& w, int& h);
+
+// --figure's value; UsageError naming the choices otherwise.
+FigureMode parse_figure(const std::string& text);
 
 // The crowd model at `path` with the phase maps of its neutral style trained.
 ModelData load_model_data(const std::string& path);

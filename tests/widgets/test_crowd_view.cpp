@@ -81,7 +81,7 @@ class TestCrowdView : public QObject {
     View v(width, height);
     CrowdScene scene(v.renderer);
     const DisplaySkeleton skeleton = display_skeleton(*model_);
-    setup_scene(scene, sim, skeleton);
+    setup_scene(scene, sim, skeleton, o.units_per_m);
     std::vector<Eigen::Vector3f> positions;
     std::vector<Rgb> colours;
     const int steps_per_frame = static_cast<int>(std::lround(0.1 / sim.dt_s()));

@@ -5,8 +5,10 @@
 # Consumers include "render/crowd_scene.h"; its include root shows this folder only, not the
 # widgets above it.
 add_library(synergy_render STATIC
+  body_bench.cpp
   crowd_scene.cpp
   figures.cpp
+  mannequin.cpp
   video_export.cpp
 )
 synergy_include_root(synergy_render ${CMAKE_CURRENT_SOURCE_DIR})

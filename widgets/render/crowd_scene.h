@@ -1,16 +1,22 @@
-// The 3D crowd scene: a floor with a grid, every avatar as limbs and joints, goals, obstacles
-// and optional trails — drawn into a vtkRenderer.
+// The 3D crowd scene: a floor with a grid, every avatar as a shaded mannequin (a capsule per
+// limb, lit by a key and a fill light) or as a line skeleton, a soft shadow under each and a mark
+// under its stance foot, goals, obstacles and optional trails — drawn into a vtkRenderer.
 //
-// All figures live in ONE vtkPolyData whose points are updated in place every frame (one actor
-// per figure is 2-3x slower at a thousand figures on software GL). Positions are in metres with
-// Y up; the caller converts from the model's units.
+// All mannequins live in ONE vtkPolyData rewritten in place every frame, as do all line figures
+// and all ground marks (one actor per figure is 2-3x slower at a thousand figures on software
+// GL). Mannequins smaller on screen than the level-of-detail height are drawn as lines.
+// Positions are in metres with Y up; the caller converts from the model's units.
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
+
+#include "render/mannequin.h"
 
 // VTK stays out of this header (synergy_render links it PRIVATE): the caller's renderer is the
 // one VTK type here, by pointer; the scene's VTK objects are in crowd_scene.cpp.
@@ -19,6 +25,19 @@ class vtkRenderer;
 namespace synergy {
 
 using Rgb = std::array<std::uint8_t, 3>;
+
+// How figures are drawn: shaded bodies or lines and dots.
+enum class FigureMode { mannequin, skeleton };
+const char* figure_mode_name(FigureMode mode);
+// "mannequin" or "skeleton"; empty otherwise.
+std::optional<FigureMode> parse_figure_mode(const std::string& name);
+
+// A disc drawn on the floor (a shadow, a stance mark), as the scene holds it.
+struct GroundMark {
+  bool shown = false;               // drawn (not transparent)
+  Eigen::Vector3f centre{0, 0, 0};  // metres; y is its height above the floor
+  float radius_m = 0;               // its largest extent from the centre
+};
 
 struct SceneCircle {
   Eigen::Vector2d centre;  // floor coordinates (x, z), metres
@@ -38,9 +57,46 @@ class CrowdScene {
   int avatars() const { return avatars_; }
   int joints() const { return static_cast<int>(parents_.size()); }
 
+  // The mannequin: limbs over the skeleton's joints (mannequin_body in figures.h) and its
+  // standing height at body scale 1 (metres, for the level of detail). Without one every bone is
+  // a capsule of 4 cm radius. Throws std::invalid_argument for a joint outside the skeleton.
+  void setBody(const std::vector<Limb>& limbs, double height_m);
+  int limbs() const { return static_cast<int>(limbs_.size()); }
+
+  void setFigureMode(FigureMode mode);
+  FigureMode figureMode() const { return mode_; }
+  // Level of detail by the height a figure's standing height projects to: mannequins of fewer
+  // pixels than lodPixels are drawn as lines (0: never; default 12), of fewer than
+  // finePixels with coarse capsules (6 sides, no rings in the caps; default 90), the others
+  // with fine ones (8 sides, 2 rings in each cap).
+  void setLodPixels(double pixels) { lod_pixels_ = std::max(0.0, pixels); }
+  double lodPixels() const { return lod_pixels_; }
+  void setFinePixels(double pixels) { fine_pixels_ = std::max(0.0, pixels); }
+  double finePixels() const { return fine_pixels_; }
+  // At most this many mannequins a frame, the largest on screen (the rest lines): a crowd of
+  // thousands costs a bounded number of triangles. Default 250 (0: no limit).
+  void setMaxMannequins(int n) { max_mannequins_ = std::max(0, n); }
+  int maxMannequins() const { return max_mannequins_; }
+  // Figures drawn as mannequins in the last frame (the others as lines), and of those with the
+  // fine capsules.
+  int mannequinsDrawn() const { return static_cast<int>(layers_[0].slots.size() + layers_[1].slots.size()); }
+  int fineMannequinsDrawn() const { return static_cast<int>(layers_[0].slots.size()); }
+  // Triangles of all mannequins in the last frame.
+  long long bodyTriangles() const;
+
   // Joint positions of every avatar, avatar-major (avatars * joints), metres, Y up; one colour
-  // per avatar. Sizes must match setSkeleton (std::invalid_argument otherwise).
-  void setFigures(const std::vector<Eigen::Vector3f>& positions, const std::vector<Rgb>& colours);
+  // per avatar. `stance`: per avatar the joint of its stance foot, marked on the floor (-1 or
+  // empty: none); `scales`: per avatar its body scale, which scales the limbs' radii (empty: 1).
+  // Sizes must match setSkeleton (std::invalid_argument otherwise).
+  void setFigures(const std::vector<Eigen::Vector3f>& positions, const std::vector<Rgb>& colours,
+                  const std::vector<int>& stance = {}, const std::vector<float>& scales = {});
+
+  // What was drawn for an avatar in the last frame: the vertices of its mannequin (all limbs, or
+  // one limb; empty when it is drawn as lines), its shadow and its stance mark.
+  std::vector<Eigen::Vector3f> bodyVertices(int avatar) const;
+  std::vector<Eigen::Vector3f> limbVertices(int avatar, int limb) const;
+  GroundMark shadow(int avatar) const;
+  GroundMark stanceMark(int avatar) const;
 
   void setGoals(const std::vector<Eigen::Vector2d>& goals);
   void setObstacles(const std::vector<SceneCircle>& obstacles);
@@ -95,6 +151,14 @@ class CrowdScene {
 
  private:
   void rebuildTopology();
+  void rebuildLines();
+  void rebuildBodies(int layer);
+  void updateBodies(const std::vector<Eigen::Vector3f>& positions, const std::vector<Rgb>& colours,
+                    const std::vector<float>& scales);
+  void updateGround(const std::vector<Eigen::Vector3f>& positions, const std::vector<Rgb>& colours,
+                    const std::vector<int>& stance, const std::vector<float>& scales);
+  double projectedPixels(const Eigen::Vector3f& root, float scale) const;
+  GroundMark groundMark(int avatar, int first, int count) const;
   void updateTrails();
 
   vtkRenderer* renderer_;
@@ -104,6 +168,21 @@ class CrowdScene {
   int followed_ = -1;
   Eigen::Vector3f last_followed_{0, 0, 0};
   std::vector<Eigen::Vector3f> roots_;
+
+  std::vector<Limb> limbs_;
+  double body_height_m_ = 1.7;
+  FigureMode mode_ = FigureMode::mannequin;
+  double lod_pixels_ = 12, fine_pixels_ = 90;
+  int max_mannequins_ = 250;
+  // The fine and the coarse mannequins: each a mesh of its own capsule's resolution.
+  struct BodyLayer {
+    CapsuleMesh capsule;
+    std::vector<int> slots;  // the avatar drawn by each mannequin of the mesh
+    int mesh_slots = -1;     // mannequins the mesh's triangles are laid out for
+  };
+  BodyLayer layers_[2] = {{CapsuleMesh(8, 2), {}, -1}, {CapsuleMesh(6, 0), {}, -1}};
+  std::vector<char> as_lines_;  // per avatar: drawn as lines in the last frame
+  bool lines_dirty_ = true;     // the line cells need rebuilding (the mode changed)
 
   struct Pipeline;  // the VTK data, mappers and actors of the figures, floor, markers, trails
   std::unique_ptr<Pipeline> vtk_;

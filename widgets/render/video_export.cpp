@@ -69,7 +69,8 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
   window->SetMultiSamples(settings.multi_samples);
   window->AddRenderer(renderer);
   CrowdScene scene(renderer);
-  setup_scene(scene, sim, skeleton);
+  setup_scene(scene, sim, skeleton, units_per_m);
+  scene.setFigureMode(settings.figure);
 
   // Same directory (so the rename is atomic), same extension (OpenCV picks the container by it).
   const std::filesystem::path target(settings.path);
@@ -90,6 +91,8 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
   double backlog = 0;
   std::vector<Eigen::Vector3f> positions;
   std::vector<Rgb> colours;
+  std::vector<int> stance;
+  std::vector<float> scales;
   vtkNew<vtkUnsignedCharArray> pixels;
   cv::Mat rgb(settings.height, settings.width, CV_8UC3), bgr;
   try {
@@ -102,7 +105,8 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
         }
       }
       fill_figures(sim, *data.model, skeleton, units_per_m, positions, colours);
-      scene.setFigures(positions, colours);
+      fill_contacts(sim, skeleton, stance, scales);
+      scene.setFigures(positions, colours, stance, scales);
       scene.updateView(f > 0 ? frame_s : 0);  // the crowd stays in frame
       window->Render();
       if (!window->GetPixelData(0, 0, settings.width - 1, settings.height - 1, 0, pixels))

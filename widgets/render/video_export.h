@@ -14,6 +14,7 @@
 
 #include "crowd/scenario.h"
 #include "crowd/simulation.h"
+#include "render/crowd_scene.h"
 #include "render/model_data.h"
 
 namespace synergy {
@@ -27,6 +28,7 @@ struct VideoSettings {
   int threads = 2;            // crowd step threads
   int multi_samples = 0;      // anti-aliasing
   std::optional<double> alpha;  // intra-avatar coupling; default: the scenario's
+  FigureMode figure = FigureMode::mannequin;
 };
 
 struct VideoResult {

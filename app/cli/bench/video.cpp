@@ -13,6 +13,7 @@
 
 #include "../resources.h"
 #include "crowd/scenario.h"
+#include "render/body_bench.h"
 #include "render/video_export.h"
 #endif
 
@@ -26,8 +27,9 @@ namespace {
 int bench_video(const Args& args) {
   const int avatars = args.integer("--avatars");
   const int frames = args.integer("--frames");
-  require_display();
   VideoSettings s;
+  s.figure = parse_figure(args.value("--figure"));
+  require_display();
   parse_size(args.value("--size"), s.width, s.height);
   s.codec = args.value("--codec");
   s.fps = 30;
@@ -38,15 +40,32 @@ int bench_video(const Args& args) {
   Scenario scenario = with_avatar_count(load_scenario(plaza), avatars, plaza);
   const ModelData data = load_model_data(args.value("--model", default_model_path()));
   if (!args.flag("--json")) print_machine();
+  if (args.flag("--compare-bodies")) {
+    const BodyDrawingTimes t = compare_body_drawing(data, scenario, s.width, s.height, frames);
+    if (args.flag("--json"))
+      print_json({{"bench", "video bodies"}, {"avatars", avatars}, {"width", s.width}, {"height", s.height},
+                  {"frames", t.frames}, {"mesh_fps", t.mesh_fps()}, {"glyphs_fps", t.glyphs_fps()},
+                  {"mesh_triangles", t.mesh_triangles}, {"scene_fps", t.scene_fps()},
+                  {"scene_triangles", t.scene_triangles}, {"scene_mannequins", t.scene_mannequins},
+                  {"scene_fine_mannequins", t.scene_fine}});
+    else
+      std::printf("mannequins drawn, %d avatars, %dx%d, %d frames: one mesh %.1f frames/s (%lld triangles), "
+                  "instanced glyphs %.1f frames/s; the scene's level of detail %.1f frames/s (%d mannequins, %d "
+                  "fine, %lld triangles)\n",
+                  avatars, s.width, s.height, t.frames, t.mesh_fps(), t.mesh_triangles, t.glyphs_fps(), t.scene_fps(),
+                  t.scene_mannequins, t.scene_fine, t.scene_triangles);
+    return 0;
+  }
   const VideoResult r = export_video(data, scenario, s);
   std::error_code ignore;
   std::filesystem::remove(s.path, ignore);
   if (args.flag("--json"))
     print_json({{"bench", "video"}, {"avatars", avatars}, {"width", s.width}, {"height", s.height},
-                {"frames", r.frames}, {"seconds", r.seconds}, {"frames_per_s", r.render_fps()}, {"codec", s.codec}});
+                {"frames", r.frames}, {"seconds", r.seconds}, {"frames_per_s", r.render_fps()}, {"codec", s.codec},
+                {"figure", figure_mode_name(s.figure)}});
   else
-    std::printf("video export: %d avatars, %dx%d %s: %d frames in %.2f s = %.1f frames/s\n", avatars, s.width,
-                s.height, s.codec.c_str(), r.frames, r.seconds, r.render_fps());
+    std::printf("video export: %d avatars as %ss, %dx%d %s: %d frames in %.2f s = %.1f frames/s\n", avatars,
+                figure_mode_name(s.figure), s.width, s.height, s.codec.c_str(), r.frames, r.seconds, r.render_fps());
   return 0;
 }
 
@@ -66,9 +85,12 @@ const Command& video_benchmark() {
                "encoding) for the plaza scenario with N avatars; needs an X display (xvfb-run on a headless "
                "machine).",
       .options = {integer("--avatars", "N", 1, 10000, 50, "Avatars of the plaza"), size_option(),
-                  integer("--frames", "N", 1, 100000, 150, "Frames rendered"),
+                  integer("--frames", "N", 1, 100000, 150, "Frames rendered"), figure_option(),
                   text("--codec", "FOURCC", "avc1", std::string("Video codec: ") + kCodecs)
                       .completes(Complete::words, kCodecs),
+                  flag("--compare-bodies",
+                       "Instead: draw the mannequins (no encoding) as one mesh and as instanced glyphs, and "
+                       "print both frame rates"),
                   model_option(), json_option()},
       .run = bench_video};
   return c;

@@ -1,0 +1,418 @@
+// The figures as bodies: a limb's capsule spans its joints, a mannequin's extent is its pose's
+// within the limbs' reach, one soft shadow per figure lies on the floor, a stance mark lies under
+// the stance foot only, the display mode and the level of detail switch between bodies and
+// lines, and a rendered close-up shows a shaded body with a shadow darker than the floor.
+// The render needs an X display (xvfb-run); the image is kept in test_bodies_images/.
+#include <vtkCamera.h>
+#include <vtkNew.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <QApplication>
+#include <QComboBox>
+#include <QDir>
+#include <QImage>
+#include <QTest>
+#include <map>
+#include <set>
+
+#include "control_panel.h"
+#include "crowd/scenario.h"
+#include "crowd/simulation.h"
+#include "drive/phase_map.h"
+#include "mocap/analysis.h"
+#include "model/model.h"
+#include "render/crowd_scene.h"
+#include "render/figures.h"
+#include "render/mannequin.h"
+#include "scene_driver.h"
+#include "synthesis/synthesis.h"
+
+using namespace synergy;
+
+namespace {
+
+// Distance of p from the segment a-b, and where along it (0..1) the nearest point is.
+float segment_distance(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                       float* t_out = nullptr) {
+  const Eigen::Vector3f d = b - a;
+  const float t =
+      d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0f, 1.0f) : 0.0f;
+  if (t_out) *t_out = t;
+  return (p - (a + t * d)).norm();
+}
+
+struct View {
+  vtkNew<vtkRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  View(int w, int h) {
+    window->SetOffScreenRendering(true);
+    window->SetSize(w, h);
+    window->SetMultiSamples(0);
+    window->AddRenderer(renderer);
+  }
+};
+
+// One frame of a running scenario, in the scene's terms.
+struct Frame {
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<Rgb> colours;
+  std::vector<int> stance;
+  std::vector<float> scales;
+  void fill(const Simulation& sim, const Model& model, const DisplaySkeleton& skeleton,
+            double units_per_m) {
+    fill_figures(sim, model, skeleton, units_per_m, positions, colours);
+    fill_contacts(sim, skeleton, stance, scales);
+  }
+};
+
+QString keep_image(const QImage& image, const QString& name) {
+  QDir dir = QDir::current();
+  dir.mkpath(QStringLiteral("test_bodies_images"));
+  const QString path = dir.absoluteFilePath(QStringLiteral("test_bodies_images/") + name);
+  image.save(path);
+  return path;
+}
+
+}  // namespace
+
+class TestBodies : public QObject {
+  Q_OBJECT
+
+  std::shared_ptr<const Model> model_;
+  std::shared_ptr<const std::vector<PhaseMaps>> maps_;
+  double units_per_m_ = 100;
+
+  std::unique_ptr<Simulation> meeting(int steps) {
+    const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    SimulationOptions o;
+    o.units_per_m = units_per_m_;
+    auto sim = std::make_unique<Simulation>(*model_, s, *maps_, o);
+    for (int k = 0; k < steps; ++k) sim->step(2);
+    return sim;
+  }
+
+ private Q_SLOTS:
+  void initTestCase() {
+    model_ =
+        std::make_shared<Model>(load_model(SYNERGY_RESOURCES_DIR "/models/default.synergy.json"));
+    maps_ = std::make_shared<std::vector<PhaseMaps>>(
+        train_maps(*model_, style_mix(*model_, model_->find_style("normal"))));
+    units_per_m_ = 1.0 / guess_metres_per_unit(model_->hip_height);
+  }
+
+  // A tapered capsule: every vertex within its end's radius of the axis, the poles one radius
+  // past each joint, the normals of unit length pointing away from the axis.
+  void capsuleSpansItsJoints() {
+    const CapsuleMesh mesh(8, 2);
+    const std::vector<Eigen::Vector3f> joints = {{0.2f, 0.9f, -0.1f}, {0.5f, 0.5f, 0.1f}};
+    const Limb limb{0, 1, 0.08f, 0.05f, 0, 0};
+    std::vector<float> xyz(3 * static_cast<size_t>(mesh.vertices())), normals(xyz.size());
+    mesh.write(limb, joints.data(), 1.5f, xyz.data(), normals.data());
+    const float ra = 0.12f, rb = 0.075f;  // radii times the scale 1.5
+    const Eigen::Vector3f axis = (joints[1] - joints[0]).normalized();
+    float lowest = 1e9f, highest = -1e9f;
+    for (int v = 0; v < mesh.vertices(); ++v) {
+      const Eigen::Vector3f p(xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]);
+      const Eigen::Vector3f n(normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]);
+      float t = 0;
+      const float d = segment_distance(p, joints[0], joints[1], &t);
+      // 1e-5 m: float rounding of points a metre from the origin.
+      QVERIFY2(d <= std::max(ra, rb) + 1e-5f,
+               qPrintable(QString("vertex %1 is %2 m off the axis").arg(v).arg(d)));
+      QVERIFY(std::abs(n.norm() - 1) < 1e-5f);
+      QVERIFY(n.dot(p - (joints[0] + t * (joints[1] - joints[0]))) >= -1e-5f);  // outward
+      const float along = (p - joints[0]).dot(axis);
+      lowest = std::min(lowest, along);
+      highest = std::max(highest, along);
+    }
+    const float length = (joints[1] - joints[0]).norm();
+    QVERIFY(std::abs(lowest + ra) < 1e-5f);              // the pole one radius before joint a
+    QVERIFY(std::abs(highest - (length + rb)) < 1e-5f);  // and one radius past joint b
+    // Triangles index the capsule's own vertices, three at a time, and close it (each edge twice).
+    const std::vector<int>& tri = mesh.triangles();
+    QCOMPARE(tri.size() % 3, size_t(0));
+    std::map<std::pair<int, int>, int> edges;
+    for (size_t k = 0; k < tri.size(); k += 3)
+      for (int e = 0; e < 3; ++e) {
+        const int a = tri[k + e], b = tri[k + (e + 1) % 3];
+        QVERIFY(a >= 0 && a < mesh.vertices());
+        ++edges[{std::min(a, b), std::max(a, b)}];
+      }
+    for (const auto& [edge, count] : edges) QCOMPARE(count, 2);
+  }
+
+  // The mannequin of the bundled model: a bone's limb spans its two joints and every vertex is
+  // within the limb's radius of them; the figure's box is the pose's within the largest reach of
+  // a limb past its joints (radius, and the head's and hands' extension).
+  void bodyFollowsThePose() {
+    auto sim = meeting(30);
+    View v(640, 360);
+    CrowdScene scene(v.renderer);
+    const DisplaySkeleton skeleton = display_skeleton(*model_);
+    setup_scene(scene, *sim, skeleton, units_per_m_);
+    const MannequinBody body = mannequin_body(*model_, skeleton, units_per_m_, sim->pose(0));
+    // Every bone (the hips' offsets inside the pelvis's limb), the pelvis, head and hands.
+    QVERIFY(body.limbs.size() >= skeleton.joints.size());
+    scene.setLodPixels(0);
+    Frame f;
+    f.fill(*sim, *model_, skeleton, units_per_m_);
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    QCOMPARE(scene.mannequinsDrawn(), sim->size());
+    const size_t joints = skeleton.joints.size();
+    for (int a = 0; a < sim->size(); ++a) {
+      const Eigen::Vector3f* pose = f.positions.data() + static_cast<size_t>(a) * joints;
+      const float scale = f.scales[static_cast<size_t>(a)];
+      float reach = 0;
+      for (int l = 0; l < scene.limbs(); ++l) {
+        const Limb& limb = body.limbs[static_cast<size_t>(l)];
+        const float r = std::max(limb.radius_a, limb.radius_b) * scale;
+        reach = std::max(reach, limb.beyond() ? limb.beyond_to_m + r : r);
+        const std::vector<Eigen::Vector3f> vertices = scene.limbVertices(a, l);
+        QVERIFY(!vertices.empty());
+        Eigen::Vector3f from, to;
+        limb_axis(limb, pose, from, to);
+        float near_a = 1e9f, near_b = 1e9f;
+        for (const Eigen::Vector3f& p : vertices) {
+          QVERIFY(segment_distance(p, from, to) <= r + 1e-4f);  // 0.1 mm: float rounding
+          near_a = std::min(near_a, (p - from).norm());
+          near_b = std::min(near_b, (p - to).norm());
+        }
+        if (!limb.beyond()) {  // a bone's capsule reaches its joints: its ends lie at their radii
+          QVERIFY(std::abs(near_a - limb.radius_a * scale) < 1e-4f);
+          QVERIFY(std::abs(near_b - limb.radius_b * scale) < 1e-4f);
+          QVERIFY((from - pose[limb.a]).norm() < 1e-6f && (to - pose[limb.b]).norm() < 1e-6f);
+        }
+      }
+      Eigen::AlignedBox3f pose_box, body_box;
+      for (size_t j = 0; j < joints; ++j) pose_box.extend(pose[j]);
+      for (const Eigen::Vector3f& p : scene.bodyVertices(a)) body_box.extend(p);
+      const Eigen::Vector3f lo = body_box.min() - pose_box.min(),
+                            hi = body_box.max() - pose_box.max();
+      // The body holds every joint and reaches no further past one than a limb's reach.
+      for (int k = 0; k < 3; ++k) {
+        QVERIFY2(lo[k] <= 1e-4f && lo[k] >= -reach - 1e-4f,
+                 qPrintable(QString("axis %1 low by %2").arg(k).arg(lo[k])));
+        QVERIFY2(hi[k] >= -1e-4f && hi[k] <= reach + 1e-4f,
+                 qPrintable(QString("axis %1 high by %2").arg(k).arg(hi[k])));
+      }
+    }
+  }
+
+  // One shadow per figure, on the floor under its middle; a stance mark only while a foot is in
+  // stance, under that foot (between its joint and its toes).
+  void shadowsAndStanceMarks() {
+    auto sim = meeting(0);
+    View v(640, 360);
+    CrowdScene scene(v.renderer);
+    const DisplaySkeleton skeleton = display_skeleton(*model_);
+    setup_scene(scene, *sim, skeleton, units_per_m_);
+    const size_t joints = skeleton.joints.size();
+    Frame f;
+    int marks = 0, checked = 0;
+    for (int frame = 0; frame < 40; ++frame) {
+      if (frame > 0)
+        for (int k = 0; k < 4; ++k) sim->step(2);
+      f.fill(*sim, *model_, skeleton, units_per_m_);
+      if (frame == 20) f.stance[0] = -1;  // no foot in stance: no mark
+      scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+      for (int a = 0; a < sim->size(); ++a) {
+        const GroundMark s = scene.shadow(a);
+        QVERIFY(s.shown);
+        // On the floor: above it (no depth fighting with the floor at 0 and the grid at 2 mm)
+        // by less than a foot's clearance.
+        QVERIFY(s.centre.y() > 0.002f && s.centre.y() < 0.02f);
+        const Eigen::Vector3f root = scene.root(a);
+        QVERIFY2(std::hypot(s.centre.x() - root.x(), s.centre.z() - root.z()) < 0.5f,
+                 "shadow away from the figure");
+        QVERIFY(s.radius_m > 0.2f && s.radius_m < 0.6f);
+        const GroundMark m = scene.stanceMark(a);
+        const int foot = f.stance[static_cast<size_t>(a)];
+        QCOMPARE(m.shown, foot >= 0);
+        if (foot < 0) continue;
+        ++marks;
+        const Eigen::Vector3f heel =
+            f.positions[static_cast<size_t>(a) * joints + static_cast<size_t>(foot)];
+        Eigen::Vector3f toe = heel;
+        for (size_t j = 0; j < joints; ++j)
+          if (skeleton.parents[j] == foot) toe = f.positions[static_cast<size_t>(a) * joints + j];
+        QVERIFY(m.centre.y() > s.centre.y() && m.centre.y() < 0.02f);
+        float t = 0;
+        const Eigen::Vector3f flat(m.centre.x(), heel.y() + (toe.y() - heel.y()) * 0.5f,
+                                   m.centre.z());
+        QVERIFY2(segment_distance(flat, heel, toe, &t) < 0.05f,
+                 "stance mark not under the stance foot");  // 5 cm: the heights differ
+        // Nearer the stance foot than the other one.
+        const int other_model = model_->feet.left == skeleton.joints[static_cast<size_t>(foot)]
+                                    ? model_->feet.right
+                                    : model_->feet.left;
+        for (size_t j = 0; j < joints; ++j)
+          if (skeleton.joints[j] == other_model) {
+            const Eigen::Vector3f o = f.positions[static_cast<size_t>(a) * joints + j];
+            const float to_other = std::hypot(m.centre.x() - o.x(), m.centre.z() - o.z());
+            const float to_stance = std::hypot(m.centre.x() - 0.5f * (heel.x() + toe.x()),
+                                               m.centre.z() - 0.5f * (heel.z() + toe.z()));
+            QVERIFY(to_stance <= to_other + 1e-4f);
+            ++checked;
+          }
+      }
+    }
+    QVERIFY(marks > 100);  // 4 walkers over 40 frames: mostly in stance
+    QCOMPARE(checked, marks);
+  }
+
+  // Skeleton mode draws no bodies; mannequin mode draws every near figure; the level of detail
+  // turns small figures into lines. The Controls' "Figures" box switches the driver's scene.
+  void displayModeAndLevelOfDetail() {
+    auto sim = meeting(5);
+    View v(640, 360);
+    CrowdScene scene(v.renderer);
+    const DisplaySkeleton skeleton = display_skeleton(*model_);
+    setup_scene(scene, *sim, skeleton, units_per_m_);
+    Frame f;
+    f.fill(*sim, *model_, skeleton, units_per_m_);
+    scene.setLodPixels(0);
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    QCOMPARE(scene.mannequinsDrawn(), sim->size());
+    scene.setFigureMode(FigureMode::skeleton);
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    QCOMPARE(scene.mannequinsDrawn(), 0);
+    QVERIFY(scene.bodyVertices(0).empty());
+    QVERIFY(scene.shadow(0).shown);  // ground contact shows in both modes
+    scene.setFigureMode(FigureMode::mannequin);
+    scene.setLodPixels(1e6);  // nobody is a million pixels tall
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    QCOMPARE(scene.mannequinsDrawn(), 0);
+    // Near the camera the first avatar is a body, the far ones lines.
+    scene.setLodPixels(100);
+    scene.setFollowed(-1);
+    vtkCamera* camera = v.renderer->GetActiveCamera();
+    const Eigen::Vector3f r0 = scene.root(0);
+    camera->SetFocalPoint(r0.x(), 0.9, r0.z());
+    camera->SetPosition(r0.x() + 2.5, 1.5,
+                        r0.z() + 2.5);  // 3.5 m: about 170 px for 1.7 m at 360 px
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    QVERIFY(!scene.bodyVertices(0).empty());
+    QVERIFY(scene.mannequinsDrawn() < sim->size());  // the others are 10 m or more away
+    // A budget of one mannequin: the largest on screen (body scale over depth) keeps its body.
+    scene.setLodPixels(0);
+    scene.setMaxMannequins(1);
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    QCOMPARE(scene.mannequinsDrawn(), 1);
+    double p[3], fp[3];
+    camera->GetPosition(p);
+    camera->GetFocalPoint(fp);
+    const Eigen::Vector3d eye(p[0], p[1], p[2]),
+        ahead = (Eigen::Vector3d(fp[0], fp[1], fp[2]) - eye).normalized();
+    int largest = -1;
+    double best = 0;
+    for (int a = 0; a < sim->size(); ++a) {
+      const double size =
+          f.scales[static_cast<size_t>(a)] / (scene.root(a).cast<double>() - eye).dot(ahead);
+      if (largest < 0 || size > best) best = size, largest = a;
+    }
+    QVERIFY(!scene.bodyVertices(largest).empty());
+    scene.setMaxMannequins(0);
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    QCOMPARE(scene.mannequinsDrawn(), sim->size());
+
+    QCOMPARE(parse_figure_mode("skeleton").value_or(FigureMode::mannequin), FigureMode::skeleton);
+    QVERIFY(!parse_figure_mode("wire"));
+
+    SceneDriver driver;
+    View v2(320, 240);
+    CrowdScene driven(v2.renderer);
+    driver.setScene(&driven);
+    driver.start({model_, maps_},
+                 load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json"));
+    driven.setLodPixels(0);
+    ControlPanel panel(&driver);
+    QComboBox* box = panel.figureMode();
+    box->setCurrentIndex(box->findData(QStringLiteral("skeleton")));
+    QCOMPARE(driver.figureMode(), FigureMode::skeleton);
+    QCOMPARE(driven.mannequinsDrawn(), 0);
+    box->setCurrentIndex(box->findData(QStringLiteral("mannequin")));
+    QCOMPARE(driven.figureMode(), FigureMode::mannequin);
+    QCOMPARE(driven.mannequinsDrawn(), driver.simulation()->size());
+  }
+
+  // A close-up drawn by VTK: the body is smoothly shaded (many shades of its colour), the floor
+  // under it darker than the floor beside it (the shadow).
+  void closeUpRender() {
+    auto sim = meeting(40);
+    View v(640, 480);
+    CrowdScene scene(v.renderer);
+    const DisplaySkeleton skeleton = display_skeleton(*model_);
+    setup_scene(scene, *sim, skeleton, units_per_m_);
+    scene.setFramingCrowd(false);
+    Frame f;
+    f.fill(*sim, *model_, skeleton, units_per_m_);
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    const Eigen::Vector3f r0 = scene.root(0);
+    vtkCamera* camera = v.renderer->GetActiveCamera();
+    camera->SetFocalPoint(r0.x(), 0.8, r0.z());
+    camera->SetPosition(r0.x() + 1.6, 1.9, r0.z() + 2.4);
+    v.renderer->ResetCameraClippingRange();
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    v.window->Render();
+    vtkNew<vtkUnsignedCharArray> pixels;
+    QVERIFY(v.window->GetPixelData(0, 0, 639, 479, 0, pixels));
+    QImage image(640, 480, QImage::Format_RGB888);
+    const unsigned char* src = pixels->GetPointer(0);
+    for (int y = 0; y < 480; ++y)
+      memcpy(image.scanLine(479 - y), src + static_cast<size_t>(y) * 640 * 3, 640 * 3);
+    const QString kept = keep_image(image, "close_up.png");
+
+    auto to_pixel = [&](const Eigen::Vector3f& p) {
+      double world[4] = {p.x(), p.y(), p.z(), 1.0};
+      v.renderer->SetWorldPoint(world);
+      v.renderer->WorldToDisplay();
+      double d[3];
+      v.renderer->GetDisplayPoint(d);
+      return QPoint(static_cast<int>(d[0]), 479 - static_cast<int>(d[1]));
+    };
+    const Rgb want = f.colours[0];
+    std::set<QRgb> shades;
+    for (int y = 0; y < 480; ++y)
+      for (int x = 0; x < 640; ++x) {
+        const QColor c = image.pixelColor(x, y);
+        const QColor w(want[0], want[1], want[2]);
+        if (std::abs(c.hslHue() - w.hslHue()) < 12 && c.hslSaturation() > 60)
+          shades.insert(c.rgb());
+      }
+    // Smooth shading under two lights gives dozens of shades; a flat colour one or two.
+    QVERIFY2(shades.size() > 40,
+             qPrintable(
+                 QString("%1 shades of the body's colour; image %2").arg(shades.size()).arg(kept)));
+    // The floor at 0.6 of the shadow's radius around its centre against the floor at twice the
+    // radius: grey samples only (the body and the stance mark are coloured).
+    const GroundMark s = scene.shadow(0);
+    auto floor_lightness = [&](float at, int& count) {
+      double sum = 0;
+      count = 0;
+      for (int k = 0; k < 12; ++k) {
+        const float t = static_cast<float>(2 * M_PI * k / 12);
+        const QPoint q =
+            to_pixel(s.centre + at * s.radius_m * Eigen::Vector3f(std::cos(t), 0, std::sin(t)));
+        if (!image.rect().contains(q)) continue;
+        const QColor c = image.pixelColor(q);
+        if (c.hslSaturation() > 40) continue;
+        sum += c.lightness();
+        ++count;
+      }
+      return count ? sum / count : 0.0;
+    };
+    int n_in = 0, n_out = 0;
+    const double lit_in = floor_lightness(0.6f, n_in), lit_out = floor_lightness(2.0f, n_out);
+    QVERIFY2(n_in >= 3 && n_out >= 6,
+             qPrintable(QString("floor samples %1, %2; image %3").arg(n_in).arg(n_out).arg(kept)));
+    // 8 of 255: the shadow is plainly darker, not a rounding of the floor's shading.
+    QVERIFY2(
+        lit_in + 8 < lit_out,
+        qPrintable(QString("shadow %1 vs floor %2; image %3").arg(lit_in).arg(lit_out).arg(kept)));
+  }
+};
+
+QTEST_MAIN(TestBodies)
+#include "test_bodies.moc"

@@ -1,0 +1,51 @@
+// A mannequin's body as geometry: one tapered capsule per limb (a cylinder whose radius runs from
+// radius_a at one end to radius_b at the other, closed by a hemisphere of each end's radius),
+// written as vertices and normals into caller-owned arrays. Pure geometry, no VTK: CrowdScene
+// puts the vertices of all figures into one vtkPolyData; tests check the shapes directly.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace synergy {
+
+// One limb of a figure, between two of its displayed joints `a` and `b` (metres; the radii are
+// scaled by the avatar's body scale). A bone's limb runs from joint a to joint b. A limb beyond
+// a leaf (the head above the neck, a hand past the wrist) runs along the bone a->b past b, from
+// beyond_from_m to beyond_to_m (used when beyond_to_m > beyond_from_m).
+struct Limb {
+  int a = 0, b = 0;
+  float radius_a = 0.05f, radius_b = 0.05f;
+  float beyond_from_m = 0, beyond_to_m = 0;
+  bool beyond() const { return beyond_to_m > beyond_from_m; }
+};
+
+// The capsule's axis ends for `limb` of a figure whose joints are `joints`; false when they
+// coincide (a zero-length bone: the capsule is a sphere of radius_a at the first end).
+bool limb_axis(const Limb& limb, const Eigen::Vector3f* joints, Eigen::Vector3f& from,
+               Eigen::Vector3f& to);
+
+class CapsuleMesh {
+ public:
+  // `sides` around the axis, `cap_rings` rings in each hemisphere between equator and pole.
+  explicit CapsuleMesh(int sides = 8, int cap_rings = 2);
+
+  int vertices() const { return 2 + sides_ * rings(); }
+  // Triangles of one capsule: vertex indices within it, three per triangle, wound outward.
+  const std::vector<int>& triangles() const { return triangles_; }
+
+  // Writes the vertices() positions and outward unit normals (3 floats each) of the capsule of
+  // `limb`, radii times `scale`.
+  void write(const Limb& limb, const Eigen::Vector3f* joints, float scale, float* xyz,
+             float* normals) const;
+
+ private:
+  int rings() const { return 2 * cap_rings_ + 2; }
+  int sides_, cap_rings_;
+  std::vector<float> cos_, sin_;            // around the axis
+  std::vector<float> ring_cos_, ring_sin_;  // profile angle of each ring (-90 .. 90 degrees)
+  std::vector<int> ring_end_;               // 0: centred on the first end, 1: on the second
+  std::vector<int> triangles_;
+};
+
+}  // namespace synergy
