@@ -9,12 +9,18 @@
 namespace synergy {
 
 namespace {
-constexpr int kLeft = 90, kTop = 22, kRight = 70, kBottom = 8;
+constexpr int kBarGap = 10, kBarWidth = 12, kBottom = 8;
+// The row labels may take at most this share of the width (longer names are elided; hovering
+// them shows the whole).
+constexpr double kMaxLabelShare = 0.45;
+QString range_top(double limit) { return QString::number(limit, 'g', 3); }
+QString range_bottom(double limit, MatrixView::Scale scale) {
+  return scale == MatrixView::Scale::Diverging ? QString::number(-limit, 'g', 3) : QStringLiteral("0");
 }
+}  // namespace
 
 MatrixView::MatrixView(QWidget* parent) : QWidget(parent) {
-  setMouseTracking(true);
-  setMinimumSize(200, 160);
+  setMouseTracking(true);  // its minimum size is minimumSizeHint(): the labels' room
 }
 
 void MatrixView::setMatrix(const Eigen::MatrixXd& values, const QStringList& rows,
@@ -26,11 +32,44 @@ void MatrixView::setMatrix(const Eigen::MatrixXd& values, const QStringList& row
   scale_ = scale;
   limit_ = values_.size() ? values_.cwiseAbs().maxCoeff() : 1.0;
   if (!(limit_ > 0) || !std::isfinite(limit_)) limit_ = 1.0;
+  updateGeometry();  // the margins and the minimum height follow the labels
   update();
 }
 
+QFont MatrixView::rowLabelFont() const {
+  QFont f = font();
+  f.setPointSizeF(kLabelPt);
+  return f;
+}
+
+MatrixView::Margins MatrixView::margins() const {
+  const QFontMetrics label(rowLabelFont()), text(font());
+  int left = 0;
+  for (const QString& r : rows_) left = std::max(left, label.horizontalAdvance(r));
+  left = std::min(left + 8, static_cast<int>(kMaxLabelShare * width()));
+  const int numbers = std::max(text.horizontalAdvance(range_top(limit_)), text.horizontalAdvance(range_bottom(limit_, scale_)));
+  const int right = std::max(kBarGap + kBarWidth + 3 + numbers, text.horizontalAdvance(unit_)) + 6;
+  return {std::max(left, 12), text.height() + 6, right, kBottom};
+}
+
 QRect MatrixView::plotRect() const {
-  return QRect(kLeft, kTop, std::max(10, width() - kLeft - kRight), std::max(10, height() - kTop - kBottom));
+  const Margins m = margins();
+  return QRect(m.left, m.top, std::max(10, width() - m.left - m.right), std::max(10, height() - m.top - m.bottom));
+}
+
+int MatrixView::rowLabelStep() const {
+  if (values_.rows() == 0) return 1;
+  const double rh = static_cast<double>(plotRect().height()) / static_cast<double>(values_.rows());
+  return std::max(1, static_cast<int>(std::ceil(QFontMetricsF(rowLabelFont()).height() / rh - 1e-9)));
+}
+
+QSize MatrixView::minimumSizeHint() const {
+  // Room for three columns of cells and, with every min_label_step_-th row labelled, the rows'
+  // labels.
+  const Margins m = margins();
+  const int rows = static_cast<int>(values_.rows());
+  const int label_rows = (rows + min_label_step_ - 1) / min_label_step_;
+  return {m.left + m.right + 90, m.top + m.bottom + std::max(64, label_rows * QFontMetrics(rowLabelFont()).height())};
 }
 
 QPoint MatrixView::cellAt(const QPoint& p) const {
@@ -40,6 +79,21 @@ QPoint MatrixView::cellAt(const QPoint& p) const {
   const int row = static_cast<int>((p.y() - r.top()) * values_.rows() / r.height());
   if (row < 0 || row >= values_.rows() || c < 0 || c >= values_.cols()) return {-1, -1};
   return {c, row};
+}
+
+int MatrixView::rowAt(int y) const {
+  const QRect r = plotRect();
+  if (values_.rows() == 0 || y < r.top() || y >= r.bottom() + 1) return -1;
+  const int row = static_cast<int>((y - r.top()) * values_.rows() / r.height());
+  return row < values_.rows() ? row : -1;
+}
+
+QString MatrixView::describeRow(int row) const {
+  if (row < 0 || row >= values_.rows()) return {};
+  QStringList cells;
+  for (int j = 0; j < values_.cols(); ++j)
+    cells << QStringLiteral("%1 %2").arg(j < columns_.size() ? columns_[j] : QString::number(j)).arg(values_(row, j), 0, 'g', 4);
+  return QStringLiteral("%1: %2 %3").arg(row < rows_.size() ? rows_[row] : QString::number(row), cells.join(QStringLiteral(", ")), unit_);
 }
 
 QString MatrixView::describeCell(int row, int column) const {
@@ -81,19 +135,25 @@ void MatrixView::paintEvent(QPaintEvent*) {
     for (int j = 0; j < values_.cols(); ++j)
       p.fillRect(QRectF(r.left() + j * cw, r.top() + i * rh, cw + 0.5, rh + 0.5), colour(values_(i, j)));
   p.setPen(palette().text().color());
-  QFont small = font();
-  small.setPointSizeF(std::max(5.0, std::min(9.0, rh * 0.75)));
-  p.setFont(small);
-  const int step = std::max(1, static_cast<int>(std::ceil(9.0 / rh)));
-  for (int i = 0; i < values_.rows(); i += step)
-    p.drawText(QRectF(0, r.top() + i * rh, kLeft - 4, rh), Qt::AlignRight | Qt::AlignVCenter,
-               i < rows_.size() ? rows_[i] : QString::number(i));
+  const QFont label_font = rowLabelFont();
+  p.setFont(label_font);
+  const QFontMetricsF label(label_font);
+  const int step = rowLabelStep();
+  for (int i = 0; i < values_.rows(); i += step) {
+    // Centred on its row, as high as a line of text (rows lower than that are labelled every
+    // step-th, so the text has the room of `step` rows).
+    const double centre = r.top() + (i + 0.5) * rh;
+    const QString name = i < rows_.size() ? rows_[i] : QString::number(i);
+    p.drawText(QRectF(0, centre - label.height() / 2, r.left() - 4, label.height()), Qt::AlignRight | Qt::AlignVCenter,
+               label.elidedText(name, Qt::ElideMiddle, r.left() - 4));
+    if (step > 1) p.drawLine(QPointF(r.left() - 3, centre), QPointF(r.left() - 1, centre));  // which row it names
+  }
   p.setFont(font());
   for (int j = 0; j < values_.cols(); ++j)
-    p.drawText(QRectF(r.left() + j * cw, 0, cw, kTop), Qt::AlignCenter,
+    p.drawText(QRectF(r.left() + j * cw, 0, cw, r.top()), Qt::AlignCenter,
                j < columns_.size() ? columns_[j] : QString::number(j));
   // Colour bar with its range.
-  const QRect bar(r.right() + 12, r.top(), 14, r.height());
+  const QRect bar(r.right() + kBarGap, r.top(), kBarWidth, r.height());
   for (int y = 0; y < bar.height(); ++y) {
     const double t = 1.0 - static_cast<double>(y) / bar.height();
     const double v = scale_ == Scale::Diverging ? (2 * t - 1) * limit_ : t * limit_;
@@ -102,19 +162,22 @@ void MatrixView::paintEvent(QPaintEvent*) {
   }
   p.setPen(palette().text().color());
   p.drawRect(bar);
-  const QString top = QString::number(limit_, 'g', 3);
-  const QString bottom = scale_ == Scale::Diverging ? QString::number(-limit_, 'g', 3) : QStringLiteral("0");
-  p.drawText(QPoint(bar.right() + 3, bar.top() + 10), top);
-  p.drawText(QPoint(bar.right() + 3, bar.bottom()), bottom);
-  p.drawText(QRect(bar.left() - 4, 0, kRight, kTop), Qt::AlignLeft | Qt::AlignVCenter, unit_);
+  const QFontMetrics text(font());
+  p.drawText(QPoint(bar.right() + 3, bar.top() + text.ascent()), range_top(limit_));
+  p.drawText(QPoint(bar.right() + 3, bar.bottom()), range_bottom(limit_, scale_));
+  // The unit over the bar, ending at the right edge (the margin is as wide as it).
+  p.drawText(QRect(r.right() + 1, 0, width() - r.right() - 3, r.top()), Qt::AlignRight | Qt::AlignVCenter, unit_);
 }
 
 bool MatrixView::event(QEvent* e) {
   if (e->type() == QEvent::ToolTip) {
     auto* help = static_cast<QHelpEvent*>(e);
     const QPoint cell = cellAt(help->pos());
+    const int row = help->pos().x() < plotRect().left() ? rowAt(help->pos().y()) : -1;
     if (cell.x() >= 0)
       QToolTip::showText(help->globalPos(), describeCell(cell.y(), cell.x()), this);
+    else if (row >= 0)
+      QToolTip::showText(help->globalPos(), describeRow(row), this);
     else
       QToolTip::hideText();
     return true;

@@ -34,9 +34,11 @@ PlotPanel::PlotPanel(const QString& title, QWidget* parent) : QWidget(parent) {
 
 QString PlotPanel::title() const { return objectName(); }
 
-void PlotPanel::setCanvas(QWidget* canvas) {
+void PlotPanel::setCanvas(QWidget* canvas) { setCanvas(canvas, canvas); }
+
+void PlotPanel::setCanvas(QWidget* canvas, QWidget* shown) {
   canvas_ = canvas;
-  static_cast<QVBoxLayout*>(layout())->addWidget(canvas, 1);
+  static_cast<QVBoxLayout*>(layout())->addWidget(shown, 1);
 }
 
 bool PlotPanel::exportTo(const QString& path, QString* error) const {

@@ -33,6 +33,8 @@ class PlotPanel : public QWidget {
 
  protected:
   void setCanvas(QWidget* canvas);
+  // `canvas` is drawn into files, `shown` (holding it, e.g. a scroll area) goes into the panel.
+  void setCanvas(QWidget* canvas, QWidget* shown);
   QHBoxLayout* controls() const { return controls_; }
 
  private:

@@ -6,8 +6,10 @@
 #include <QCheckBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QScrollArea>
 #include <QSplitter>
 #include <QTextStream>
+#include <QVBoxLayout>
 #include <QtCharts/QChart>
 #include <QtCharts/QLegend>
 #include <QtCharts/QLegendMarker>
@@ -59,6 +61,17 @@ void set_axes(QChart* chart, const QString& x_title, double x0, double x1, const
   }
 }
 
+// A heat map of every signal scrolls within its tab when the tab is lower than its minimum
+// height (every second row labelled), so the other tabs keep the dock's height.
+QScrollArea* scrolling_matrix(MatrixView* matrix, QWidget* parent) {
+  auto* area = new QScrollArea(parent);
+  area->setWidget(matrix);
+  area->setWidgetResizable(true);
+  area->setFrameShape(QFrame::NoFrame);
+  area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  return area;
+}
+
 QStringList signal_labels(const Model& m) {
   QStringList out;
   for (const std::string& s : m.signal_names) out << QString::fromStdString(s);
@@ -95,8 +108,18 @@ SourcesPanel::SourcesPanel(QWidget* parent) : PlotPanel(tr("Sources"), parent) {
   signal_ = new QComboBox(this);
   signal_->setToolTip(tr("Show every source shifted by this signal's delays, s_j(t - tau_ij)"));
   controls()->addWidget(signal_);
-  view_ = make_chart_view(this);
-  setCanvas(view_);
+  auto* canvas = new QWidget(this);
+  auto* column = new QVBoxLayout(canvas);
+  column->setContentsMargins(0, 0, 0, 0);
+  view_ = make_chart_view(canvas);
+  caption_ = new QLabel(canvas);
+  caption_->setWordWrap(true);
+  caption_->setAutoFillBackground(true);  // drawn into exported images too
+  caption_->setContentsMargins(6, 0, 6, 4);
+  caption_->hide();
+  column->addWidget(view_, 1);
+  column->addWidget(caption_);
+  setCanvas(canvas);
   connect(signal_, &QComboBox::currentIndexChanged, this, [this] { rebuild(); });
 }
 
@@ -114,11 +137,13 @@ void SourcesPanel::setSignal(int signal) { signal_->setCurrentIndex(signal + 1);
 void SourcesPanel::rebuild() {
   QChart* chart = view_->chart();
   chart->removeAllSeries();
+  caption_->hide();
   if (!data_.model) return;
   const Model& m = *data_.model;
   const int n = m.sample_count();
   const int signal = signal_->currentIndex() - 1;
   double lo = 0, hi = 0;
+  QStringList shifts;
   for (int j = 0; j < m.source_count(); ++j) {
     auto* s = new QLineSeries;
     s->setName(QStringLiteral("s%1").arg(j + 1));
@@ -130,13 +155,26 @@ void SourcesPanel::rebuild() {
     if (signal >= 0 && signal < m.signal_count()) {
       const Eigen::VectorXd d = delayed(m.sources.col(j), m.delays(signal, j));
       auto* ds = new QLineSeries;
-      ds->setName(QStringLiteral("s%1(t - %2)").arg(j + 1).arg(m.delays(signal, j), 0, 'f', 3));
+      const double tau = m.delays(signal, j);
+      // s(t - tau): a negative delay reads as t + |tau|, not "t - -0.1".
+      const QString shifted = QStringLiteral("s%1(t %2 %3)")
+                                  .arg(j + 1)
+                                  .arg(tau < 0 ? QStringLiteral("+") : QStringLiteral("−"))
+                                  .arg(std::abs(tau), 0, 'f', 3);
+      ds->setName(shifted);
       QPen pen(source_colour(j), 1.5, Qt::DashLine);
       ds->setPen(pen);
       for (int t = 0; t <= n; ++t) ds->append(static_cast<double>(t) / n, d(t % n));
       chart->addSeries(ds);
+      chart->legend()->markers(ds).first()->setVisible(false);
+      shifts << QStringLiteral("<span style=\"color:%1\">%2</span>").arg(source_colour(j).name(), shifted.toHtmlEscaped());
     }
   }
+  caption_->setVisible(!shifts.isEmpty());
+  if (!shifts.isEmpty())
+    caption_->setText(tr("Dashed, delayed for %1 (cycles): %2")
+                          .arg(QString::fromStdString(m.signal_names[static_cast<size_t>(signal)]).toHtmlEscaped(),
+                               shifts.join(QStringLiteral(", "))));
   set_axes(chart, tr("phase of the gait cycle"), 0, 1, tr("source (unit RMS)"), lo, hi);
 }
 
@@ -169,7 +207,7 @@ QString SourcesPanel::csv() const {
 
 DelaysPanel::DelaysPanel(QWidget* parent) : PlotPanel(tr("Delays"), parent) {
   matrix_ = new MatrixView(this);
-  setCanvas(matrix_);
+  setCanvas(matrix_, scrolling_matrix(matrix_, this));
 }
 
 void DelaysPanel::setModel(const ModelData& data) {
@@ -188,10 +226,11 @@ QString DelaysPanel::csv() const { return matrix_csv(matrix_); }
 WeightsPanel::WeightsPanel(QWidget* parent) : PlotPanel(tr("Weights"), parent) {
   style_ = new QComboBox(this);
   controls()->addWidget(style_);
-  difference_ = new QCheckBox(tr("difference to neutral"), this);
+  difference_ = new QCheckBox(tr("− neutral"), this);
+  difference_->setToolTip(tr("Show the difference to the neutral style's weights"));
   controls()->addWidget(difference_);
   matrix_ = new MatrixView(this);
-  setCanvas(matrix_);
+  setCanvas(matrix_, scrolling_matrix(matrix_, this));
   connect(style_, &QComboBox::currentIndexChanged, this, [this] { rebuild(); });
   connect(difference_, &QCheckBox::toggled, this, [this] { rebuild(); });
 }
@@ -308,15 +347,29 @@ SvrPanel::SvrPanel(QWidget* parent) : PlotPanel(tr("SVR fit"), parent) {
   source_ = new QComboBox(this);
   controls()->addWidget(signal_);
   controls()->addWidget(source_);
-  auto* split = new QSplitter(Qt::Vertical, this);
+  // The fit's caption above the chart (a chart title is elided to the chart's width), the chart
+  // with the larger share, and the residuals of the 64 maps labelled every few rows (hover one
+  // for its name and values).
+  auto* canvas = new QWidget(this);
+  auto* column = new QVBoxLayout(canvas);
+  column->setContentsMargins(0, 0, 0, 0);
+  caption_ = new QLabel(canvas);
+  caption_->setWordWrap(true);
+  caption_->setAutoFillBackground(true);
+  caption_->setContentsMargins(6, 2, 6, 0);
+  auto* split = new QSplitter(Qt::Vertical, canvas);
   view_ = make_chart_view(split);
+  view_->setMinimumHeight(220);  // room for the axes' titles and tick labels, whole
   residuals_ = new MatrixView(split);
   residuals_->setToolTip(tr("Residual RMS of every map, relative to its source's standard deviation"));
+  residuals_->setMinimumLabelStep(16);
   split->addWidget(view_);
   split->addWidget(residuals_);
-  split->setStretchFactor(0, 1);
-  split->setStretchFactor(1, 1);
-  setCanvas(split);
+  split->setStretchFactor(0, 3);
+  split->setStretchFactor(1, 2);
+  column->addWidget(caption_);
+  column->addWidget(split, 1);
+  setCanvas(canvas);
   connect(signal_, &QComboBox::currentIndexChanged, this, [this] { rebuild(); });
   connect(source_, &QComboBox::currentIndexChanged, this, [this] { rebuild(); });
 }
@@ -355,14 +408,14 @@ void SvrPanel::rebuild() {
   chart->removeAllSeries();
   const int i = signal_->currentIndex(), j = source_->currentIndex();
   if (!data_.model || !data_.maps || i < 0 || j < 0 || j >= static_cast<int>(data_.maps->size())) {
-    chart->setTitle(data_.model ? tr("maps not trained yet") : QString());
+    caption_->setText(data_.model ? tr("maps not trained yet") : QString());
     return;
   }
   const PhaseMaps& maps = (*data_.maps)[static_cast<size_t>(j)];
   const Eigen::MatrixXd target = maps.targets(), predicted = maps.predictions();
   const int n = maps.cycle_samples();
   auto* t = new QLineSeries;
-  t->setName(tr("target s%1(t - tau)").arg(j + 1));
+  t->setName(tr("target s%1(t − τ)").arg(j + 1));
   t->setPen(QPen(source_colour(j), 2));
   auto* p = new QScatterSeries;
   p->setName(tr("SVR prediction"));
@@ -372,11 +425,11 @@ void SvrPanel::rebuild() {
   for (int l = 0; l < n; ++l) p->append(static_cast<double>(l) / n, predicted(l, i));
   chart->addSeries(t);
   chart->addSeries(p);
-  chart->setTitle(tr("%1, source %2: residual %3 %")
+  caption_->setText(tr("%1, source %2: residual %3 %")
                       .arg(signal_->currentText())
                       .arg(j + 1)
                       .arg(100 * maps.residual_rms()(i), 0, 'f', 2));
-  set_axes(chart, tr("phase of the oscillator cycle"), 0, 1, tr("delayed source"),
+  set_axes(chart, tr("oscillator phase (cycles)"), 0, 1, tr("delayed source"),
            std::min(target.col(i).minCoeff(), predicted.col(i).minCoeff()),
            std::max(target.col(i).maxCoeff(), predicted.col(i).maxCoeff()));
 }

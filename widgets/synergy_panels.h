@@ -14,6 +14,7 @@
 #include "render/model_data.h"
 
 class QCheckBox;
+class QLabel;
 
 namespace synergy {
 
@@ -25,12 +26,15 @@ class SourcesPanel : public PlotPanel {
   void setSignal(int signal);  // -1: sources only
   QString csv() const override;
   QChart* chart() const { return view_->chart(); }
+  // The delayed copies' delays, under the chart (their legend entries would not fit in one row).
+  QLabel* delaysCaption() const { return caption_; }
 
  private:
   void rebuild();
   ModelData data_;
   QComboBox* signal_;
   QChartView* view_;
+  QLabel* caption_;
 };
 
 class DelaysPanel : public PlotPanel {
@@ -85,12 +89,14 @@ class SvrPanel : public PlotPanel {
   QString csv() const override;
   QChart* chart() const { return view_->chart(); }
   MatrixView* residuals() const { return residuals_; }
+  QLabel* caption() const { return caption_; }  // the signal and source shown, and the fit's residual
 
  private:
   void rebuild();
   ModelData data_;
   QComboBox* signal_;
   QComboBox* source_;
+  QLabel* caption_;
   QChartView* view_;
   MatrixView* residuals_;
 };

@@ -12,6 +12,7 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QSurfaceFormat>
+#include <QTableWidget>
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QtCharts/QChart>
@@ -38,6 +39,12 @@
 #include "synergy_panels.h"
 #include "test_support.h"
 #include "vtk_view.h"
+#include "matrix_view.h"
+#include <QLabel>
+#include <QDockWidget>
+#include <QScrollArea>
+#include <QScrollBar>
+#include <QtCharts/QAbstractAxis>
 
 using namespace synergy;
 
@@ -233,6 +240,171 @@ class TestStudio : public QObject {
     QVERIFY(!c->lockStep()->toolTip().isEmpty());
   }
 
+  // The Controls' Navigation box: the scenario's mode by default; choosing the planner restarts
+  // the scene in planner mode, which walks as a Simulation with that mode does (and not as the
+  // heading dynamics do); Reset and a new avatar count keep it, a different scenario starts in
+  // its own (docs/gui.md, "What a restart keeps").
+  void navigationToggleRunsThePlanner() {
+    StudioWindow w(test_options("circle-swap"));
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY2(w.waitUntilReady(60000), qPrintable(w.lastMessage()));
+    SceneDriver* d = w.driver();
+    d->pause();
+    ControlPanel* c = w.controls();
+    QVERIFY(!d->scenario().navigation);  // circle-swap leaves it to NavigationParams: heading
+    QCOMPARE(d->simulation()->navigation(), Navigation::heading);
+    QCOMPARE(c->navigation()->currentData().toString(), QString("heading"));
+    d->advance(1.0);
+    const int planner = c->navigation()->findData(QStringLiteral("planner"));
+    QVERIFY(planner >= 0);
+    c->navigation()->setCurrentIndex(planner);
+    Q_EMIT c->navigation()->activated(planner);  // as a user's choice does
+    QCOMPARE(d->simulation()->navigation(), Navigation::planner);
+    QCOMPARE(d->simulation()->time_s(), 0.0);  // restarted
+    QVERIFY(!d->playing());                     // paused before, paused after
+    d->advance(4.0);
+    const Simulation* sim = d->simulation();
+    const int steps = static_cast<int>(std::lround(sim->time_s() / sim->dt_s()));
+    // The same scenario run directly in each mode, the same number of steps.
+    const ModelData& data = w.modelData();
+    SimulationOptions o;
+    o.units_per_m = d->unitsPerMetre();
+    o.navigation.mode = Navigation::planner;
+    Simulation by_planner(*data.model, d->scenario(), *data.maps, o);
+    o.navigation.mode = Navigation::heading;
+    Simulation by_heading(*data.model, d->scenario(), *data.maps, o);
+    for (int k = 0; k < steps; ++k) {
+      by_planner.step(2);
+      by_heading.step(2);
+    }
+    double off_planner = 0, off_heading = 0;
+    for (int a = 0; a < sim->size(); ++a) {
+      off_planner = std::max(off_planner, (sim->root_m(a) - by_planner.root_m(a)).norm());
+      off_heading = std::max(off_heading, (sim->root_m(a) - by_heading.root_m(a)).norm());
+    }
+    qInfo("after %.2f s the scene's roots are at most %.3g m from the planner's, %.3g m from the heading dynamics'",
+          sim->time_s(), off_planner, off_heading);
+    // The same steps from the same start: only the order of floating-point sums between the
+    // threads could differ, far below a millimetre.
+    QVERIFY2(off_planner < 1e-6, qPrintable(QString::number(off_planner)));
+    QVERIFY2(off_heading > 0.01, qPrintable(QString::number(off_heading)));  // the two modes walk apart
+    // Reset and a new avatar count keep the user's mode.
+    d->reset();
+    QCOMPARE(d->simulation()->navigation(), Navigation::planner);
+    const int n = d->simulation()->size() + 4;
+    Q_EMIT c->avatarCountChosen(n);
+    QCOMPARE(d->simulation()->size(), n);
+    QCOMPARE(d->simulation()->navigation(), Navigation::planner);
+    QCOMPARE(c->navigation()->currentData().toString(), QString("planner"));
+    // A different scenario starts in its own mode, and the box shows it.
+    QVERIFY(w.openScenario(QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/plaza.json")));
+    QCOMPARE(d->simulation()->navigation(), Navigation::heading);
+    QCOMPARE(c->navigation()->currentData().toString(), QString("heading"));
+    // A scenario that asks for the planner starts in it.
+    Scenario planned = d->scenario();
+    planned.navigation = Navigation::planner;
+    d->start(data, planned);
+    QCOMPARE(c->navigation()->currentData().toString(), QString("planner"));
+    const int heading = c->navigation()->findData(QStringLiteral("heading"));
+    c->navigation()->setCurrentIndex(heading);
+    Q_EMIT c->navigation()->activated(heading);
+    QCOMPARE(d->simulation()->navigation(), Navigation::heading);
+  }
+
+  void inspectionTabsAreLegible_data() {
+    QTest::addColumn<int>("width");
+    QTest::addColumn<int>("height");
+    QTest::addRow("1024x700") << 1024 << 700;  // a laptop window
+    QTest::addRow("1280x800") << 1280 << 800;  // the default
+  }
+
+  // Every inspection tab at the window's default layout: axis titles as long as their text
+  // (QtCharts elides a title to its axis's length), every row label whole, the Delays and
+  // Weights heat maps label at least every second row in a readable font, the units whole.
+  // Each tab is saved in test_studio_images/ for a person to look at.
+  void inspectionTabsAreLegible() {
+    QFETCH(int, width);
+    QFETCH(int, height);
+    StudioWindow w(test_options("meeting-emotions"));
+    w.resize(width, height);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY2(w.waitUntilReady(60000), qPrintable(w.lastMessage()));
+    w.driver()->pause();
+    auto* tabs = w.findChild<QTabWidget*>(QStringLiteral("inspection"));
+    QVERIFY(tabs);
+    w.sources()->setSignal(10);  // with the delayed copies
+    w.weights()->setDifference(true);
+    const auto axes_fit = [](QChart* chart, const QString& what) {
+      const QRectF area = chart->plotArea();
+      for (QAbstractAxis* axis : chart->axes()) {
+        const double room = axis->orientation() == Qt::Horizontal ? area.width() : area.height();
+        const double needed = QFontMetricsF(axis->titleFont()).horizontalAdvance(axis->titleText());
+        QVERIFY2(needed <= room, qPrintable(QString("%1: axis title \"%2\" needs %3 px, its axis is %4 px")
+                                                .arg(what, axis->titleText()).arg(needed).arg(room)));
+      }
+    };
+    const auto labels_fit = [](const MatrixView* m, const QString& what, int most_step) {
+      const QFontMetricsF fm(m->rowLabelFont());
+      QVERIFY(m->rowLabelFont().pointSizeF() >= 8);  // readable on a laptop screen
+      for (const QString& row : m->rowLabels())
+        QVERIFY2(fm.horizontalAdvance(row) <= m->plotRect().left() - 4,
+                 qPrintable(QString("%1: row label %2 wider than its margin").arg(what, row)));
+      const double unit = QFontMetricsF(m->font()).horizontalAdvance(m->unit());
+      QVERIFY2(unit <= m->width() - m->plotRect().right() - 3,
+               qPrintable(QString("%1: unit \"%2\" cut").arg(what, m->unit())));
+      // and the whole map, colour bar and unit included, within the dock's view
+      const auto* dock_area = qobject_cast<const QScrollArea*>(m->window()->findChild<QDockWidget*>("synergies")->widget());
+      QVERIFY(dock_area);
+      QVERIFY2(m->mapTo(dock_area->viewport(), QPoint(m->width(), 0)).x() <= dock_area->viewport()->width(),
+               qPrintable(QString("%1: its right edge is scrolled out of the dock").arg(what)));
+      QVERIFY2(m->rowLabelStep() <= most_step,
+               qPrintable(QString("%1: every %2th row labelled").arg(what).arg(m->rowLabelStep())));
+    };
+    for (int t = 0; t < tabs->count(); ++t) {
+      tabs->setCurrentIndex(t);
+      qInfo("%s: needs %d x %d", qPrintable(tabs->tabText(t)), tabs->widget(t)->minimumSizeHint().width(),
+            tabs->widget(t)->minimumSizeHint().height());
+      QTest::qWait(50);  // layout and paint
+      keep_image(w.grab().toImage(), QStringLiteral("tab-%1-%2x%3.png").arg(tabs->tabText(t).replace(' ', '-')).arg(width).arg(height));
+    }
+    // The Controls fit their dock's width: no row cut off on the right (Reset, the sliders'
+    // values, the second style box), so no sideways scrolling.
+    auto* controls_area = qobject_cast<QScrollArea*>(w.controls()->parentWidget()->parentWidget());
+    QVERIFY(controls_area);
+    QVERIFY2(controls_area->horizontalScrollBar()->maximum() == 0,
+             qPrintable(QString("the Controls need %1 px, their dock shows %2")
+                            .arg(w.controls()->minimumSizeHint().width())
+                            .arg(controls_area->viewport()->width())));
+    for (const QWidget* child : w.controls()->findChildren<QWidget*>()) {
+      if (!child->isVisible()) continue;
+      const QRect box(child->mapTo(w.controls(), QPoint(0, 0)), child->size());
+      QVERIFY2(box.right() < controls_area->viewport()->width(),
+               qPrintable(QString("%1 \"%2\" ends at %3 px, the dock shows %4")
+                              .arg(child->metaObject()->className(), child->objectName())
+                              .arg(box.right())
+                              .arg(controls_area->viewport()->width())));
+    }
+    tabs->setCurrentWidget(w.svr());
+    QTest::qWait(50);
+    axes_fit(w.svr()->chart(), "SVR fit");
+    labels_fit(w.svr()->residuals(), "SVR residuals", 16);
+    tabs->setCurrentWidget(w.delays());
+    QTest::qWait(50);
+    labels_fit(w.delays()->matrix(), "Delays", 2);
+    tabs->setCurrentWidget(w.weights());
+    QTest::qWait(50);
+    labels_fit(w.weights()->matrix(), "Weights", 2);
+    tabs->setCurrentWidget(w.sources());
+    QTest::qWait(50);
+    axes_fit(w.sources()->chart(), "Sources");
+    QVERIFY(w.sources()->delaysCaption()->isVisible());
+    tabs->setCurrentWidget(w.vaf());
+    QTest::qWait(50);
+    axes_fit(w.vaf()->chart(), "VAF");
+  }
+
   void emotionControlsMorphTheSelectedAvatar() {
     StudioWindow w(test_options("lockstep-crowd"));
     w.show();
@@ -303,7 +475,10 @@ class TestStudio : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(w.sceneReady(), 30000);
     // A clip beside the model's reconstruction of its style.
     w.resize(1400, 900);
-    w.findChild<QTabWidget*>("inspection")->setCurrentWidget(w.data());
+    auto* tabs = w.findChild<QTabWidget*>("inspection");
+    for (int t = 0; t < tabs->count(); ++t)
+      if (tabs->widget(t)->isAncestorOf(w.data())) tabs->setCurrentIndex(t);
+    QVERIFY(w.data()->isVisible());
     w.data()->preview(0);
     ClipPreview* preview = w.data()->clipPreview();
     QVERIFY(preview->showing());
@@ -316,6 +491,70 @@ class TestStudio : public QObject {
     QVERIFY(preview->fit().vaf >= preview->comparison().vaf - 1e-12);
     keep_image(preview->view()->grabFramebuffer(), "test_studio_clip_preview.png");
     keep_image(w.data()->grab().toImage(), "test_studio_data_panel.png");
+  }
+
+  void learnSkipsTheUnusableClipAndSaysSo() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    StudioWindow w(test_options());
+    QVERIFY(w.waitUntilReady(60000));
+    const QString bandai = QString::fromStdString(test::bandai_dir()) + "/";
+    w.data()->addFiles({bandai + "dataset-1_walk-back_normal_001.bvh", bandai + "dataset-1_walk_normal_001.bvh",
+                        bandai + "dataset-1_walk_sad_001.bvh"});
+    w.data()->setSourceCount(2);
+    QSignalSpy learned(w.data(), &DataPanel::learned), messages(w.data(), &DataPanel::message);
+    w.data()->learn();
+    QTRY_COMPARE_WITH_TIMEOUT(learned.size(), 1, 120000);
+    QStringList said;
+    for (const auto& m : messages) said << m[0].toString();
+    QCOMPARE(said, QStringList{"Skipped dataset-1_walk-back_normal_001.bvh: no accepted gait cycle to learn from (no "
+                               "complete cycle: 1 touch-down(s) of the left foot)"});
+    const auto m = learned[0][0].value<std::shared_ptr<const Model>>();
+    QCOMPARE(m->inputs.size(), size_t(2));  // the clips used
+    QCOMPARE(m->styles.size(), size_t(2));
+  }
+
+  void addToModelFitsNewStylesOnTheOpenModel() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    StudioWindow w(test_options());
+    QVERIFY(w.waitUntilReady(60000));
+    const auto before = w.modelData().model;
+    const QString bandai = QString::fromStdString(test::bandai_dir()) + "/";
+    // A sideways walk under a label of its own, the one-step clip of the data README (no cycle:
+    // skipped), and another neutral walk, which replaces the model's "normal".
+    w.data()->addFiles({bandai + "dataset-1_walk-left_happy_001.bvh", bandai + "dataset-1_walk-back_normal_001.bvh",
+                        bandai + "dataset-2_walk_normal_002.bvh"});
+    auto* table = w.data()->findChild<QTableWidget*>();
+    QVERIFY(table && table->rowCount() == 3);
+    table->item(0, 1)->setText("sideways-test");
+    QCOMPARE(table->item(2, 1)->text(), QString("normal"));
+    QSignalSpy added(w.data(), &DataPanel::added), messages(w.data(), &DataPanel::message);
+    w.data()->addToModel();
+    QVERIFY(w.data()->learning());
+    // added() comes from the watcher's finished signal, through the event loop: after
+    // learning() turned false.
+    QTRY_COMPARE_WITH_TIMEOUT(added.size(), 1, 120000);
+    QVERIFY(!w.data()->learning());
+    QCOMPARE(added[0][1].toInt(), 2);
+    QStringList said;
+    for (const auto& m : messages) said << m[0].toString();
+    const QString all = said.join('\n');
+    QVERIFY2(all.contains("Skipped dataset-1_walk-back_normal_001.bvh: no accepted gait cycle to learn from"), qPrintable(all));
+    QVERIFY2(all.contains("Style normal replaced by the fit of its new clips: VAF 0.9"), qPrintable(all));
+    QVERIFY2(QRegularExpression("Style sideways-test added: VAF 0\\.9[0-9]{3}").match(all).hasMatch(), qPrintable(all));
+    // The scene runs the new model: its sources and delays, one style more, in the style boxes.
+    QTRY_VERIFY_WITH_TIMEOUT(w.modelData().model != before && w.sceneReady(), 60000);
+    const Model& m = *w.modelData().model;
+    QVERIFY(m.sources == before->sources && m.delays == before->delays);
+    QCOMPARE(m.styles.size(), before->styles.size() + 1);
+    QCOMPARE(m.styles[static_cast<size_t>(m.find_style("normal"))].files,
+             (std::vector<std::string>{"dataset-2_walk_normal_002.bvh"}));
+    QCOMPARE(m.inputs.size(), before->inputs.size() + 2);
+    QVERIFY(w.controls()->styleTo()->findText("sideways-test") >= 0);
+    w.driver()->setStyles("normal", "sideways-test", -1);
+    QCOMPARE(w.driver()->simulation()->style_to(0), std::string("sideways-test"));
+    const double t0 = w.driver()->simulation()->time_s();
+    w.driver()->advance(1.0);
+    QVERIFY(w.driver()->simulation()->time_s() > t0);
   }
 
   void cancelledLearningLeavesTheModel() {
