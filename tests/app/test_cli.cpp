@@ -216,11 +216,117 @@ class TestCli : public QObject {
 
     Run x = run_synergy({"export-csv", model, dir + "/csv"});
     QCOMPARE(x.code, 0);
-    for (const char* f : {"sources.csv", "delays.csv", "weights.csv", "means.csv", "styles.csv"})
+    for (const char* f : {"sources.csv", "delays.csv", "weights.csv", "means.csv", "styles.csv", "skeleton.csv",
+                          "signals.csv", "README.txt"})
       QVERIFY2(QFile::exists(dir + "/csv/" + f), f);
-    QFile w(dir + "/csv/weights.csv");
-    QVERIFY(w.open(QIODevice::ReadOnly));
-    QCOMPARE(w.readAll().count('\n'), 1 + 4 * 64);  // header + styles x signals
+    const auto read = [&](const char* f) {
+      QFile file(dir + "/csv/" + f);
+      return file.open(QIODevice::ReadOnly) ? QString::fromUtf8(file.readAll()) : QString();
+    };
+    QCOMPARE(read("weights.csv").count('\n'), 1 + 4 * 64);  // header + styles x signals
+    // The motion can be rebuilt from the files: the skeleton (22 Bandai joints), every signal's
+    // joint and reference rotation, each style's speed and hip height, and the units named.
+    QCOMPARE(read("skeleton.csv").count('\n'), 1 + 22);
+    QCOMPARE(read("signals.csv").count('\n'), 1 + 64);
+    QVERIFY(read("signals.csv").contains("\"Hips.height\",pelvis_height,\"Hips\""));
+    QVERIFY(read("styles.csv").startsWith("style,frequency_hz,vaf,turn_deg_per_cycle,files,speed,hip_height,travel_deg\n"));
+    QVERIFY(read("README.txt").contains("Lengths are in centimetres"));
+    QVERIFY(read("README.txt").contains("q = q_ref exp(v)"));
+  }
+
+  void learnSkipsUnusableClipsAndAddsStylesOnto() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    QTemporaryDir temp;
+    QVERIFY(temp.isValid());
+    const QString dir = temp.path(), bandai = QString::fromStdString(synergy::test::bandai_dir()) + "/";
+    const QString one_step = bandai + "dataset-1_walk-back_normal_001.bvh";  // no complete cycle (data README)
+    QStringList forward;
+    for (const char* s : {"normal", "sad", "happy", "angry"}) forward << bandai + "dataset-1_walk_" + s + "_001.bvh";
+    // Learning goes on without the unusable clip, and says which and why.
+    const QString model = dir + "/forward.synergy.json";
+    Run l = run_synergy(QStringList{"learn", "--json", "--restarts", "1", "-o", model} + forward + QStringList{one_step});
+    QCOMPARE(l.code, 0);
+    QVERIFY2(l.err.contains("synergy learn: skipped " + one_step + ": no accepted gait cycle to learn from"), qPrintable(l.err));
+    const QJsonObject o = QJsonDocument::fromJson(l.out.toUtf8()).object();
+    QCOMPARE(o["styles"].toArray().size(), 4);
+    const QJsonArray skipped = o["skipped"].toArray(), clips = o["clips"].toArray();
+    QCOMPARE(skipped.size(), 1);
+    QCOMPARE(skipped[0].toObject()["file"].toString(), QString("dataset-1_walk-back_normal_001.bvh"));
+    QCOMPARE(clips.size(), 5);
+    for (int k = 0; k < 4; ++k) {
+      const QJsonObject c = clips[k].toObject();
+      QVERIFY(c["used"].toBool());
+      QVERIFY(c["cycles_accepted"].toInt() > 0 && c["cycles_accepted"].toInt() <= c["cycles_found"].toInt());
+    }
+    QVERIFY(!clips[4].toObject()["used"].toBool());
+    Run strict = run_synergy(QStringList{"learn", "--strict", "--restarts", "1", "-o", dir + "/x.json", one_step} + forward);
+    QCOMPARE(strict.code, 1);
+    // The error is the last line (progress lines come before it).
+    QCOMPARE(strict.err.trimmed().split('\n').last(), "synergy learn: " + one_step + ": no accepted gait cycle to learn from");
+    QVERIFY(!QFile::exists(dir + "/x.json"));
+
+    // Sideways walks onto the forward model's sources and delays.
+    auto bytes = [](const QString& path) {
+      QFile f(path);
+      return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+    };
+    const QByteArray before = bytes(model);
+    const QString onto = dir + "/with-sideways.synergy.json";
+    const QStringList sideways{bandai + "dataset-1_walk-left_normal_001.bvh", bandai + "dataset-1_walk-right_normal_001.bvh",
+                               bandai + "dataset-1_walk-left_happy_001.bvh"};
+    Run a = run_synergy(QStringList{"learn", "--onto", model, "--json", "-o", onto} + sideways);
+    QCOMPARE(a.code, 0);
+    QCOMPARE(bytes(model), before);  // the input model is left as it was
+    const QJsonObject j = QJsonDocument::fromJson(a.out.toUtf8()).object();
+    QCOMPARE(j["model_styles"].toInt(), 7);
+    const QJsonArray styles = j["styles"].toArray();
+    QCOMPARE(styles.size(), 3);
+    const char* names[] = {"left", "right", "left-happy"};
+    for (int k = 0; k < 3; ++k) {
+      const QJsonObject st = styles[k].toObject();
+      QCOMPARE(st["name"].toString(), QString(names[k]));
+      QVERIFY(!st["replaced"].toBool());
+      // Measured 0.972, 0.974, 0.943 on 3 sources of these four forward styles (--restarts 1).
+      // 0.90 is the synthesis VAF the sideways clips must reach (issue 25's targets): the
+      // synthesis cannot do better than the model's fit, so a fit below it would already fail.
+      QVERIFY2(st["vaf"].toDouble() >= 0.90, qPrintable(st["name"].toString() + ": " + QString::number(st["vaf"].toDouble())));
+      qInfo("%s onto the forward sources: VAF %.4f", names[k], st["vaf"].toDouble());
+    }
+    const QJsonObject saved = QJsonDocument::fromJson(bytes(onto)).object();
+    QCOMPARE(saved["styles"].toArray().size(), 7);
+    QCOMPARE(saved["provenance"].toObject()["inputs"].toArray().size(), 7);  // 4 + the 3 new files
+    QCOMPARE(saved["sources"], QJsonDocument::fromJson(before).object()["sources"]);
+
+    // A style the model has: an error unless --replace, which says so.
+    Run again = run_synergy({"learn", "--onto", onto, "-o", dir + "/y.json", sideways[0]});
+    QCOMPARE(again.code, 1);
+    QVERIFY2(again.err.contains(onto + ": style \"left\" is already in the model (learned from "
+                                       "dataset-1_walk-left_normal_001.bvh): give the new clips another label, or replace "
+                                       "it with --replace"),
+             qPrintable(again.err));
+    QVERIFY(!QFile::exists(dir + "/y.json"));
+    Run replace = run_synergy({"learn", "--onto", onto, "--replace", "-o", dir + "/y.json", sideways[0]});
+    QCOMPARE(replace.code, 0);
+    QVERIFY2(QRegularExpression("left +0\\.9[0-9]{3} .*\\(replaced the model's\\)").match(replace.out).hasMatch(),
+             qPrintable(replace.out));
+    QVERIFY2(QRegularExpression("dataset-1_walk-left_normal_001\\.bvh +left +3 of 3 accepted").match(replace.out).hasMatch(),
+             qPrintable(replace.out));
+
+    // Another skeleton: the shared ASF/AMC capture onto the Bandai model.
+    const QString amc = QString::fromStdString(synergy::test::shared_data_dir() + "/asf-amc/walking.amc");
+    if (QFile::exists(amc)) {
+      Run other = run_synergy({"learn", "--onto", model, "-o", dir + "/z.json", amc});
+      QCOMPARE(other.code, 1);
+      QVERIFY2(other.err.contains("synergy learn: " + amc + ": skeleton has 34 joints, the model's 22"), qPrintable(other.err));
+      QVERIFY(!QFile::exists(dir + "/z.json"));
+    }
+    // The fitting options belong to learning sources; --replace to --onto.
+    Run fit = run_synergy({"learn", "--onto", model, "--sources", "2", "-o", dir + "/z.json", sideways[0]});
+    QCOMPARE(fit.code, 2);
+    QVERIFY2(fit.err.contains("--sources: not with --onto"), qPrintable(fit.err));
+    Run lone = run_synergy({"learn", "--replace", "-o", dir + "/z.json", sideways[0]});
+    QCOMPARE(lone.code, 2);
+    QVERIFY2(lone.err.contains("--replace: only with --onto"), qPrintable(lone.err));
   }
 
   void learnRejectsBadInput() {
@@ -510,6 +616,111 @@ class TestCli : public QObject {
              qPrintable(count.err));
   }
 
+  void simulateExportUnitsAndRate() {
+    // --units cm writes the same walk 100 times larger; --fps 25 gives 25 frames a second from
+    // the 120 Hz steps, frame 0 the start (1 s: 26 frames); another unit is a usage error.
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    QTemporaryDir dir;
+    for (const char* unit : {"m", "cm"}) {
+      Run r = run_synergy({"simulate", scenario, "--duration", "1", "--fps", "25", "--units", unit, "--out",
+                           dir.path() + "/" + unit});
+      QVERIFY2(r.code == 0, qPrintable(r.err));
+    }
+    const synergy::Clip m = synergy::read_bvh((dir.path() + "/m/avatar_0.bvh").toStdString());
+    const synergy::Clip cm = synergy::read_bvh((dir.path() + "/cm/avatar_0.bvh").toStdString());
+    QCOMPARE(m.frame_count(), 26);
+    QVERIFY(std::abs(m.frame_time_s - 0.04) < 1e-12);
+    QCOMPARE(cm.frame_count(), 26);
+    for (int f = 0; f < m.frame_count(); ++f)  // 1e-6 m: 9 significant digits of both files
+      QVERIFY((cm.translation(f, 0) / 100 - m.translation(f, 0)).norm() < 1e-6);
+    for (int j = 1; j < m.joint_count(); ++j)
+      QVERIFY((cm.skeleton.joints[j].offset / 100 - m.skeleton.joints[j].offset).norm() < 1e-9);
+    Run bad = run_synergy({"simulate", scenario, "--duration", "1", "--units", "ft", "--out", dir.path() + "/ft"});
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains("--units: expected m or cm, found \"ft\""), qPrintable(bad.err));
+    QVERIFY(!QFileInfo::exists(dir.path() + "/ft"));
+  }
+
+  void synthesizeWritesOneWalk() {
+    // One figure, no scenario: a straight walk from the origin along the floor's x (the file's
+    // X), 25 fps from the 120 Hz steps with frame 0 the start; what it prints is the file's walk.
+    QTemporaryDir dir;
+    const QString straight = dir.filePath("straight.bvh");
+    Run r = run_synergy({"synthesize", "--style", "normal", "--duration", "4", "--fps", "25", "-o", straight});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const synergy::Clip c = synergy::read_bvh(straight.toStdString());
+    QCOMPARE(c.frame_count(), 101);
+    QVERIFY(std::abs(c.frame_time_s - 0.04) < 1e-12);
+    QCOMPARE(c.skeleton.joints[0].name, std::string("Hips"));
+    const Eigen::Vector3d start = c.translation(0, 0), end = c.translation(100, 0);
+    QVERIFY2(std::abs(start.x()) < 1e-9 && std::abs(start.z()) < 1e-9, "starts at the origin");
+    const QRegularExpression from(R"(([0-9.]+) m from the start)");
+    const double printed = from.match(r.out).captured(1).toDouble();
+    qInfo("straight: %.3f m along X, %.3f m aside; printed %.2f m", end.x() - start.x(), end.z() - start.z(), printed);
+    QVERIFY2(end.x() - start.x() > 3, qPrintable(r.out));              // about 1.1 m/s for 4 s
+    QVERIFY2(std::abs(end.z() - start.z()) < 0.3, qPrintable(r.out));  // straight: the start's sway only
+    QVERIFY(std::abs(Eigen::Vector2d(end.x() - start.x(), end.z() - start.z()).norm() - printed) < 0.006);  // 2 decimals
+
+    // In place: the pelvis stays over the start; the legs walk as before.
+    const QString in_place = dir.filePath("in-place.bvh");
+    Run p = run_synergy({"synthesize", "--style", "normal", "--duration", "4", "--fps", "25", "--in-place", "-o", in_place});
+    QVERIFY2(p.code == 0, qPrintable(p.err));
+    const synergy::Clip ip = synergy::read_bvh(in_place.toStdString());
+    QCOMPARE(ip.frame_count(), 101);
+    for (int f = 0; f < ip.frame_count(); ++f) {
+      QVERIFY(std::abs(ip.translation(f, 0).x()) < 1e-9 && std::abs(ip.translation(f, 0).z()) < 1e-9);
+      QCOMPARE(ip.translation(f, 0).y(), c.translation(f, 0).y());
+    }
+
+    // A curved path: 15 deg/s to the left, reached within 2 % after the first 2 s (the start's
+    // turn-in), the floor's y (the file's -Z) growing.
+    const QString curve = dir.filePath("curve.bvh");
+    Run t = run_synergy({"synthesize", "--style", "normal", "--turn", "15", "--duration", "12", "-o", curve});
+    QVERIFY2(t.code == 0, qPrintable(t.err));
+    const double rate = QRegularExpression(R"(([-0-9.]+) deg/s after)").match(t.out).captured(1).toDouble();
+    qInfo("--turn 15: %.2f deg/s", rate);
+    QVERIFY2(std::abs(rate - 15) <= 0.3, qPrintable(t.out));
+    const synergy::Clip k = synergy::read_bvh(curve.toStdString());
+    QVERIFY(-k.translation(k.frame_count() - 1, 0).z() > 2);
+  }
+
+  void synthesizeRefusesBadInput() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("walk.bvh");
+    Run moon = run_synergy({"synthesize", "--style", "moonwalk", "-o", out});
+    QCOMPARE(moon.code, 1);
+    QCOMPARE(moon.err.count('\n'), 1);
+    QVERIFY2(moon.err.startsWith("synergy synthesize: --style moonwalk: the model has active, angry, childish, "),
+             qPrintable(moon.err));
+    QVERIFY2(moon.err.contains(", normal, ") && moon.err.trimmed().endsWith("turn-right"), qPrintable(moon.err));
+    Run to = run_synergy({"synthesize", "--style", "sad", "--to", "elated", "-o", out});
+    QCOMPARE(to.code, 1);
+    QVERIFY2(to.err.startsWith("synergy synthesize: --to elated: the model has active,"), qPrintable(to.err));
+    Run turn = run_synergy({"synthesize", "--style", "normal", "--turn", "90", "-o", out});
+    QCOMPARE(turn.code, 1);
+    QVERIFY2(turn.err.contains("--turn: 90 is outside the model's range -26.1..35.1 deg/s at --speed 1"), qPrintable(turn.err));
+    Run speed = run_synergy({"synthesize", "--style", "normal", "--speed", "9", "-o", out});
+    QCOMPARE(speed.code, 2);
+    QVERIFY2(speed.err.contains("--speed: 9 is outside 0.2..5"), qPrintable(speed.err));
+    Run mu = run_synergy({"synthesize", "--style", "normal", "--mu", "0.3", "-o", out});
+    QCOMPARE(mu.code, 2);
+    QVERIFY2(mu.err.contains("--mu: needs --to"), qPrintable(mu.err));
+    Run glb = run_synergy({"synthesize", "--style", "normal", "-o", dir.filePath("walk.glb")});
+    QCOMPARE(glb.code, 2);
+    QVERIFY2(glb.err.contains("-o: expected a file name ending in .bvh"), qPrintable(glb.err));
+    Run none = run_synergy({"synthesize", "-o", out});
+    QCOMPARE(none.code, 2);
+    QVERIFY2(none.err.contains("--style: which style?"), qPrintable(none.err));
+    // An unwritable output (its directory is a file) fails naming it and leaves nothing.
+    QFile blocker(dir.filePath("file"));
+    QVERIFY(blocker.open(QIODevice::WriteOnly));
+    blocker.close();
+    Run unwritable = run_synergy({"synthesize", "--style", "normal", "--duration", "1", "-o", dir.filePath("file/walk.bvh")});
+    QCOMPARE(unwritable.code, 1);
+    QVERIFY2(unwritable.err.contains(dir.filePath("file/walk.bvh")), qPrintable(unwritable.err));
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::NoDotAndDotDot), QStringList{"file"});
+  }
+
   // The same scenario, model and seed give bit-identical exported files (avatar BVHs and
   // paths.csv) run after run and for any thread count. 64 avatars, so that 2 threads really split
   // the crowd (the runtime uses one thread per 32 avatars at most).
@@ -683,6 +894,30 @@ class TestCli : public QObject {
     ldd.start("ldd", {QStringLiteral(SYNERGY_CLI)});
     if (ldd.waitForFinished(10000) && ldd.exitCode() == 0)
       QVERIFY2(!ldd.readAllStandardOutput().contains("libvtk"), "synergy links VTK");
+#endif
+  }
+
+  // --figure takes mannequin or skeleton; anything else is a usage error naming the choices,
+  // before the renderer looks for a display.
+  void renderFigureModeIsChecked() {
+#ifndef SYNERGY_TEST_RENDER
+    QSKIP("this build has no renderer (SYNERGY_BUILD_GUI=OFF)");
+#else
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/follow-the-leader.json");
+    QTemporaryDir dir;
+    for (const QStringList& command : {QStringList{"render", scenario, "-o", dir.filePath("x.mp4")},
+                                       QStringList{"bench", "video"}}) {
+      QProcess p;
+      QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+      env.remove("DISPLAY");
+      p.setProcessEnvironment(env);
+      p.start(QStringLiteral(SYNERGY_CLI), command + QStringList{"--figure", "wire"});
+      QVERIFY(p.waitForFinished(60000));
+      const QString err = QString::fromUtf8(p.readAllStandardError());
+      QCOMPARE(p.exitCode(), 2);
+      QVERIFY2(err.contains("--figure: expected mannequin or skeleton, got 'wire'"), qPrintable(err));
+      QVERIFY(!QFile::exists(dir.filePath("x.mp4")));
+    }
 #endif
   }
 

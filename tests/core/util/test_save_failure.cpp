@@ -141,7 +141,7 @@ class TestSaveFailure : public QObject {
     s.avatars.resize(2);
     s.avatars[1].start_m = {3, 0};
     Simulation sim(*model_, s, maps);
-    CrowdRecorder rec(sim, 4, 64);
+    CrowdRecorder rec(sim, 30, 64);
     rec.record(sim);
     for (int k = 0; k < 120; ++k) {
       sim.step(1);
