@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "mocap/analysis.h"
 #include "render/crowd_scene.h"
 
 namespace synergy {
@@ -35,9 +34,7 @@ void SceneDriver::setFigureMode(FigureMode mode) {
 
 void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
   if (!data.model || !data.maps) throw std::invalid_argument("no model or maps to run the scene with");
-  SimulationOptions options;
-  units_per_m_ = 1.0 / guess_metres_per_unit(data.model->hip_height);
-  options.units_per_m = units_per_m_;
+  SimulationOptions options;  // units_per_m: the model's own (units_per_metre)
   // The scenario's "navigation" wins over the options' mode (Simulation), so the user's mode goes
   // into the copy the simulation runs; scenario_ keeps the file's own for the next start.
   Scenario run = scenario;
@@ -45,6 +42,7 @@ void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
   auto sim = std::make_unique<Simulation>(*data.model, run, *data.maps, options);
   data_ = data;
   scenario_ = scenario;
+  units_per_m_ = sim->units_per_m();
   sim_ = std::move(sim);
   skeleton_ = display_skeleton(*data_.model);
   if (selected_ >= sim_->size()) selected_ = 0;

@@ -50,7 +50,7 @@ int run_simulate(const Args& args) {
   const char* navigation =
       scenario.navigation.value_or(options.navigation.mode) == Navigation::planner ? "planner" : "heading";
   Simulation sim(model, scenario, maps, options);
-  bvh.model_units_per_m = options.units_per_m;
+  bvh.model_units_per_m = sim.units_per_m();
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = args.integer("--threads", hw);
   const long long steps = std::llround(scenario.duration_s / scenario.dt_s);

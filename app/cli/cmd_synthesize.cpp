@@ -129,8 +129,8 @@ int run_synthesize(const Args& args) {
   const double fps = args.number("--fps");
 
   const std::vector<PhaseMaps> maps = train_maps(model, style_mix(model, neutral_style(model)));
-  const SimulationOptions options;
-  how.model_units_per_m = options.units_per_m;
+  const double units_per_m = units_per_metre(model);
+  how.model_units_per_m = units_per_m;
   const double mu = args.number("--mu");
   const std::string to_name = morphing ? model.styles[static_cast<size_t>(to)].name : "";
   // A curved path: the circle's radius from the style's captured speed, then corrected by the
@@ -138,7 +138,7 @@ int run_synthesize(const Args& args) {
   // until within 2 % of --turn (three walks at most).
   double radius = 0;
   if (turn != 0)
-    radius = model.styles[static_cast<size_t>(style)].speed / options.units_per_m * speed /
+    radius = model.styles[static_cast<size_t>(style)].speed / units_per_m * speed /
              (turn * kPi / 180);
   Walk w = walk(model, maps, one_walker(model, style, speed, radius, duration), to_name, mu, fps);
   for (int k = 0; k < 2 && turn != 0; ++k) {
@@ -156,7 +156,7 @@ int run_synthesize(const Args& args) {
   for (int f = 1; f < clip.frame_count(); ++f) {
     Eigen::Vector3d step = clip.translation(f, pelvis) - clip.translation(f - 1, pelvis);
     step(up) = 0;
-    walked_m += step.norm() / options.units_per_m;
+    walked_m += step.norm() / units_per_m;
   }
   if (args.flag("--in-place"))  // the pelvis kept over the start: the floor axes' motion removed
     for (int f = 0; f < clip.frame_count(); ++f)
@@ -173,7 +173,7 @@ int run_synthesize(const Args& args) {
       "\nwalk      %.2f m in %.2f s (%.3f m/s), %.2f m from the start; turned %.1f deg, %.2f deg/s "
       "after the first "
       "%s%s\n",
-      walked_m, seconds, walked_m / seconds, moved.norm() / options.units_per_m,
+      walked_m, seconds, walked_m / seconds, moved.norm() / units_per_m,
       turned_rad * 180 / kPi, w.steady_rad_s * 180 / kPi, duration > 4 ? "2 s" : "0 s",
       args.flag("--in-place") ? "; written in place" : "");
   std::printf("wrote     %s: %d frames at %g fps, %s\n", out.c_str(), clip.frame_count(), fps,

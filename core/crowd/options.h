@@ -10,7 +10,9 @@ namespace synergy {
 struct SimulationOptions {
   double alpha = 0.5;        // coupling of an avatar's own three oscillators (eq. 8)
   DriveParameters drive;
-  double units_per_m = 100;  // model length units per metre (the bundled model is in cm)
+  // Model length units per metre; 0: the model's own (units_per_metre(model): 100 for the
+  // bundled model in cm, 1 for a model in metres). Simulation::units_per_m() says which.
+  double units_per_m = 0;
   NavigationParams navigation;
   FollowerParams follower;
   double emotion_time_constant_cycles = 1;  // mu follows g(d) through this low-pass

@@ -70,7 +70,7 @@ void place_avatars(CrowdState& s, const StyleSource& src, const SimulationOption
   s.alpha.assign(n, sc.alpha ? *sc.alpha : options.alpha);
   Goals& g = s.goals;
   Social& so = s.social;
-  const double upm = options.units_per_m;
+  const double upm = options.units_per_m > 0 ? options.units_per_m : units_per_metre(src.model);
   for (size_t i = 0; i < n; ++i) {
     const ScenarioAvatar& av = sc.avatars[i];
     so.group[i] = av.group;

@@ -48,6 +48,7 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
     throw std::invalid_argument("Simulation: expected a 3-source model and its 3 oscillators' maps, found " +
                                 std::to_string(model.source_count()) + " sources and " + std::to_string(maps_.size()) +
                                 " maps");
+  if (options_.units_per_m <= 0) options_.units_per_m = units_per_metre(model);
   NavigationParams& nav = options_.navigation;
   if (scenario_.speed_control) nav.speed_control = *scenario_.speed_control;
   if (scenario_.speed_min) nav.min_speed = *scenario_.speed_min;

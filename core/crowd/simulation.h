@@ -57,7 +57,8 @@ class Simulation {
  public:
   // `maps`: trained for the model (train_maps), kept by reference like the model. Throws
   // ScenarioError naming the scenario's file and field when the scenario does not fit the model
-  // (unknown style, missing turn-left/turn-right), std::invalid_argument for bad maps.
+  // (unknown style, missing turn-left/turn-right), std::invalid_argument for bad maps or a model
+  // whose hip height fits no length unit (units_per_metre).
   Simulation(const Model& model, const Scenario& scenario, const std::vector<PhaseMaps>& maps,
              const SimulationOptions& options = {});
   ~Simulation();
@@ -75,6 +76,7 @@ class Simulation {
   double sensing_hz() const { return 1 / (s_.sensing_every * s_.dt_s); }
   double dt_s() const { return s_.dt_s; }
   Navigation navigation() const { return options_.navigation.mode; }  // the options' mode after the scenario's
+  double units_per_m() const { return options_.units_per_m; }  // model units per metre (resolved)
   int size() const { return s_.size; }
 
   // --- per avatar, for drawing ---

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
+#include "mocap/analysis.h"
 #include "util/file_io.h"
 #include "util/json_fields.h"
 
@@ -288,6 +291,19 @@ int neutral_style(const Model& model) {
   for (const char* name : {"neutral", "normal"})
     if (model.find_style(name) >= 0) return model.find_style(name);
   return 0;
+}
+
+double units_per_metre(const Model& model) {
+  const double m = guess_metres_per_unit(model.hip_height);
+  if (m <= 0) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "the model's hip height %g fits no length unit (0.6-1.3 m in m, dm, cm, mm or inches); "
+                  "its figures cannot be placed in metres",
+                  model.hip_height);
+    throw std::invalid_argument(b);
+  }
+  return 1 / m;
 }
 
 }  // namespace synergy

@@ -102,6 +102,12 @@ struct Model {
 // reference of difference views and of the phase-space maps' training oscillator.
 int neutral_style(const Model& model);
 
+// The model's length units per metre, from the skeleton's hip height (guess_metres_per_unit):
+// 100 for a model in centimetres (the bundled one), 1 in metres (CMU's ASF/AMC). Everything
+// that places a model's figures in a metric world (crowds, exports) scales by it. Throws
+// std::invalid_argument when the hip height fits no unit.
+double units_per_metre(const Model& model);
+
 std::string model_to_json(const Model& model);
 // Parses and validates (format, version, types, sizes, ranges). `file` names it in errors.
 // Throws ModelError.

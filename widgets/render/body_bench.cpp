@@ -17,7 +17,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "mocap/analysis.h"
 #include "render/crowd_scene.h"
 #include "render/figures.h"
 
@@ -184,7 +183,7 @@ template <Way way>
                               int width, int height, long long* triangles) {
   const bool glyphs = way == Way::glyphs;
   const DisplaySkeleton skeleton = display_skeleton(*data.model);
-  const double units_per_m = 1.0 / guess_metres_per_unit(data.model->hip_height);
+  const double units_per_m = units_per_metre(*data.model);
   vtkNew<vtkRenderer> renderer;
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(true);
@@ -225,7 +224,7 @@ BodyDrawingTimes compare_body_drawing(const ModelData& data, const Scenario& sce
                                       int height, int frames) {
   if (!data.model || !data.maps) throw std::runtime_error("no model to draw");
   SimulationOptions options;
-  options.units_per_m = 1.0 / guess_metres_per_unit(data.model->hip_height);
+  options.units_per_m = units_per_metre(*data.model);
   Simulation sim(*data.model, scenario, *data.maps, options);
   const DisplaySkeleton skeleton = display_skeleton(*data.model);
   Recorded rec;

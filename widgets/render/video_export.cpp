@@ -14,7 +14,6 @@
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
 
-#include "mocap/analysis.h"
 #include "render/crowd_scene.h"
 #include "render/figures.h"
 
@@ -56,7 +55,7 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
   const auto t0 = std::chrono::steady_clock::now();
 
   SimulationOptions options;
-  const double units_per_m = 1.0 / guess_metres_per_unit(data.model->hip_height);
+  const double units_per_m = units_per_metre(*data.model);
   options.units_per_m = units_per_m;
   Simulation sim(*data.model, scenario, *data.maps, options);
   if (settings.alpha) sim.set_alpha(*settings.alpha);

@@ -38,7 +38,7 @@ int bench_runtime(const Args& args) {
   }
   for (int n : counts)
     for (int t : thread_counts) {
-      const Scenario grid = walking_grid_scenario(styles, n, 2 * m.hip_height / options.units_per_m, 1);
+      const Scenario grid = walking_grid_scenario(styles, n, 2 * m.hip_height / units_per_metre(m), 1);
       Simulation crowd(m, grid, maps, options);
       bytes = bytes_per_avatar(crowd.state());
       crowd.step(t);  // warm-up

@@ -341,6 +341,7 @@ class TestPlan : public QObject {
     Scenario sc;
     sc.avatars = {walker({0, 0}, {1000, 0}, 0)};
     SimulationOptions options;
+    options.units_per_m = units_per_metre(*model_);
     const FootContacts feet = foot_contacts(*model_);
     CrowdState s = make_crowd_state({*model_, feet, *maps_, sc, options.drive}, options);
     OscillatorGuard guard;

@@ -307,6 +307,43 @@ class TestSimulation : public QObject {
     }
   }
 
+  void aModelInMetresWalksTheSamePaths() {
+    // The crowd places figures in metres by the model's own unit (units_per_metre): the bundled
+    // model rescaled to metres (skeleton, hip heights, speeds) walks meeting-emotions along the
+    // same root paths, its poses 1/100 of the centimetre model's.
+    Model metres = *model_;
+    metres.units = "m";
+    metres.hip_height /= 100;
+    for (Joint& j : metres.skeleton.joints) {
+      j.offset /= 100;
+      if (j.end_site) *j.end_site /= 100;
+    }
+    for (StyleModel& st : metres.styles) {
+      st.hip_height /= 100;
+      st.speed /= 100;
+    }
+    const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    Simulation cm(*model_, s, *maps_), m(metres, s, *maps_);
+    QCOMPARE(cm.units_per_m(), 100.0);
+    QCOMPARE(m.units_per_m(), 1.0);
+    run(cm, 10);
+    run(m, 10);
+    double worst_root = 0, worst_joint = 0;
+    for (int a = 0; a < cm.size(); ++a) {
+      worst_root = std::max(worst_root, (cm.root_m(a) - m.root_m(a)).norm());
+      for (size_t j = 0; j < cm.pose(a).positions.size(); ++j)
+        worst_joint = std::max(worst_joint, (cm.pose(a).positions[j] / 100 - m.pose(a).positions[j]).norm());
+    }
+    qInfo("after 10 s: roots within %.2g m, joints within %.2g m", worst_root, worst_joint);
+    QVERIFY2(cm.root_m(0).norm() > 1, "the avatars walked");
+    QVERIFY(worst_root < 1e-6);
+    QVERIFY(worst_joint < 1e-6);
+    // A hip height that fits no unit is an error, not a figure a hundred times off.
+    Model odd = metres;
+    odd.hip_height = 5;
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, Simulation(odd, s, *maps_));
+  }
+
   void perturbedStartsStillAvoid() {
     // The same two scenarios started slightly differently (synergy bench avoidance: new random
     // start phases, every start moved by up to 0.3 m along x and y): still no collision and
