@@ -102,6 +102,51 @@ class TestBodies : public QObject {
     units_per_m_ = 1.0 / guess_metres_per_unit(model_->hip_height);
   }
 
+  // A scenario's walls stand along their segments: the scene keeps them in its floor
+  // coordinates, and a rendered frame shows a wall's face where there was floor without it.
+  void wallsStandAlongTheirSegments() {
+    const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/corridor.json");
+    Simulation sim(*model_, s, *maps_);
+    View v(480, 360);
+    CrowdScene scene(v.renderer);
+    const DisplaySkeleton skeleton = display_skeleton(*model_);
+    setup_scene(scene, sim, skeleton, sim.units_per_m());
+    scene.setFramingCrowd(false);
+    QCOMPARE(scene.walls().size(), s.walls.size());
+    for (size_t k = 0; k < s.walls.size(); ++k) {
+      QVERIFY((scene.walls()[k].from - floor_to_scene(s.walls[k].from_m, model_->up_axis)).norm() < 1e-9);
+      QVERIFY((scene.walls()[k].to - floor_to_scene(s.walls[k].to_m, model_->up_axis)).norm() < 1e-9);
+    }
+    // From the corridor's middle, looking at the first wall's face half a wall high.
+    const Eigen::Vector2d mid = 0.5 * (scene.walls()[0].from + scene.walls()[0].to);
+    const Eigen::Vector2d centre = 0.5 * (mid + 0.5 * (scene.walls()[1].from + scene.walls()[1].to));
+    vtkCamera* camera = v.renderer->GetActiveCamera();
+    camera->SetFocalPoint(mid.x(), 0.5, mid.y());
+    camera->SetPosition(centre.x() + 0.5, 1.6, centre.y());
+    v.renderer->ResetCameraClippingRange();
+    auto grab = [&] {
+      v.window->Render();
+      vtkNew<vtkUnsignedCharArray> pixels;
+      v.window->GetPixelData(0, 0, 479, 359, 0, pixels);
+      QImage image(480, 360, QImage::Format_RGB888);
+      for (int y = 0; y < 360; ++y)
+        memcpy(image.scanLine(359 - y), pixels->GetPointer(0) + static_cast<size_t>(y) * 480 * 3, 480 * 3);
+      return image;
+    };
+    const QImage with = grab();
+    const QString kept = keep_image(with, "walls.png");
+    const std::vector<SceneSegment> walls = scene.walls();
+    scene.setWalls({});
+    const QImage without = grab();
+    // The face's middle is the image's centre (the focal point): stone there, floor without.
+    const QColor a = with.pixelColor(240, 180), b = without.pixelColor(240, 180);
+    qInfo("wall face %s, floor there without it %s", qPrintable(a.name()), qPrintable(b.name()));
+    QVERIFY2(std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) + std::abs(a.blue() - b.blue()) > 40,
+             qPrintable(QString("the wall's face looks like the floor; image %1").arg(kept)));
+    QVERIFY2(a.hslSaturation() < 90, qPrintable(QString("the wall is not stone-grey; image %1").arg(kept)));
+    scene.setWalls(walls);
+  }
+
   // A tapered capsule: every vertex within its end's radius of the axis, the poles one radius
   // past each joint, the normals of unit length pointing away from the axis.
   void capsuleSpansItsJoints() {

@@ -62,6 +62,10 @@ struct CrowdScene::Pipeline {
   vtkNew<vtkPolyDataMapper> markers_mapper;
   vtkNew<vtkActor> markers_actor;
 
+  vtkNew<vtkPolyData> walls;  // a box per wall (flat-shaded quads)
+  vtkNew<vtkPolyDataMapper> walls_mapper;
+  vtkNew<vtkActor> walls_actor;
+
   vtkNew<vtkPolyData> trails;
   vtkNew<vtkPolyDataMapper> trails_mapper;
   vtkNew<vtkActor> trails_actor;
@@ -207,6 +211,15 @@ CrowdScene::CrowdScene(vtkRenderer* renderer)
   vtk_->markers_mapper->SetColorModeToDirectScalars();
   vtk_->markers_mapper->SetScalarModeToUseCellData();
   renderer_->AddActor(vtk_->markers_actor);
+
+  vtk_->walls_mapper->SetInputData(vtk_->walls);
+  vtk_->walls_actor->SetMapper(vtk_->walls_mapper);
+  vtkProperty* stone = vtk_->walls_actor->GetProperty();
+  stone->SetColor(0.72, 0.66, 0.58);
+  stone->SetAmbient(0.45);
+  stone->SetDiffuse(0.75);
+  stone->SetInterpolationToFlat();
+  renderer_->AddActor(vtk_->walls_actor);
 
   vtk_->trails_mapper->SetInputData(vtk_->trails);
   vtk_->trails_actor->SetMapper(vtk_->trails_mapper);
@@ -767,6 +780,33 @@ void CrowdScene::setObstacles(const std::vector<SceneCircle>& obstacles) {
   vtk_->markers->SetLines(lines);
   vtk_->markers->GetCellData()->SetScalars(colours);
   vtk_->markers->Modified();
+}
+
+void CrowdScene::setWalls(const std::vector<SceneSegment>& walls) {
+  walls_ = walls;
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> quads;
+  constexpr double h = kWallHeightM, t = kWallThicknessM / 2;
+  for (const SceneSegment& w : walls_) {
+    Eigen::Vector2d along = w.to - w.from;
+    const double length = along.norm();
+    along = length > 1e-9 ? Eigen::Vector2d(along / length) : Eigen::Vector2d(1, 0);
+    // The block reaches t past each end, so walls meeting at a corner close it.
+    const Eigen::Vector2d side(-along.y() * t, along.x() * t), a = w.from - along * t, b = w.to + along * t;
+    const Eigen::Vector2d corners[4] = {a - side, b - side, b + side, a + side};
+    const vtkIdType first = points->GetNumberOfPoints();
+    for (double y : {0.0, h})
+      for (const Eigen::Vector2d& c : corners) points->InsertNextPoint(c.x(), y, c.y());
+    // Bottom 0-3, top 4-7; faces wound outward (counter-clockwise seen from outside).
+    const vtkIdType faces[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
+    for (const auto& f : faces) {
+      const vtkIdType ids[4] = {first + f[0], first + f[1], first + f[2], first + f[3]};
+      quads->InsertNextCell(4, ids);
+    }
+  }
+  vtk_->walls->SetPoints(points);
+  vtk_->walls->SetPolys(quads);
+  vtk_->walls->Modified();
 }
 
 void CrowdScene::setFloor(const Eigen::Vector2d& centre, double half_size_m, double cell_m) {

@@ -44,6 +44,10 @@ struct SceneCircle {
   double radius_m = 0.3;
 };
 
+struct SceneSegment {  // a wall's centre line on the floor (x, z), metres
+  Eigen::Vector2d from{0, 0}, to{0, 0};
+};
+
 class CrowdScene {
  public:
   explicit CrowdScene(vtkRenderer* renderer);
@@ -100,6 +104,10 @@ class CrowdScene {
 
   void setGoals(const std::vector<Eigen::Vector2d>& goals);
   void setObstacles(const std::vector<SceneCircle>& obstacles);
+  // Walls: a shaded block kWallHeightM high and kWallThicknessM thick along every segment.
+  static constexpr double kWallHeightM = 1.0, kWallThicknessM = 0.12;
+  void setWalls(const std::vector<SceneSegment>& walls);
+  const std::vector<SceneSegment>& walls() const { return walls_; }
 
   // Trails: the last `length` root positions of every avatar (0 = off).
   void setTrailLength(int length);
@@ -189,6 +197,7 @@ class CrowdScene {
 
   std::vector<Eigen::Vector2d> goals_;
   std::vector<SceneCircle> obstacles_;
+  std::vector<SceneSegment> walls_;
 
   bool framing_ = true;
 

@@ -251,8 +251,15 @@ void setup_scene(CrowdScene& scene, const Simulation& sim, const DisplaySkeleton
     circles.push_back({floor_to_scene(o.center_m, up), o.radius_m});
     grow(circles.back().centre);
   }
+  std::vector<SceneSegment> walls;
+  for (const Wall& w : sim.scenario().walls) {
+    walls.push_back({floor_to_scene(w.from_m, up), floor_to_scene(w.to_m, up)});
+    grow(walls.back().from);
+    grow(walls.back().to);
+  }
   scene.setGoals(goals);
   scene.setObstacles(circles);
+  scene.setWalls(walls);
   const Eigen::Vector2d centre = 0.5 * (lo + hi);
   const double half = std::ceil(0.5 * (hi - lo).maxCoeff() + 3);
   scene.setFloor(centre, half, std::max(1.0, std::round(half / 40)));
