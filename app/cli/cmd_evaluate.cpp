@@ -101,7 +101,13 @@ int run_evaluate(const Args& a) {
   const Model model = load_model(a.value("--model", default_model_path()));
   LearnOptions o = learn_options(a, a.positional());
   o.parameters.samples = model.sample_count();
-  const std::vector<LabelledClip> clips = load_clips(a.positional(), o);
+  // As synergy learn: a clip without an accepted cycle is named and left out (--strict: an
+  // error). A single clip's failure is the error itself.
+  o.strict = a.flag("--strict") || a.positional().size() == 1;
+  const UsableClips usable = load_usable_clips(a.positional(), o);
+  for (const ClipUse& c : usable.uses)
+    if (!c.used()) std::fprintf(stderr, "synergy evaluate: skipped %s: %s\n", c.path.c_str(), c.skipped_because.c_str());
+  const std::vector<LabelledClip>& clips = usable.clips;
   const TrialSet set = build_trials(clips, &model.reference_rotations);
   nlohmann::json styles = nlohmann::json::array();
   if (!a.flag("--json"))
@@ -213,9 +219,12 @@ const Command& evaluate_command() {
           "\"min_synthesis_vaf_style\", \"styles_vaf_at_least_0_90\", \"styles_skate_within_target\", "
           "\"styles_speed_within_target\", \"styles_direction_within_target\", \"curved_walks\": [{\"name\", \"relative_error\"}]}.\n"
           "\n"
-          "The cycles are resampled to the model's samples per cycle; --label and the feet are as for synergy learn.",
+          "The cycles are resampled to the model's samples per cycle; --label and the feet are as for synergy learn. "
+          "A clip that gives no accepted gait cycle, or whose analysis fails, is named on stderr and left out "
+          "(--strict: an error), as synergy learn does.",
       .options = Options{model_option(),
-                         flag("--json", "{\"styles\": [{\"name\", \"model_vaf\", \"synthesis_vaf\", ...}]}")} +
+                         flag("--json", "{\"styles\": [{\"name\", \"model_vaf\", \"synthesis_vaf\", ...}]}"),
+                         flag("--strict", "A clip without an accepted gait cycle, or whose analysis fails, is an error")} +
                  load_options_table(),
       .run = run_evaluate,
       .operand_completion = {Complete::capture}};

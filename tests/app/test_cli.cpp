@@ -396,6 +396,16 @@ class TestCli : public QObject {
     Run u = run_synergy({"evaluate", "--label", "moonwalk", dir + "/dataset-1_walk_sad_001.bvh"});
     QCOMPARE(u.code, 1);
     QVERIFY(u.err.contains("no style 'moonwalk'"));
+    // A clip without a complete cycle is named and left out, as synergy learn does; --strict
+    // makes it an error.
+    const QString one_step = dir + "/dataset-1_walk-back_normal_001.bvh";
+    Run k = run_synergy({"evaluate", "--json", dir + "/dataset-1_walk_sad_001.bvh", one_step});
+    QCOMPARE(k.code, 0);
+    QVERIFY2(k.err.contains("synergy evaluate: skipped " + one_step + ": no accepted gait cycle"), qPrintable(k.err));
+    QCOMPARE(QJsonDocument::fromJson(k.out.toUtf8()).object()["styles"].toArray().size(), 1);
+    Run strict = run_synergy({"evaluate", "--strict", dir + "/dataset-1_walk_sad_001.bvh", one_step});
+    QVERIFY(strict.code != 0);
+    QVERIFY2(strict.err.contains(one_step + ": no accepted gait cycle"), qPrintable(strict.err));
   }
 
   // The normal walk made to slide (its pelvis drifting sideways at 80 cm/s, so the feet in
