@@ -70,9 +70,15 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// --harmonic-energy: learn's own (compare fits no sources to keep).
+Option harmonic_energy_option() {
+  return number("--harmonic-energy", "E", 0, 1, LearnParameters{}.harmonic_energy,
+                "Each source kept to the fewest harmonics holding this share of its variance (0: all)");
+}
+
 // The fitting options say how sources and delays are learnt; --onto keeps the model's.
 void refuse_fit_options(const Args& a) {
-  for (const Option& o : fit_options_table())
+  for (const Option& o : fit_options_table() + Options{harmonic_energy_option()})
     if (o.kind == Option::Kind::flag ? a.flag(o.name) : a.has(o.name))
       throw UsageError(o.name + ": not with --onto (the model's sources, delays and samples are kept)");
 }
@@ -142,6 +148,7 @@ int run_learn(const Args& a) {
   if (a.flag("--replace")) throw UsageError("--replace: only with --onto");
   LearnOptions o = learn_options(a, a.positional());
   o.strict = a.flag("--strict");
+  o.parameters.harmonic_energy = a.number("--harmonic-energy");
   const auto t0 = std::chrono::steady_clock::now();
   LearnResult r;
   {
@@ -165,6 +172,9 @@ int run_learn(const Args& a) {
                                 {"vaf_table", {{"anechoic", m.vaf_table.anechoic}, {"pca", m.vaf_table.pca},
                                                {"ica", m.vaf_table.ica}, {"fourier", m.vaf_table.fourier}}},
                                 {"balance_styles", m.parameters.balance_styles},
+                                {"harmonic_energy", m.parameters.harmonic_energy},
+                                {"source_harmonics", m.source_harmonics},
+                                {"vaf_unlimited", m.source_harmonics.empty() ? nlohmann::json() : nlohmann::json(m.vaf_unlimited)},
                                 {"clips", clips_json(r.clips)},
                                 {"skipped", skipped_json(r.clips)},
                                 {"seconds", seconds},
@@ -178,6 +188,13 @@ int run_learn(const Args& a) {
               m.source_count(), m.signal_count(), m.sample_count(), m.iterations, seconds);
   std::printf("VAF        %.4f (anechoic, all styles pooled%s)\n", m.vaf,
               m.parameters.balance_styles ? "; fitted with every style counted equally" : "");
+  if (!m.source_harmonics.empty()) {
+    std::printf("harmonics ");
+    for (size_t j = 0; j < m.source_harmonics.size(); ++j)
+      std::printf("%s s%zu %d", j ? "," : "", j + 1, m.source_harmonics[j]);
+    std::printf(" (the fewest holding %g %% of each source's variance); VAF %.4f before the limit, %+.4f\n",
+                100 * m.parameters.harmonic_energy, m.vaf_unlimited, m.vaf - m.vaf_unlimited);
+  }
   std::printf("           components:");
   for (size_t k = 0; k < m.vaf_table.pca.size(); ++k) std::printf(" %6zu", k + 1);
   std::printf("\n");
@@ -225,7 +242,8 @@ const Command& learn_command() {
                          flag("--strict", "A clip without an accepted gait cycle, or whose analysis fails, is an error"),
                          text("--onto", "MODEL", "Add the clips' styles to this model on its sources and delays")
                              .completes(Complete::json),
-                         flag("--replace", "With --onto: a style the model has is replaced by the clips' fit")} +
+                         flag("--replace", "With --onto: a style the model has is replaced by the clips' fit"),
+                         harmonic_energy_option()} +
                  fit_options_table() + load_options_table(),
       .run = run_learn,
       .operand_completion = {Complete::capture}};

@@ -176,9 +176,14 @@ std::string model_to_json(const Model& m) {
          {{"sources", p.sources}, {"samples", p.samples}, {"delay_window", p.delay_window},
           {"seed", p.seed}, {"restarts", p.restarts}, {"max_iterations", p.max_iterations},
           {"tolerance", p.tolerance}, {"per_cycle", p.per_cycle},
-          {"balance_styles", p.balance_styles}}}}}};
+          {"balance_styles", p.balance_styles}, {"harmonic_energy", p.harmonic_energy}}}}}};
+  ordered full = doc;
+  if (!m.source_harmonics.empty()) {  // absent: the sources were not limited
+    full["vaf"]["unlimited"] = m.vaf_unlimited;
+    full["source_harmonics"] = m.source_harmonics;
+  }
   std::string out;
-  pretty(doc, 0, out);
+  pretty(full, 0, out);
   return out + "\n";
 }
 
@@ -256,6 +261,11 @@ Model model_from_json(const std::string& text, const std::string& file) {
     const JsonField a = vaf[key];
     for (size_t i = 0; i < a.size(); ++i) out->push_back(a.at(i).number(-1e9, 1));
   }
+  if (const JsonField h = root["source_harmonics"]; h.present()) {
+    h.size(J, J == 1 ? "source" : "sources");
+    for (size_t j = 0; j < J; ++j) m.source_harmonics.push_back(static_cast<int>(h.at(j).integer(1, (N - 1) / 2)));
+    m.vaf_unlimited = vaf["unlimited"].number(-1e9, 1);
+  }
   const JsonField prov = root["provenance"];
   m.software_version = prov["software_version"].string();
   m.iterations = static_cast<int>(prov["iterations"].integer(0, 100000000));
@@ -273,6 +283,7 @@ Model model_from_json(const std::string& text, const std::string& file) {
   m.parameters.per_cycle = p["per_cycle"].boolean();
   // Added after format version 1's first files, which fitted the pooled residual.
   m.parameters.balance_styles = p["balance_styles"].boolean_or(false);
+  m.parameters.harmonic_energy = p["harmonic_energy"].number_or(0, 0, 1);  // absent: not limited
   if (m.parameters.sources != static_cast<int>(J))
     p["sources"].fail(std::to_string(J) + " (the number of sources)", std::to_string(m.parameters.sources));
   return m;

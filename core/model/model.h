@@ -59,6 +59,10 @@ struct LearnParameters {
   // the demixing, which then minimises the sum of the trials' unexplained fractions (1 - their
   // VAF) instead of the pooled residual, where styles of large movements outweigh the small.
   bool balance_styles = false;
+  // Each source limited to the fewest harmonics that hold this share of its variance
+  // (harmonics_holding, synergy/anechoic.h), the weights then fitted again; 0: not limited (a
+  // model file without the field was learnt so).
+  double harmonic_energy = 0.9999;
 
   bool operator==(const LearnParameters&) const = default;
 };
@@ -86,6 +90,10 @@ struct Model {
   std::vector<StyleModel> styles;
 
   double vaf = 0;  // anechoic model on all styles' averaged cycles
+  // With LearnParameters::harmonic_energy: the harmonics each source kept, and the VAF before
+  // the limit (vaf is after it). Empty, 0: not limited.
+  std::vector<int> source_harmonics;
+  double vaf_unlimited = 0;
   int iterations = 0;
   VafTable vaf_table;
   LearnParameters parameters;

@@ -704,6 +704,28 @@ AnechoicFit finish(const Solver& solver, State st, const AnechoicOptions& o) {
 
 }  // namespace
 
+int harmonics_holding(const Eigen::VectorXd& signal, double share) {
+  const Spectrum spec(static_cast<int>(signal.size()));
+  if (spec.k == 0) return 0;
+  const Eigen::VectorXd energy = (spec.forward * (signal.array() - signal.mean()).matrix()).cwiseAbs2();
+  const double total = energy.sum();
+  if (!(total > 0)) return 1;
+  double held = 0;
+  for (int h = 0; h < spec.k; ++h) {
+    held += energy(h);
+    if (held >= share * total * (1 - 1e-12)) return h + 1;
+  }
+  return spec.k;
+}
+
+Eigen::VectorXd through_harmonics(const Eigen::VectorXd& signal, int harmonics) {
+  const Spectrum spec(static_cast<int>(signal.size()));
+  const double mean = signal.mean();
+  Eigen::VectorXcd X = spec.forward * (signal.array() - mean).matrix();
+  for (int h = std::max(0, harmonics); h < spec.k; ++h) X(h) = 0;
+  return (spec.inverse * X).real().array() + mean;
+}
+
 Eigen::VectorXd delayed(const Eigen::VectorXd& signal, double delay_cycles) {
   const int n = static_cast<int>(signal.size());
   const Spectrum spec(n);

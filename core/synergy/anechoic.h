@@ -100,6 +100,14 @@ std::vector<Eigen::MatrixXd> reconstruct(const AnechoicFit& fit);
 // band-limited signal through its Fourier series).
 Eigen::VectorXd delayed(const Eigen::VectorXd& signal, double delay_cycles);
 
+// A source is periodic; the harmonics above those its cycle-averaged data support hold the
+// residue of averaging few cycles and make the source jagged. The fewest harmonics 1..H of
+// `signal` (N samples, periodic, its mean left out) holding at least `share` of its variance
+// (0 < share <= 1; the Nyquist term, if any, never counts), and the signal through harmonics
+// 1..H only, its mean kept.
+int harmonics_holding(const Eigen::VectorXd& signal, double share);
+Eigen::VectorXd through_harmonics(const Eigen::VectorXd& signal, int harmonics);
+
 // Weights of new trials for fixed sources and delays (least squares), e.g. to place a new
 // style in an existing model. Returns I x J per trial.
 std::vector<Eigen::MatrixXd> fit_weights(const AnechoicFit& fit,

@@ -278,8 +278,24 @@ Model learn_model(const TrialSet& set, const std::vector<InputFile>& inputs, con
         fit_trials(averaged, p, k, part(progress, 0.1 * (k - 1) / J, 0.1 * k / J));
     table.anechoic.push_back(f.vaf);
   }
-  const AnechoicFit fit = fit_trials(fit_data, p, J, part(progress, 0.1, 0.95));
-  const std::vector<Eigen::MatrixXd> weights = p.per_cycle ? fit_weights(fit, averaged) : fit.weights;
+  AnechoicFit fit = fit_trials(fit_data, p, J, part(progress, 0.1, 0.95));
+  std::vector<Eigen::MatrixXd> weights = p.per_cycle ? fit_weights(fit, averaged) : fit.weights;
+  // Each source through the fewest harmonics holding harmonic_energy of its variance, back to
+  // unit RMS, and the weights fitted again on the averaged cycles (docs/learning.md).
+  std::vector<int> kept;
+  double vaf_unlimited = 0;
+  if (p.harmonic_energy > 0) {
+    AnechoicFit unlimited = fit;
+    unlimited.weights = weights;
+    vaf_unlimited = vaf(averaged, reconstruct(unlimited));
+    for (int j = 0; j < J; ++j) {
+      kept.push_back(harmonics_holding(fit.sources.col(j), p.harmonic_energy));
+      Eigen::VectorXd s = through_harmonics(fit.sources.col(j), kept.back());
+      const double rms = std::sqrt(s.squaredNorm() / static_cast<double>(s.size()));
+      fit.sources.col(j) = rms > 0 ? Eigen::VectorXd(s / rms) : s;
+    }
+    weights = fit_weights(fit, averaged);
+  }
   AnechoicFit on_averages = fit;
   on_averages.weights = weights;
   const std::vector<Eigen::MatrixXd> model_cycles = reconstruct(on_averages);
@@ -298,6 +314,8 @@ Model learn_model(const TrialSet& set, const std::vector<InputFile>& inputs, con
   m.sources = fit.sources;
   m.delays = fit.delays;
   m.vaf = vaf(averaged, model_cycles);
+  m.source_harmonics = kept;
+  m.vaf_unlimited = vaf_unlimited;
   m.iterations = fit.iterations;
   for (size_t s = 0; s < set.trials.size(); ++s) {
     const Trial& t = set.trials[s];

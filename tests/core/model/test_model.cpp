@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "model/model.h"
+#include "synergy/anechoic.h"
 #include "synergy/learn.h"
 #include "test_support.h"
 #include "util/file_io.h"
@@ -364,6 +365,37 @@ class TestModel : public QObject {
     // each other in VAF (docs/learning.md, Stability).
     QVERIFY2(std::abs(again.vaf - bundled.vaf) < 0.005,
              qPrintable(QString("VAF %1 vs bundled %2").arg(again.vaf).arg(bundled.vaf)));
+  }
+
+  // Sources limited to the harmonics holding 99.99 % of their variance (the default,
+  // LearnParameters::harmonic_energy): the same fit before the limit, the limited sources hold
+  // nothing above their harmonics, the weights refitted cost at most 0.002 of VAF on the
+  // bundled model's data, and the model file keeps the harmonics.
+  void sourcesKeepTheirHarmonics() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    LearnParameters p;
+    p.balance_styles = true;  // as the bundled model
+    const Model& limited = learnt(p);
+    p.harmonic_energy = 0;
+    const Model& full = learnt(p);
+    QVERIFY(full.source_harmonics.empty());
+    QCOMPARE(limited.source_harmonics.size(), size_t{3});
+    QCOMPARE(limited.vaf_unlimited, full.vaf);
+    qInfo("harmonics %d, %d, %d; VAF %.4f limited, %.4f not", limited.source_harmonics[0], limited.source_harmonics[1],
+          limited.source_harmonics[2], limited.vaf, full.vaf);
+    QVERIFY(limited.vaf > full.vaf - 0.002);
+    for (int j = 0; j < 3; ++j) {
+      const int h = limited.source_harmonics[static_cast<size_t>(j)];
+      QVERIFY(h >= 1 && h < limited.sample_count() / 2);
+      QCOMPARE(h, harmonics_holding(full.sources.col(j), 0.9999));
+      const Eigen::VectorXd s = limited.sources.col(j);
+      QVERIFY((through_harmonics(s, h) - s).cwiseAbs().maxCoeff() < 1e-9);
+      QVERIFY(std::abs(s.squaredNorm() / s.size() - 1) < 1e-9);  // unit RMS
+    }
+    const Model again = model_from_json(model_to_json(limited), "limited.json");
+    QVERIFY(again.source_harmonics == limited.source_harmonics);
+    QCOMPARE(again.vaf_unlimited, limited.vaf_unlimited);
+    QCOMPARE(again.parameters.harmonic_energy, 0.9999);
   }
 
   // --balance-styles (docs/learning.md; the bundled model is learnt so): with every style counted

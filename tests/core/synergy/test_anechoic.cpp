@@ -227,6 +227,25 @@ class TestAnechoic : public QObject {
     for (int t = 0; t < N; ++t) QVERIFY(std::abs(h(t) - x((t - 1 + N) % N)) < 1e-12);
   }
 
+  // The harmonics that hold a share of a periodic signal's variance, and the signal through them.
+  void harmonicsHoldingAShare() {
+    const int n = 100;
+    Eigen::VectorXd x(n);
+    for (int t = 0; t < n; ++t) {
+      const double a = 2 * std::numbers::pi * t / n;
+      x(t) = 3 + std::sin(a) + 0.01 * std::cos(5 * a);  // variance 0.5 and 0.00005
+    }
+    QCOMPARE(harmonics_holding(x, 0.9999), 1);  // 0.5 / 0.50005 = 0.99990001
+    QCOMPARE(harmonics_holding(x, 0.99995), 5);
+    QCOMPARE(harmonics_holding(x, 1.0), 5);
+    const Eigen::VectorXd one = through_harmonics(x, 1), five = through_harmonics(x, 5);
+    for (int t = 0; t < n; ++t) {
+      const double a = 2 * std::numbers::pi * t / n;
+      QVERIFY(std::abs(one(t) - (3 + std::sin(a))) < 1e-12);
+      QVERIFY(std::abs(five(t) - x(t)) < 1e-12);
+    }
+  }
+
   void syntheticSourcesAreNotAnyStart() {
     // The premise of the recovery test: no start of the learner is the truth. No source is a
     // pure harmonic (the harmonic start's sources): the correlation with one at any shift is the
