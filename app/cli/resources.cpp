@@ -19,6 +19,11 @@ Model load_crowd_model(const std::string& path) {
     throw ModelError(path, "sources",
                      "expected 3 sources (the crowd runtime drives three oscillators), found " +
                          std::to_string(m.source_count()));
+  try {
+    units_per_metre(m);
+  } catch (const std::invalid_argument& e) {
+    throw ModelError(path, "skeleton.hip_height", e.what());
+  }
   return m;
 }
 

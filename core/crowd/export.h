@@ -12,7 +12,7 @@ namespace synergy {
 
 // How the BVH files are written (docs/export.md).
 struct BvhExport {
-  double model_units_per_m = 100;  // the simulation's (SimulationOptions::units_per_m)
+  double model_units_per_m = 100;  // the model's (Simulation::units_per_m(), units_per_metre)
   double file_units_per_m = 1;     // 1: metres, 100: centimetres
 };
 

@@ -103,8 +103,8 @@ Eigen::VectorXd delayed(const Eigen::VectorXd& signal, double delay_cycles);
 // A source is periodic; the harmonics above those its cycle-averaged data support hold the
 // residue of averaging few cycles and make the source jagged. The fewest harmonics 1..H of
 // `signal` (N samples, periodic, its mean left out) holding at least `share` of its variance
-// (0 < share <= 1; the Nyquist term, if any, never counts), and the signal through harmonics
-// 1..H only, its mean kept.
+// (0 < share <= 1; the Nyquist term of an even N never counts), and the signal through
+// harmonics 1..H only, its mean kept (and any Nyquist term dropped).
 int harmonics_holding(const Eigen::VectorXd& signal, double share);
 Eigen::VectorXd through_harmonics(const Eigen::VectorXd& signal, int harmonics);
 

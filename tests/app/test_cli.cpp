@@ -832,6 +832,24 @@ class TestCli : public QObject {
     const QString tiny = bad("models/tiny.synergy.json");
     expect(run_synergy({"simulate", scenario, "--model", tiny, "--duration", "0.1"}), "simulate",
            tiny + ": sources: expected 3 sources (the crowd runtime drives three oscillators), found 1");
+    // A hip height that fits no length unit: the crowd cannot place the figures in metres.
+    QTemporaryDir odd_dir;
+    const QString odd = odd_dir.filePath("odd.synergy.json");
+    {
+      QFile in(QStringLiteral(SYNERGY_RESOURCES_DIR "/models/default.synergy.json"));
+      QVERIFY(in.open(QIODevice::ReadOnly));
+      QByteArray text = in.readAll();
+      QVERIFY(text.contains("\"hip_height\": 89.3702,"));
+      text.replace("\"hip_height\": 89.3702,", "\"hip_height\": 5,");
+      QFile out(odd);
+      QVERIFY(out.open(QIODevice::WriteOnly));
+      out.write(text);
+    }
+    Run o = run_synergy({"simulate", scenario, "--model", odd, "--duration", "0.1"});
+    QCOMPARE(o.code, 1);
+    QVERIFY2(o.err.startsWith("synergy simulate: " + odd + ": skeleton.hip_height: ") &&
+                 o.err.contains("fits no length unit"),
+             qPrintable(o.err));
     // Not JSON, a directory, absent.
     Run trunc = run_synergy({"evaluate", "--model", bad("models/truncated_styles.json"), clip});
     QCOMPARE(trunc.code, 1);
