@@ -53,7 +53,7 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   scene_form->addRow(tr("Scenario"), scenario_);
   avatars_ = new QSpinBox(scene_box);
   avatars_->setRange(1, 10000);
-  avatars_->setToolTip(tr("Number of avatars (generated scenarios: circle-swap, plaza)"));
+  avatars_->setToolTip(tr("Number of avatars (generated scenarios: circle-swap, plaza; showcase: at most this many styles)"));
   scene_form->addRow(tr("Avatars"), avatars_);
   navigation_ = new QComboBox(scene_box);
   navigation_->addItem(tr("heading (paper)"), QStringLiteral("heading"));

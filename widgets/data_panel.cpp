@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
@@ -31,6 +32,24 @@
 
 namespace synergy {
 
+namespace {
+
+// Each style of `model` named in `roles` takes the role of its first clip there; with `only`
+// non-empty, only the styles it names (the ones just added).
+void apply_roles(Model& model, const std::vector<std::pair<std::string, StyleRole>>& roles,
+                 const std::vector<std::string>& only) {
+  for (StyleModel& st : model.styles) {
+    if (!only.empty() && std::find(only.begin(), only.end(), st.name) == only.end()) continue;
+    for (const auto& [name, role] : roles)
+      if (name == st.name) {
+        st.role = role;
+        break;
+      }
+  }
+}
+
+}  // namespace
+
 DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
   setAcceptDrops(true);
   auto* layout = new QVBoxLayout(this);
@@ -38,10 +57,14 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
                                   "clips with the same label are averaged into one style."),
                                this));
   layout->itemAt(0)->widget()->setProperty("wordWrap", true);
-  table_ = new QTableWidget(0, 2, this);
-  table_->setHorizontalHeaderLabels({tr("File"), tr("Style label")});
+  table_ = new QTableWidget(0, 3, this);
+  table_->setHorizontalHeaderLabels({tr("File"), tr("Style label"), tr("Role")});
   table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
   table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
+  table_->horizontalHeaderItem(2)->setToolTip(
+      tr("What the style is for in a crowd: a straight walk, or a curved walk the avatars morph toward to turn "
+         "left or right (without both, they turn by pivoting on the stance foot; synergy learn --role)"));
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   preview_ = new ClipPreview(this);
   auto* split = new QSplitter(Qt::Vertical, this);
@@ -129,8 +152,44 @@ void DataPanel::addFiles(const QStringList& paths) {
     file->setToolTip(absolute);
     file->setFlags(file->flags() & ~Qt::ItemIsEditable);
     table_->setItem(r, 0, file);
-    table_->setItem(r, 1, new QTableWidgetItem(QString::fromStdString(style_label_from_path(absolute.toStdString()).label)));
+    const std::string label = style_label_from_path(absolute.toStdString()).label;
+    table_->setItem(r, 1, new QTableWidgetItem(QString::fromStdString(label)));
+    auto* role = new QComboBox(table_);
+    for (StyleRole k : {StyleRole::straight, StyleRole::turn_left, StyleRole::turn_right})
+      role->addItem(QString::fromLatin1(role_name(k)));
+    role->setCurrentText(QString::fromLatin1(role_name(default_role(label))));
+    table_->setCellWidget(r, 2, role);
   }
+}
+
+QStringList DataPanel::roles() const {
+  QStringList out;
+  for (int r = 0; r < table_->rowCount(); ++r) {
+    const auto* box = qobject_cast<const QComboBox*>(table_->cellWidget(r, 2));
+    out << (box ? box->currentText() : QString::fromLatin1(role_name(StyleRole::straight)));
+  }
+  return out;
+}
+
+bool DataPanel::setRole(int row, const QString& role) {
+  auto* box = row >= 0 && row < table_->rowCount() ? qobject_cast<QComboBox*>(table_->cellWidget(row, 2)) : nullptr;
+  const int k = box ? box->findText(role) : -1;
+  if (k < 0) return false;
+  box->setCurrentIndex(k);
+  return true;
+}
+
+std::vector<std::pair<std::string, StyleRole>> DataPanel::listedRoles() const {
+  std::vector<std::pair<std::string, StyleRole>> out;
+  const QStringList paths = files(), names = labels(), kinds = roles();
+  for (int r = 0; r < paths.size(); ++r) {
+    std::string name = names[r].toStdString();
+    if (name.empty()) name = style_label_from_path(paths[r].toStdString()).label;
+    StyleRole role = StyleRole::straight;
+    role_from_name(kinds[r].toStdString(), role);
+    out.emplace_back(std::move(name), role);
+  }
+  return out;
 }
 
 void DataPanel::clearFiles() { table_->setRowCount(0); }
@@ -232,8 +291,9 @@ void DataPanel::learn() {
     return;
   }
   start(
-      [files, options](const Progress& progress) {
+      [files, options, roles = listedRoles()](const Progress& progress) {
         LearnResult r = learn_from_files(files, options, progress);
+        apply_roles(r.model, roles, {});
         Outcome out;
         out.model = std::make_shared<const Model>(std::move(r.model));
         out.clips = std::move(r.clips);
@@ -256,8 +316,9 @@ void DataPanel::addToModel() {
     return;
   }
   start(
-      [files, options, model = model_](const Progress& progress) {
+      [files, options, model = model_, roles = listedRoles()](const Progress& progress) {
         OntoResult r = learn_onto(*model, files, options, /*replace=*/true, progress);
+        apply_roles(r.model, roles, r.styles);
         Outcome out;
         out.model = std::make_shared<const Model>(std::move(r.model));
         out.clips = std::move(r.clips);
@@ -352,12 +413,20 @@ void DataPanel::finished() {
     Q_EMIT added(out.model, static_cast<int>(out.styles.size()));
     return;
   }
+  QString harmonics;
+  if (!out.model->source_harmonics.empty()) {
+    QStringList kept;
+    for (int h : out.model->source_harmonics) kept << QString::number(h);
+    harmonics = tr(" Sources kept to %1 harmonics (VAF %2 before the limit).")
+                    .arg(kept.join(QStringLiteral(", ")))
+                    .arg(out.model->vaf_unlimited, 0, 'f', 4);
+  }
   status_->setText(tr("Learned %1 styles, %2 sources: VAF %3 (%4 iterations).")
                        .arg(out.model->styles.size())
                        .arg(out.model->source_count())
                        .arg(out.model->vaf, 0, 'f', 4)
                        .arg(out.model->iterations) +
-                   skipped_text);
+                   harmonics + skipped_text);
   Q_EMIT learned(out.model);
 }
 

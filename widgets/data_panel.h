@@ -1,4 +1,5 @@
-// The Data panel: capture files (BVH, ASF/AMC) with their editable style labels, added by
+// The Data panel: capture files (BVH, ASF/AMC) with their editable style labels and roles
+// (straight, turn-left, turn-right: what the style is for in a crowd, model.h StyleRole), added by
 // dialog or drag and drop, and "Learn", which runs the whole learning (load, analyse, demix,
 // baselines) in a background thread with progress and cancel while the window stays responsive;
 // "Add to model" fits the clips as new styles on the open model's sources and delays
@@ -37,6 +38,10 @@ class DataPanel : public QWidget {
   void clearFiles();
   QStringList files() const;
   QStringList labels() const;
+  // Each listed clip's role ("straight", "turn-left", "turn-right"); its style gets the role of
+  // its first clip. setRole changes row `row`'s (false for a row or role that does not exist).
+  QStringList roles() const;
+  bool setRole(int row, const QString& role);
   void setSourceCount(int sources);
 
   // Starts learning from the listed files (no-op while one runs). Emits learned() or failed().
@@ -80,6 +85,8 @@ class DataPanel : public QWidget {
   // Runs `job` in the background with progress and cancel; `what` is the status line meanwhile.
   void start(std::function<Outcome(const Progress&)> job, const QString& what);
   LearnOptions listedOptions(std::vector<std::string>& files) const;
+  // The listed clips' style names (their labels, else the file name's) with their roles.
+  std::vector<std::pair<std::string, StyleRole>> listedRoles() const;
   void setProgress(double fraction);
 
   QTableWidget* table_;

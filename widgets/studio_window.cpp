@@ -258,14 +258,16 @@ void StudioWindow::buildDocks() {
   connect(controls_, &ControlPanel::scenarioChosen, this, [this](const QString& path) { openScenario(path); });
   connect(controls_, &ControlPanel::avatarCountChosen, this, [this](int n) {
     // editingFinished comes on Return and again when the box loses focus: one restart per count.
-    if (!scenario_.generator || static_cast<int>(scenario_.avatars.size()) == n) return;
+    if (!scenario_.generator) return;
+    // A showcase's count is its cap (one avatar per style up to it).
+    if ((scenario_.generator->type == "showcase" ? scenario_.generator->avatars : avatarCount()) == n) return;
     try {
       Scenario s = with_avatar_count(scenario_, n, scenario_path_.toStdString());
       if (!model_.maps || startScenario(s)) {
         scenario_ = std::move(s);
         report(tr("Scenario %1: %2 avatars, %3 s")
                    .arg(QFileInfo(scenario_path_).completeBaseName())
-                   .arg(scenario_.avatars.size())
+                   .arg(avatarCount())
                    .arg(scenario_.duration_s));
       }
     } catch (const std::exception& e) {
@@ -454,7 +456,15 @@ void StudioWindow::mapsTrained() {
   sources_->setModel(model_);
   svr_->setModel(model_);
   portraits_->setModel(model_);
-  startScenario();
+  if (!startScenario() && scenario_loaded_) showcaseInstead();
+}
+
+void StudioWindow::showcaseInstead() {
+  const QString path = QDir(options_.resources).filePath(QStringLiteral("scenarios/showcase.json"));
+  if (QFileInfo(path).absoluteFilePath() == QFileInfo(scenario_path_).absoluteFilePath()) return;
+  report(tr("Scenario %1 cannot run with this model (see above); the showcase instead: one avatar per style")
+             .arg(QFileInfo(scenario_path_).completeBaseName()));
+  openScenario(path);
 }
 
 bool StudioWindow::saveModel(const QString& path) {
@@ -496,8 +506,14 @@ bool StudioWindow::openScenario(const QString& path) {
   scenario_path_ = path;
   scenario_loaded_ = true;
   controls_->setCurrentScenario(path);
-  report(tr("Scenario %1: %2 avatars, %3 s").arg(QFileInfo(path).completeBaseName()).arg(scenario_.avatars.size()).arg(scenario_.duration_s));
+  report(tr("Scenario %1: %2 avatars, %3 s").arg(QFileInfo(path).completeBaseName()).arg(avatarCount()).arg(scenario_.duration_s));
   return true;
+}
+
+int StudioWindow::avatarCount() const {
+  // A showcase makes its avatars from the model: the running scene knows how many.
+  if (scenario_.avatars.empty() && driver_->simulation()) return driver_->simulation()->size();
+  return static_cast<int>(scenario_.avatars.size());
 }
 
 bool StudioWindow::startScenario() { return scenario_loaded_ && startScenario(scenario_); }

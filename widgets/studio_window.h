@@ -66,6 +66,7 @@ class StudioWindow : public QMainWindow {
   SceneDriver* driver() const { return driver_; }
   VtkView* view() const { return view_; }
   CrowdScene* scene() const { return scene_.get(); }
+  QPlainTextEdit* messages() const { return messages_; }  // the Messages panel
   ControlPanel* controls() const { return controls_; }
   DataPanel* data() const { return data_; }
   SourcesPanel* sources() const { return sources_; }
@@ -93,6 +94,10 @@ class StudioWindow : public QMainWindow {
   // the scene before goes on) when the model cannot run it or there is no model yet.
   bool startScenario();
   bool startScenario(const Scenario& scenario);
+  // The model cannot run the chosen scenario: open the bundled showcase (one avatar per style),
+  // saying so in the Messages panel.
+  void showcaseInstead();
+  int avatarCount() const;  // of the scenario as it runs
   void onStepped();
   void exportVideoWithDialog();
   void addRecent(const QString& path);

@@ -5,6 +5,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "commands.h"
 #include "learn_args.h"
@@ -62,12 +64,57 @@ void print_clips(const std::vector<ClipUse>& clips) {
 }
 
 nlohmann::json style_json(const StyleModel& s) {
-  return {{"name", s.name}, {"vaf", s.vaf}, {"frequency_hz", s.frequency_hz},
+  return {{"name", s.name}, {"role", role_name(s.role)}, {"vaf", s.vaf}, {"frequency_hz", s.frequency_hz},
           {"files", s.files.size()}, {"turn_deg_per_cycle", s.turn_deg_per_cycle}};
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// --role ROLE=LABEL,...: what each named style is for in a crowd (model.h StyleRole); the others
+// keep the role their names suggest.
+Option role_option() {
+  return text("--role", "ROLE=STYLE,...",
+              "Each STYLE's role in crowds: straight, turn-left or turn-right (scenarios turn by morphing toward "
+              "the turn-left and turn-right styles, or pivot without them)")
+      .default_is("turn-left, turn-right for styles named so, else straight");
+}
+
+using Roles = std::vector<std::pair<std::string, StyleRole>>;
+
+// --role's items, checked before anything is learnt.
+Roles parse_roles(const Args& a) {
+  Roles out;
+  if (!a.has("--role")) return out;
+  const std::string spec = a.value("--role");
+  size_t start = 0;
+  for (;;) {
+    const size_t end = spec.find(',', start);
+    const std::string item = spec.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const size_t eq = item.find('=');
+    StyleRole role{};
+    if (eq == std::string::npos || eq + 1 == item.size() || !role_from_name(item.substr(0, eq), role))
+      throw UsageError("--role: expected ROLE=STYLE with ROLE straight, turn-left or turn-right, found \"" + item + "\"");
+    out.emplace_back(item.substr(eq + 1), role);
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+// The roles set on the learnt model; a style it does not have is a usage error (nothing saved).
+void apply_roles(const Roles& roles, Model& m) {
+  for (const auto& [name, role] : roles) {
+    const int k = m.find_style(name);
+    if (k < 0) {
+      std::string have;
+      for (const StyleModel& st : m.styles) have += (have.empty() ? "" : ", ") + st.name;
+      throw UsageError("--role " + std::string(role_name(role)) + "=" + name + ": no style \"" + name +
+                       "\" in the model (it has " + have + ")");
+    }
+    m.styles[static_cast<size_t>(k)].role = role;
+  }
 }
 
 // --harmonic-energy: learn's own (compare fits no sources to keep).
@@ -85,6 +132,7 @@ void refuse_fit_options(const Args& a) {
 
 int run_onto(const Args& a, const std::string& out) {
   refuse_fit_options(a);
+  const Roles roles = parse_roles(a);
   const std::string model_path = a.value("--onto");
   const Model model = load_model(model_path);
   LearnOptions o = learn_options(a, a.positional());
@@ -101,6 +149,7 @@ int run_onto(const Args& a, const std::string& out) {
   }
   const double seconds = seconds_since(t0);
   warn_skipped(r.clips);
+  apply_roles(roles, r.model);
   save_model(r.model, out);
   auto replaced = [&](const std::string& name) {
     return std::find(r.replaced.begin(), r.replaced.end(), name) != r.replaced.end();
@@ -131,11 +180,11 @@ int run_onto(const Args& a, const std::string& out) {
               model_path.c_str(), r.styles.size(), r.replaced.size(), r.model.styles.size());
   std::printf("sources    %d held with their delays, %d signals, %d samples per cycle, %.2f s\n",
               r.model.source_count(), r.model.signal_count(), r.model.sample_count(), seconds);
-  std::printf("\n  %-24s %6s %8s %6s %10s\n", "style", "VAF", "freq Hz", "clips", "turn/cycle");
+  std::printf("\n  %-24s %-10s %6s %8s %6s %10s\n", "style", "role", "VAF", "freq Hz", "clips", "turn/cycle");
   for (const std::string& name : r.styles) {
     const StyleModel& s = r.model.styles[static_cast<size_t>(r.model.find_style(name))];
-    std::printf("  %-24s %6.4f %8.3f %6zu %9.1f°%s\n", s.name.c_str(), s.vaf, s.frequency_hz, s.files.size(),
-                s.turn_deg_per_cycle, replaced(name) ? "  (replaced the model's)" : "");
+    std::printf("  %-24s %-10s %6.4f %8.3f %6zu %9.1f°%s\n", s.name.c_str(), role_name(s.role), s.vaf, s.frequency_hz,
+                s.files.size(), s.turn_deg_per_cycle, replaced(name) ? "  (replaced the model's)" : "");
   }
   print_clips(r.clips);
   return 0;
@@ -149,6 +198,7 @@ int run_learn(const Args& a) {
   LearnOptions o = learn_options(a, a.positional());
   o.strict = a.flag("--strict");
   o.parameters.harmonic_energy = a.number("--harmonic-energy");
+  const Roles roles = parse_roles(a);
   const auto t0 = std::chrono::steady_clock::now();
   LearnResult r;
   {
@@ -157,6 +207,7 @@ int run_learn(const Args& a) {
   }
   const double seconds = seconds_since(t0);
   warn_skipped(r.clips);
+  apply_roles(roles, r.model);
   const Model& m = r.model;
   save_model(m, out);
 
@@ -204,9 +255,9 @@ int run_learn(const Args& a) {
     for (double x : *v) std::printf(" %6.4f", x);
     std::printf("\n");
   }
-  std::printf("\n  %-24s %6s %8s %6s %10s\n", "style", "VAF", "freq Hz", "clips", "turn/cycle");
+  std::printf("\n  %-24s %-10s %6s %8s %6s %10s\n", "style", "role", "VAF", "freq Hz", "clips", "turn/cycle");
   for (const auto& s : m.styles)
-    std::printf("  %-24s %6.4f %8.3f %6zu %9.1f°\n", s.name.c_str(), s.vaf, s.frequency_hz,
+    std::printf("  %-24s %-10s %6.4f %8.3f %6zu %9.1f°\n", s.name.c_str(), role_name(s.role), s.vaf, s.frequency_hz,
                 s.files.size(), s.turn_deg_per_cycle);
   print_clips(r.clips);
   return 0;
@@ -233,7 +284,10 @@ const Command& learn_command() {
                "accepted or why it was skipped), or with --json one object {\"vaf\", \"sources\", \"styles\", "
                "\"clips\", \"skipped\", \"seconds\", ...} (with --onto {\"onto\", \"styles\" (the new ones), "
                "\"model_styles\", \"clips\", \"skipped\", \"output\", ...}), to stdout. The model is saved atomically; --onto "
-               "writes it to --output, MODEL is left as it is unless --output names it.",
+               "writes it to --output, MODEL is left as it is unless --output names it.\n"
+               "--role says which styles a crowd turns with (turn-left, turn-right: the curved walks eq. 14 morphs "
+               "toward); a model without both turns its avatars by pivoting on the stance foot. The Data tab's "
+               "role column does the same.",
       .options = Options{text("--output", "MODEL", "Model file to write (MODEL.synergy.json)")
                              .with_alias("-o")
                              .required("no output file")
@@ -243,7 +297,7 @@ const Command& learn_command() {
                          text("--onto", "MODEL", "Add the clips' styles to this model on its sources and delays")
                              .completes(Complete::json),
                          flag("--replace", "With --onto: a style the model has is replaced by the clips' fit"),
-                         harmonic_energy_option()} +
+                         harmonic_energy_option(), role_option()} +
                  fit_options_table() + load_options_table(),
       .run = run_learn,
       .operand_completion = {Complete::capture}};

@@ -32,9 +32,9 @@ int checked_style(const Model& model, const std::string& option, const std::stri
   return s;
 }
 
-// Heading rate of the model's curved walk `name` at its own frequency, deg/s (positive: left).
-double curved_rate_deg_s(const Model& model, const std::string& name) {
-  const StyleModel& st = model.styles[static_cast<size_t>(checked_style(model, "turn", name))];
+// Heading rate of the model's curved walk `style` at its own frequency, deg/s (positive: left).
+double curved_rate_deg_s(const Model& model, int style) {
+  const StyleModel& st = model.styles[static_cast<size_t>(style)];
   return st.turn_deg_per_cycle * st.frequency_hz;
 }
 
@@ -113,16 +113,17 @@ int run_synthesize(const Args& args) {
     throw UsageError("--mu: needs --to, the style to morph toward");
   const double speed = args.number("--speed");
   const double turn = args.number("--turn");
-  // The crowd's heading controller reaches the full curved walk at most; both walks scale with
-  // omega0 as --speed does.
-  const double left = curved_rate_deg_s(model, "turn-left") * speed,
-               right = curved_rate_deg_s(model, "turn-right") * speed;
+  // The crowd's heading controller reaches the full curved walk at most (the styles of the turn
+  // roles, which scale with omega0 as --speed does); without both, the pivot's rate.
+  const int left_style = model.find_role(StyleRole::turn_left), right_style = model.find_role(StyleRole::turn_right);
+  const bool pivots = left_style < 0 || right_style < 0;
+  const double pivot_deg_s = NavigationParams{}.max_turn_rate_rad_s * 180 / kPi;
+  const double left = pivots ? pivot_deg_s : curved_rate_deg_s(model, left_style) * speed,
+               right = pivots ? -pivot_deg_s : curved_rate_deg_s(model, right_style) * speed;
   if (turn > left || turn < right) {
     char b[200];
-    std::snprintf(b, sizeof b,
-                  "--turn: %g is outside the model's range %.1f..%.1f deg/s at --speed %g (its "
-                  "turn-right and turn-left walks)",
-                  turn, right, left, speed);
+    std::snprintf(b, sizeof b, "--turn: %g is outside the model's range %.1f..%.1f deg/s at --speed %g (%s)", turn,
+                  right, left, speed, pivots ? "pivoting on the stance foot: it has no curved walks" : "its curved walks");
     throw std::invalid_argument(b);
   }
   const double duration = args.number("--duration");

@@ -45,8 +45,12 @@ struct StyleTable {
   std::vector<std::string> names;
   std::vector<double> period_s;  // the style's captured gait period (1 / frequency)
   std::vector<double> beta;      // eq. 14's left/right balance for the style
+  // The style's own heading change a cycle, walked from the maps (radians, positive left):
+  // pivot turning (pivots()) cancels it, as eq. 14's beta cancels it in the balanced mix.
+  std::vector<double> drift_rad;
   std::vector<double> speed_units_s;  // the style's captured walking speed, model units per second
-  int left = -1, right = -1;     // indices of the curved walks
+  int left = -1, right = -1;     // indices of the curved walks; -1: none (the avatars pivot)
+  bool pivots() const { return left < 0 || right < 0; }
 };
 
 // Goals per avatar: visited in order; a follower's goal is its leader instead.

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "mocap/error.h"
+#include "model/model.h"
 #include "util/file_io.h"
 #include "util/json_fields.h"
 
@@ -81,7 +82,7 @@ void read_emotion(const JsonField& f, EmotionRule& e) {
 }
 
 void read_generator(const JsonField& f, ScenarioGenerator& g) {
-  g.type = f["type"].choice({"circle-swap", "plaza"});
+  g.type = f["type"].choice({"circle-swap", "plaza", "showcase"});
   g.avatars = static_cast<int>(f["avatars"].integer_or(16, 1, 1000000));
   g.spacing_m = f["spacing_m"].number_or(1.5, 0.5, 100);
   g.size_m = f["size_m"].number_or(40, 2, 1e5);
@@ -130,8 +131,8 @@ Scenario scenario_from_json(const std::string& text, const std::string& file) {
   s.duration_s = root["duration_s"].number_or(20, 0.01, 1e6);
   s.seed = static_cast<std::uint64_t>(root["seed"].integer_or(1, 0, 1ll << 53));
   s.dt_s = root["dt_s"].number_or(1.0 / 120, 1e-4, 0.1);
-  s.left_style = root["turn_left_style"].nonempty_string_or("turn-left");
-  s.right_style = root["turn_right_style"].nonempty_string_or("turn-right");
+  s.left_style = root["turn_left_style"].nonempty_string_or("");
+  s.right_style = root["turn_right_style"].nonempty_string_or("");
   // "auto" (the default): each style's own straight_beta.
   const JsonField beta = root["beta"];
   if (beta.is_string()) {
@@ -210,6 +211,7 @@ std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::ui
   if (g.type == "plaza" && static_cast<long long>(g.avatars) * g.goals > kMaxPlazaGoals)
     throw std::invalid_argument("generate_avatars: expected " + plaza_goals_expected() + ", found " +
                                 plaza_goals_found(g.avatars, g.goals));
+  if (g.type == "showcase") return {};  // made from the model: showcase_avatars
   std::vector<ScenarioAvatar> out(static_cast<size_t>(g.avatars));
   const double pi = std::numbers::pi;
   if (g.type == "circle-swap") {
@@ -235,7 +237,7 @@ std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::ui
       v.group = i;
     }
   } else {
-    throw std::invalid_argument("generate_avatars: expected the generator \"circle-swap\" or \"plaza\", found \"" +
+    throw std::invalid_argument("generate_avatars: expected the generator \"circle-swap\", \"plaza\" or \"showcase\", found \"" +
                                 g.type + "\"");
   }
   return out;
@@ -281,10 +283,47 @@ double circle_swap_duration_s(int avatars, double spacing_m) {
   return std::ceil(2 * r * 1.5 + 30);
 }
 
+std::vector<ScenarioAvatar> showcase_avatars(const ScenarioGenerator& g, const Model& model, double duration_s) {
+  std::vector<std::string> styles;
+  for (const StyleModel& st : model.styles)
+    if (st.role == StyleRole::straight && st.travel_deg == 0 && static_cast<int>(styles.size()) < g.avatars)
+      styles.push_back(st.name);
+  if (styles.empty())
+    throw std::invalid_argument("showcase: expected a straight style that walks forwards in the model, found none");
+  // Goals every 2 m of arc (the goal radius is 1 m: the walker aims 1 to 2 m ahead on its
+  // circle), as far as 2 m/s would walk.
+  constexpr double kArc_m = 2;
+  const double length_m = 2 * std::max(duration_s, 0.0) + 2 * kArc_m;
+  std::vector<ScenarioAvatar> out(styles.size());
+  for (size_t i = 0; i < styles.size(); ++i) {
+    ScenarioAvatar& v = out[i];
+    const double r = g.size_m + static_cast<double>(i) * g.spacing_m;
+    v.start_m = {0, -r};
+    v.heading_rad = 0;
+    for (double arc = kArc_m; arc <= length_m; arc += kArc_m)
+      v.goals_m.emplace_back(r * std::sin(arc / r), -r * std::cos(arc / r));
+    v.style = styles[i];
+    v.group = static_cast<int>(i);
+  }
+  return out;
+}
+
+Scenario for_model(const Scenario& s, const Model& model) {
+  if (!s.generator || s.generator->type != "showcase") return s;
+  Scenario out = s;
+  try {
+    out.avatars = showcase_avatars(*s.generator, model, s.duration_s);
+  } catch (const std::invalid_argument&) {
+    throw ScenarioError(s.source.empty() ? s.name : s.source, "generator.type",
+                        "expected a model with a straight style that walks forwards for \"showcase\", found none");
+  }
+  return out;
+}
+
 Scenario with_avatar_count(const Scenario& s, int avatars, const std::string& file) {
   if (!s.generator)
     throw ScenarioError(file, "generator",
-                        "expected a generator (\"circle-swap\" or \"plaza\") to change the avatar count, found "
+                        "expected a generator (\"circle-swap\", \"plaza\" or \"showcase\") to change the avatar count, found "
                         "nothing (the scenario lists its " + std::to_string(s.avatars.size()) + " avatars)");
   if (avatars < 1 || avatars > 1000000)
     throw ScenarioError(file, "generator.avatars", "expected 1 .. 1000000 avatars, found " + std::to_string(avatars));

@@ -15,6 +15,8 @@
 
 namespace synergy {
 
+struct Model;
+
 // A scenario could not be read, or does not fit the model: a FieldError (util/error.h). what()
 // is "file: field: expected E, found F", e.g.
 // "crossing.json: avatars[3].goal: expected [x, y], found [5]".
@@ -83,7 +85,8 @@ struct EmotionRule {
 
 // The avatars of a generated scenario: "circle-swap" (N on a circle, spacing_m apart, each
 // walking to the opposite point) or "plaza" (N at random places in a size_m square, each with
-// `goals` random goals there). Styles cycle through `styles`.
+// `goals` random goals there); styles cycle through `styles`. Or "showcase": the model's own
+// styles side by side, made when the model is known (showcase_avatars).
 struct ScenarioGenerator {
   std::string type;
   int avatars = 16;
@@ -99,7 +102,10 @@ struct Scenario {
   double duration_s = 20;
   std::uint64_t seed = 1;
   double dt_s = 1.0 / 120;
-  std::string left_style = "turn-left", right_style = "turn-right";
+  // The curved walks the avatars morph toward to turn (eq. 14). "": the model's first style of
+  // the role turn-left (turn-right); without both, the avatars turn by pivoting on the stance
+  // foot (SynthesisContext::pivot_rate_rad_s).
+  std::string left_style, right_style;
   // Eq. 14's balance of the left and right curved walks: with beta_auto (the default, "beta":
   // "auto"), each style's straight_beta, interpolated by the emotion; else `beta` for all.
   double beta = 0;
@@ -128,6 +134,19 @@ Scenario load_scenario(const std::string& path);
 // at least 5 m, everyone facing the centre. Throws std::invalid_argument for an unknown type or
 // a count outside 1..1,000,000, and for a plaza of more than 10,000,000 goals (avatars x goals).
 std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::uint64_t seed);
+
+// The avatars of a "showcase" generator for `model`: one per straight style that walks forwards
+// (StyleRole::straight, travel_deg 0), in the model's order, at most g.avatars, side by side on
+// concentric circles about the origin (radii g.size_m, + g.spacing_m, ...), all starting on the
+// negative y axis facing +x and walking their own circle anticlockwise for `duration_s`
+// (goals every 2 m of arc): a loop on which no two lanes cross, whatever the styles' speeds.
+// Start phases from the seed; every avatar its own group. Any model with such a style can run
+// it. Throws std::invalid_argument when the model has none.
+std::vector<ScenarioAvatar> showcase_avatars(const ScenarioGenerator& g, const Model& model, double duration_s);
+
+// `s` ready to run with `model`: a showcase's avatars made (showcase_avatars), any other
+// scenario as it is.
+Scenario for_model(const Scenario& s, const Model& model);
 
 // The circle-swap scenario for N avatars, with circle_swap_duration_s.
 Scenario circle_swap_scenario(int avatars, double spacing_m = 1.5);

@@ -12,6 +12,7 @@ namespace synergy {
 namespace {
 
 double beta_of(const StyleTable& t, const StyleSource& src, int style) {
+  if (t.pivots()) return 0;  // no curved walks to balance
   if (!src.scenario.beta_auto) return src.scenario.beta;
   const int n = src.model.sample_count();
   const auto i = [](int s) { return static_cast<size_t>(s); };
@@ -38,8 +39,25 @@ void add_styles(CrowdState& s, const StyleSource& src) {
                               " degrees to its heading (backward styles walk in synergy evaluate, not yet in crowds)");
     return k;
   };
-  s.styles.left = add(sc.left_style, "turn_left_style");
-  s.styles.right = add(sc.right_style, "turn_right_style");
+  // The curved walks: the scenario's, else the model's first of each turn role. A model without
+  // both pivots (StyleTable::pivots); a scenario that names one needs the other too.
+  const auto curved = [&](const std::string& named, StyleRole role) {
+    const int k = named.empty() ? src.model.find_role(role) : -1;
+    return k >= 0 ? src.model.styles[static_cast<size_t>(k)].name : named;
+  };
+  const std::string left = curved(sc.left_style, StyleRole::turn_left);
+  const std::string right = curved(sc.right_style, StyleRole::turn_right);
+  if (left.empty() != right.empty() && (!sc.left_style.empty() || !sc.right_style.empty())) {
+    const bool no_left = left.empty();
+    throw ScenarioError(file, no_left ? "turn_left_style" : "turn_right_style",
+                        std::string("expected a curved walk to go with ") +
+                            (no_left ? "turn_right_style" : "turn_left_style") + " (a style of the role " +
+                            (no_left ? "turn-left" : "turn-right") + "), found none in the model");
+  }
+  if (!left.empty() && !right.empty()) {
+    s.styles.left = add(left, "turn_left_style");
+    s.styles.right = add(right, "turn_right_style");
+  }
   // The curved walks came in before both were known: their beta now.
   for (size_t k = 0; k < s.styles.mixes.size(); ++k) s.styles.beta[k] = beta_of(s.styles, src, static_cast<int>(k));
   const size_t n = static_cast<size_t>(s.size);
@@ -118,6 +136,8 @@ int add_style(StyleTable& t, const StyleSource& src, const std::string& name) {
   t.period_s.push_back(1.0 / src.model.styles[static_cast<size_t>(s)].frequency_hz);
   t.speed_units_s.push_back(src.model.styles[static_cast<size_t>(s)].speed);
   const int added = static_cast<int>(t.mixes.size()) - 1;
+  // The style's own turn a cycle, walked from its maps: what pivot turning cancels.
+  t.drift_rad.push_back(cycle_turn_rad(src.model, src.feet, maps_cycle(src.maps, t.mixes.back(), src.model.sample_count())));
   t.beta.push_back(t.left >= 0 && t.right >= 0 ? beta_of(t, src, added) : 0.0);
   return added;
 }

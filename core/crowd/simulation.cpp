@@ -41,7 +41,7 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
     : model_(model),
       feet_(foot_contacts(model)),
       walk_feet_(walking_feet(model, options.lock_feet)),
-      scenario_(scenario),
+      scenario_(for_model(scenario, model)),
       maps_(maps),
       options_(options) {
   if (maps_.size() != 3 || model.source_count() != 3)
@@ -60,7 +60,8 @@ Simulation::Simulation(const Model& model, const Scenario& scenario, const std::
   s_.metrics.close_m = options_.close_m;
   s_.metrics.wall_contact_m = options_.wall_contact_m;
   // The start is drawn posed (a pose at the start state, not a step).
-  const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_, nav.min_speed};
+  const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_, nav.min_speed,
+                                 nav.max_turn_rate_rad_s};
   for_chunks(1, [&](int begin, int end, int t) {
     pose_in_place(s_, context, *scratch_[static_cast<size_t>(t)], begin, end);
   });
@@ -125,7 +126,8 @@ void Simulation::step(int threads) {
   timing_.navigation_s += seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_, nav.min_speed};
+  const SynthesisContext context{model_, walk_feet_, maps_, options_.drive, options_.units_per_m, guard_, nav.min_speed,
+                                 nav.max_turn_rate_rad_s};
   for_chunks(threads, [&](int begin, int end, int t) {
     synthesize(s_, context, *scratch_[static_cast<size_t>(t)], begin, end);
   });

@@ -35,8 +35,12 @@ namespace {
 void group_signals(CrowdState& s, const SynthesisContext& c, SynthesisScratch& sc, int g, int count, bool step) {
   const StyleTable& st = s.styles;
   const auto at = [](int k) { return static_cast<size_t>(k); };
-  const StyleMix& L = st.mixes[at(st.left)];
-  const StyleMix& R = st.mixes[at(st.right)];
+  // Without curved walks (StyleTable::pivots) the turn is a yaw of the stance foot instead of
+  // a morph: the mix is the emotion's alone, and L and R stand in with weight 0.
+  const bool pivots = st.pivots();
+  const size_t il = pivots ? 0 : at(st.left), ir = pivots ? 0 : at(st.right);
+  const StyleMix& L = st.mixes[il];
+  const StyleMix& R = st.mixes[ir];
   for (int l = 0; l < count; ++l) {
     const size_t i = at(g + l);
     const size_t ia = at(s.style_a[i]), ib = at(s.style_b[i]);
@@ -44,15 +48,22 @@ void group_signals(CrowdState& s, const SynthesisContext& c, SynthesisScratch& s
     const StyleMix& B = st.mixes[ib];
     const double mu = s.mu[i];
     const double beta = (1 - mu) * st.beta[ia] + mu * st.beta[ib];
-    const std::array<double, 4> k = mix_coefficients(mu, beta, s.turn[i]);
+    const std::array<double, 4> k =
+        pivots ? std::array<double, 4>{1 - mu, mu, 0, 0} : mix_coefficients(mu, beta, s.turn[i]);
     StyleMix& mix = sc.blends.get(static_cast<int>(ia), static_cast<int>(ib), k,
                                   [&](StyleMix& out) { blend_mixes(A, B, L, R, k, out); });
     const double omega_mix = k[0] * A.omega0 + k[1] * B.omega0 + k[2] * L.omega0 + k[3] * R.omega0;
-    const double period_mix = k[0] * st.period_s[ia] + k[1] * st.period_s[ib] + k[2] * st.period_s[at(st.left)] +
-                              k[3] * st.period_s[at(st.right)];
+    const double period_mix = k[0] * st.period_s[ia] + k[1] * st.period_s[ib] + k[2] * st.period_s[il] +
+                              k[3] * st.period_s[ir];
     // Below the slowest cadence the stride shortens instead (SynthesisContext::min_cadence).
     const double pace = s.speed_scale[i];
     const double cadence = pace < c.min_cadence ? c.min_cadence : pace;
+    if (pivots) {
+      // The turn asked for, less the emotion mix's own drift at the current cadence and stride.
+      const double stride = pace < c.min_cadence ? std::max(pace, 0.0) / c.min_cadence : 1.0;
+      const double drift = stride * ((1 - mu) * st.drift_rad[ia] + mu * st.drift_rad[ib]) / s.cycle_s[i];
+      s.propagation[i].pivot_rad = (std::clamp(s.turn[i], -1.0, 1.0) * c.pivot_rate_rad_s - drift) * s.dt_s;
+    }
     const double omega = omega_mix * s.speed[i] * s.social.follow_scale[i] * s.social.phase_scale[i] * cadence;
     mix.omega0 = omega;  // the maps' input scale for this avatar (not part of the blend's key)
     if (step) {

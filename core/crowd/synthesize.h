@@ -1,6 +1,7 @@
 // Stage 4 of a crowd step: every avatar walks one step (paper sections 3, 4.1, 4.3).
 // Its style mix (eq. 9's emotion morph of its two straight styles, eq. 14's balance with the
-// curved walks and the turn morph: mix_coefficients), the eigenfrequency (eq. 10, times the
+// curved walks and the turn morph: mix_coefficients; without curved walks, a pivot of the
+// stance foot turns it instead), the eigenfrequency (eq. 10, times the
 // user's speed, the follower's, the coupling phase term's and the speed modulation's scales),
 // the joint signals from the oscillators' phase maps (eq. 5-7), the pose (quaternions, forward
 // kinematics), the stance-foot propagation over the floor (4.1), the oscillators' step (eq. 8
@@ -41,6 +42,12 @@ struct SynthesisContext {
   // instead, x = m + a (x_walk - m) with a = speed scale / min_cadence, down to standing in the
   // style's mean posture at 0 (feet planted: the propagation holds the stance foot as ever).
   double min_cadence = 0.3;
+  // Pivot turning (ours, beside the paper's eq. 14): when the crowd has no curved walks to morph
+  // toward (StyleTable::pivots), the turn command yaws the held stance foot instead, turn x this
+  // rate (NavigationParams::max_turn_rate_rad_s, the rate the heading controller asks of a full
+  // turn: 0.5 rad/s, about 15 degrees a step at the bundled styles' cadence). The figure turns
+  // about the foot's contact point (synthesis/propagation.h), so the foot does not slide.
+  double pivot_rate_rad_s = 0.5;
 };
 
 // A thread's working memory: its last blends of the style mixes (blend.h), the joint signals

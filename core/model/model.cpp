@@ -20,6 +20,37 @@ int Model::find_style(const std::string& name) const {
   return -1;
 }
 
+int Model::find_role(StyleRole role) const {
+  for (size_t i = 0; i < styles.size(); ++i)
+    if (styles[i].role == role) return static_cast<int>(i);
+  return -1;
+}
+
+const char* role_name(StyleRole role) {
+  switch (role) {
+    case StyleRole::turn_left: return "turn-left";
+    case StyleRole::turn_right: return "turn-right";
+    case StyleRole::straight: break;
+  }
+  return "straight";
+}
+
+bool role_from_name(const std::string& name, StyleRole& role) {
+  for (StyleRole r : {StyleRole::straight, StyleRole::turn_left, StyleRole::turn_right})
+    if (name == role_name(r)) {
+      role = r;
+      return true;
+    }
+  return false;
+}
+
+StyleRole default_role(const std::string& n) {
+  const auto is = [&](const std::string& p) { return n == p || n.rfind(p + "-", 0) == 0; };
+  if (is("turn-left")) return StyleRole::turn_left;
+  if (is("turn-right")) return StyleRole::turn_right;
+  return StyleRole::straight;
+}
+
 namespace {
 
 const char* kFormat = "synergy-model";
@@ -145,7 +176,7 @@ std::string model_to_json(const Model& m) {
   for (const auto& q : m.reference_rotations) refs.push_back(ordered::array({q.w(), q.x(), q.y(), q.z()}));
   ordered styles = ordered::array();
   for (const StyleModel& s : m.styles) {
-    ordered style = {{"name", s.name}, {"files", s.files}, {"frequency_hz", s.frequency_hz},
+    ordered style = {{"name", s.name}, {"role", role_name(s.role)}, {"files", s.files}, {"frequency_hz", s.frequency_hz},
                      {"speed", s.speed}, {"turn_deg_per_cycle", s.turn_deg_per_cycle}};
     if (s.travel_deg != 0) style["travel_deg"] = s.travel_deg;  // absent: forwards
     style["hip_height"] = s.hip_height;
@@ -242,6 +273,9 @@ Model model_from_json(const std::string& text, const std::string& file) {
     st.name = f["name"].nonempty_string();
     if (const int k = m.find_style(st.name); k >= 0)
       f["name"].fail("a name no other style has", f["name"].found() + ", the name of styles[" + std::to_string(k) + "]");
+    st.role = default_role(st.name);
+    if (const JsonField r = f["role"]; r.present())
+      role_from_name(r.choice({"straight", "turn-left", "turn-right"}), st.role);
     const JsonField files = f["files"];
     for (size_t i = 0; i < files.size(); ++i) st.files.push_back(files.at(i).string());
     st.frequency_hz = f["frequency_hz"].number(0.05, 20);

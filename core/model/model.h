@@ -22,8 +22,22 @@ class ModelError : public FieldError {
   using FieldError::FieldError;
 };
 
+// What a style is for in a crowd (docs/model-format.md): a straight walk, or a curved walk that
+// the crowd morphs toward to turn left or right (eq. 14). The user says which in `synergy learn
+// --role` or the studio's Data tab; a file without the field takes default_role of the name.
+enum class StyleRole { straight, turn_left, turn_right };
+
+// "straight", "turn-left", "turn-right".
+const char* role_name(StyleRole role);
+// The role of that name; false for another name.
+bool role_from_name(const std::string& name, StyleRole& role);
+// The role a style's name suggests: "turn-left" and "turn-left-..." (the labels learning gives
+// curved walks, mocap/style_label.h) turn left, the same for right, every other name straight.
+StyleRole default_role(const std::string& style_name);
+
 struct StyleModel {
   std::string name;
+  StyleRole role = StyleRole::straight;
   std::vector<std::string> files;  // clip file names it was learned from
   double frequency_hz = 0;         // gait cycles per second
   double speed = 0;                // walking speed of the capture, skeleton units per second
@@ -104,6 +118,7 @@ struct Model {
   int source_count() const { return static_cast<int>(sources.cols()); }
   int sample_count() const { return static_cast<int>(sources.rows()); }
   int find_style(const std::string& name) const;  // -1 if absent
+  int find_role(StyleRole role) const;             // the first style with it, -1 if none
 };
 
 // Index of the neutral style ("neutral", or Bandai's "normal"), else 0; -1 without styles. The

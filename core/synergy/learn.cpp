@@ -240,6 +240,7 @@ UsableClips load_usable_clips(const std::vector<std::string>& paths, const Learn
 StyleModel measured_style(const Trial& t) {
   StyleModel st;
   st.name = t.name;
+  st.role = default_role(t.name);
   for (const auto& f : t.files) st.files.push_back(file_name_of(f));
   st.frequency_hz = t.frequency_hz;
   st.speed = t.speed;

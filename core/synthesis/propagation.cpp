@@ -254,6 +254,7 @@ void propagate_posed(const Model& m, const FootContacts& fc, PropagationState& s
     // Hold the contact of the frame before: turn about the vertical through that point so the
     // stance foot keeps its heading, and move the point back to its anchor; applied to the
     // pelvis's floor position and heading.
+    s.anchor_yaw += s.pivot_rad;
     const double dyaw = wrap(s.anchor_yaw - foot_heading(fc, pose, s.side, up));
     const Eigen::Vector2d point = ground_of(contact_position(fc, pose, s.side, s.point), up);
     const Eigen::Vector2d pelvis = s.ground;

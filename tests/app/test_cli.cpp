@@ -17,6 +17,7 @@
 #include <filesystem>
 
 #include "mocap/bvh.h"
+#include "model/model.h"
 #include "test_support.h"
 
 namespace {
@@ -244,7 +245,8 @@ class TestCli : public QObject {
     for (const char* s : {"normal", "sad", "happy", "angry"}) forward << bandai + "dataset-1_walk_" + s + "_001.bvh";
     // Learning goes on without the unusable clip, and says which and why.
     const QString model = dir + "/forward.synergy.json";
-    Run l = run_synergy(QStringList{"learn", "--json", "--restarts", "1", "-o", model} + forward + QStringList{one_step});
+    Run l = run_synergy(QStringList{"learn", "--json", "--restarts", "1", "--role", "turn-left=angry", "-o", model} +
+                        forward + QStringList{one_step});
     QCOMPARE(l.code, 0);
     QVERIFY2(l.err.contains("synergy learn: skipped " + one_step + ": no accepted gait cycle to learn from"), qPrintable(l.err));
     const QJsonObject o = QJsonDocument::fromJson(l.out.toUtf8()).object();
@@ -259,6 +261,25 @@ class TestCli : public QObject {
       QVERIFY(c["cycles_accepted"].toInt() > 0 && c["cycles_accepted"].toInt() <= c["cycles_found"].toInt());
     }
     QVERIFY(!clips[4].toObject()["used"].toBool());
+    // --role set angry's role; the others keep their names' (straight), in the summary and file.
+    for (const auto& st : o["styles"].toArray())
+      QCOMPARE(st.toObject()["role"].toString(),
+               st.toObject()["name"].toString() == "angry" ? QString("turn-left") : QString("straight"));
+    const synergy::Model learnt = synergy::load_model(model.toStdString());
+    QCOMPARE(learnt.find_role(synergy::StyleRole::turn_left), learnt.find_style("angry"));
+    QCOMPARE(learnt.find_role(synergy::StyleRole::turn_right), -1);
+    // With one curved walk only, the showcase still runs: the avatars pivot.
+    Run show = run_synergy({"simulate", SYNERGY_RESOURCES_DIR "/scenarios/showcase.json", "--model", model, "--duration", "5", "--json"});
+    QCOMPARE(show.code, 0);
+    QCOMPARE(QJsonDocument::fromJson(show.out.toUtf8()).object()["avatars"].toInt(), 3);
+    Run role = run_synergy(QStringList{"learn", "--role", "sideways=angry", "-o", dir + "/r.json"} + forward);
+    QCOMPARE(role.code, 2);
+    QVERIFY2(role.err.contains("--role: expected ROLE=STYLE with ROLE straight, turn-left or turn-right, found \"sideways=angry\""),
+             qPrintable(role.err));
+    Run absent = run_synergy(QStringList{"learn", "--role", "turn-left=moonwalk", "-o", dir + "/r.json"} + forward);
+    QCOMPARE(absent.code, 2);
+    QVERIFY2(absent.err.contains("no style \"moonwalk\" in the model"), qPrintable(absent.err));
+    QVERIFY(!QFileInfo::exists(dir + "/r.json"));
     Run strict = run_synergy(QStringList{"learn", "--strict", "--restarts", "1", "-o", dir + "/x.json", one_step} + forward);
     QCOMPARE(strict.code, 1);
     // The error is the last line (progress lines come before it).
@@ -307,7 +328,7 @@ class TestCli : public QObject {
     QVERIFY(!QFile::exists(dir + "/y.json"));
     Run replace = run_synergy({"learn", "--onto", onto, "--replace", "-o", dir + "/y.json", sideways[0]});
     QCOMPARE(replace.code, 0);
-    QVERIFY2(QRegularExpression("left +0\\.9[0-9]{3} .*\\(replaced the model's\\)").match(replace.out).hasMatch(),
+    QVERIFY2(QRegularExpression("left +straight +0\\.9[0-9]{3} .*\\(replaced the model's\\)").match(replace.out).hasMatch(),
              qPrintable(replace.out));
     QVERIFY2(QRegularExpression("dataset-1_walk-left_normal_001\\.bvh +left +3 of 3 accepted").match(replace.out).hasMatch(),
              qPrintable(replace.out));
@@ -621,7 +642,7 @@ class TestCli : public QObject {
     QVERIFY2(soak.err.contains("--simulated-seconds: 0 is outside 1..1000000"), qPrintable(soak.err));
     Run count = run_synergy({"simulate", scenario, "--avatars", "10"});
     QCOMPARE(count.code, 1);
-    QVERIFY2(count.err.contains("generator: expected a generator (\"circle-swap\" or \"plaza\") to change the avatar "
+    QVERIFY2(count.err.contains("generator: expected a generator (\"circle-swap\", \"plaza\" or \"showcase\") to change the avatar "
                                 "count, found nothing (the scenario lists its "),
              qPrintable(count.err));
   }

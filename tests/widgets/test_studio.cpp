@@ -16,6 +16,8 @@
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QtCharts/QChart>
+#include <QElapsedTimer>
+#include <QPlainTextEdit>
 #include <QtTest>
 #include <csignal>
 #include <filesystem>
@@ -501,6 +503,9 @@ class TestStudio : public QObject {
     w.data()->addFiles({bandai + "dataset-1_walk-back_normal_001.bvh", bandai + "dataset-1_walk_normal_001.bvh",
                         bandai + "dataset-1_walk_sad_001.bvh"});
     w.data()->setSourceCount(2);
+    // A role set in the table reaches the learnt style (the other keeps its name's).
+    QVERIFY(w.data()->setRole(2, "turn-left"));
+    QVERIFY(!w.data()->setRole(2, "sideways"));
     QSignalSpy learned(w.data(), &DataPanel::learned), messages(w.data(), &DataPanel::message);
     w.data()->learn();
     QTRY_COMPARE_WITH_TIMEOUT(learned.size(), 1, 120000);
@@ -511,6 +516,44 @@ class TestStudio : public QObject {
     const auto m = learned[0][0].value<std::shared_ptr<const Model>>();
     QCOMPARE(m->inputs.size(), size_t(2));  // the clips used
     QCOMPARE(m->styles.size(), size_t(2));
+    QVERIFY(m->styles[static_cast<size_t>(m->find_style("sad"))].role == StyleRole::turn_left);
+    QVERIFY(m->styles[static_cast<size_t>(m->find_style("normal"))].role == StyleRole::straight);
+  }
+
+  void ownCaptureWalksInTheShowcase() {
+    // A model learnt from one ASF/AMC clip of another lab (no curved walks, no style of the
+    // bundled scenarios): the default scenario cannot run with it, so the studio opens the
+    // showcase, says why, and the figure walks (pivot turning on its circle) within 10 s.
+    SYNERGY_REQUIRE_SHARED_DATA();
+    StudioWindow w(test_options());
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.waitUntilReady(60000));
+    w.data()->addFiles({QString::fromStdString(test::shared_data_dir() + "/asf-amc/walking.amc")});
+    QCOMPARE(w.data()->roles(), QStringList{"straight"});
+    QSignalSpy learned(w.data(), &DataPanel::learned);
+    w.data()->learn();
+    QTRY_COMPARE_WITH_TIMEOUT(learned.size(), 1, 120000);
+    QElapsedTimer clock;
+    clock.start();
+    QTRY_VERIFY_WITH_TIMEOUT(w.sceneReady() && w.modelData().model->find_style("walking") >= 0, 60000);
+    const Simulation* sim = w.driver()->simulation();
+    QCOMPARE(QString::fromStdString(sim->scenario().name), QString("showcase"));
+    QCOMPARE(sim->size(), 1);
+    QVERIFY(sim->state().styles.pivots());
+    const QString log = w.messages()->toPlainText();
+    QVERIFY2(log.contains("meeting-emotions cannot run with this model") && log.contains("the showcase instead"), qPrintable(log));
+    const Eigen::Vector2d start = sim->root_m(0);
+    QTRY_VERIFY_WITH_TIMEOUT((sim->root_m(0) - start).norm() > 0.5, 10000);
+    qInfo("the learnt model walks %.1f s after its maps were trained", clock.elapsed() / 1000.0);
+    QVERIFY(clock.elapsed() < 10000);
+    // Drawn where it walks.
+    QVERIFY(wait_for_frame(w.view()));
+    const Eigen::Vector3f root = w.scene()->root(0);
+    const Eigen::Vector2d floor = floor_to_scene(sim->root_m(0), sim->model().up_axis);
+    QVERIFY((Eigen::Vector2d(root.x(), root.z()) - floor).norm() < 0.3);
+    keep_image(w.view()->grabFramebuffer(), "test_studio_own_capture_showcase.png");
   }
 
   void addToModelFitsNewStylesOnTheOpenModel() {

@@ -146,8 +146,8 @@ class TestScenario : public QObject {
       with_avatar_count(hand, 5, "hand.json");
       QFAIL("no error");
     } catch (const ScenarioError& e) {
-      QCOMPARE(std::string(e.what()), std::string("hand.json: generator: expected a generator (\"circle-swap\" or "
-                                                  "\"plaza\") to change the avatar count, found nothing (the scenario "
+      QCOMPARE(std::string(e.what()), std::string("hand.json: generator: expected a generator (\"circle-swap\", "
+                                                  "\"plaza\" or \"showcase\") to change the avatar count, found nothing (the scenario "
                                                   "lists its 0 avatars)"));
     }
     try {

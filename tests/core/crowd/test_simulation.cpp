@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 
+#include "crowd/crowd_skate.h"
 #include "crowd/export.h"
 #include "crowd/simulation.h"
 #include "mocap/bvh.h"
@@ -342,6 +343,76 @@ class TestSimulation : public QObject {
     Model odd = metres;
     odd.hip_height = 5;
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, Simulation(odd, s, *maps_));
+  }
+
+  void aModelWithoutCurvedWalksTurnsByPivoting() {
+    // A model with no styles of the turn roles (here the bundled one with its curved walks
+    // marked straight) turns its avatars by yawing the held stance foot: goals 90 degrees to
+    // the left, 90 to the right and 180 behind are reached, and the recorded walks' foot skate
+    // (the captures' rule) stays within the 2 cm/s target.
+    Model flat = *model_;
+    for (StyleModel& st : flat.styles) st.role = StyleRole::straight;
+    Scenario s;
+    s.avatars = {walker({0, 0}, 0, {{0, 6}}, 0), walker({20, 0}, 0, {{20, -6}}, 1), walker({40, 0}, 0, {{34, 0}}, 2)};
+    Simulation sim(flat, s, *maps_);
+    QVERIFY(sim.state().styles.pivots());
+    CrowdRecorder rec(sim, 30, 1000);
+    rec.record(sim);
+    run(sim, 30, [&] { rec.record(sim); });
+    const CrowdSkate skate = crowd_foot_skate(rec, sim);
+    qInfo("pivoting: %d of 3 goals in 30 s, foot skate worst %.2f cm/s (avatar %d), mean %.2f",
+          sim.metrics().goals_reached, skate.worst_cm_s.value_or(-1), skate.worst_avatar, skate.mean_cm_s.value_or(-1));
+    QCOMPARE(sim.metrics().goals_reached, 3);
+    QCOMPARE(skate.measured, 3);
+    QVERIFY(*skate.worst_cm_s <= 2.0);
+    // The avatar sent back turned round: its heading is near pi.
+    QVERIFY2(std::abs(std::remainder(sim.heading_rad(2), 2 * M_PI)) > 2.5, qPrintable(QString::number(sim.heading_rad(2))));
+    // With the roles the same model morphs toward its curved walks instead.
+    const Simulation curved(*model_, s, *maps_);
+    QVERIFY(!curved.state().styles.pivots());
+    QCOMPARE(curved.state().styles.names[static_cast<size_t>(curved.state().styles.left)], std::string("turn-left"));
+    // A scenario naming one curved walk needs the other: a model with only one says which.
+    Model left_only = *model_;
+    left_only.styles[static_cast<size_t>(left_only.find_style("turn-right"))].role = StyleRole::straight;
+    Scenario named = s;
+    named.left_style = "turn-left";
+    try {
+      Simulation bad(left_only, named, *maps_);
+      QFAIL("expected a ScenarioError");
+    } catch (const ScenarioError& e) {
+      QCOMPARE(e.field(), std::string("turn_right_style"));
+      QVERIFY2(std::string(e.what()).find("turn-right") != std::string::npos, e.what());
+    }
+    // Without names the model's lone turn-left is not used: the avatars pivot.
+    QVERIFY(Simulation(left_only, s, *maps_).state().styles.pivots());
+  }
+
+  void showcaseWalksEveryStraightStyle() {
+    // The bundled showcase: one avatar per straight style that walks forwards, each on its own
+    // circle; they walk 20 s without a collision.
+    const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/showcase.json");
+    QVERIFY(s.avatars.empty());
+    Simulation sim(*model_, s, *maps_);
+    int straight = 0;
+    for (const StyleModel& st : model_->styles) straight += st.role == StyleRole::straight && st.travel_deg == 0;
+    QCOMPARE(sim.size(), straight);
+    QCOMPARE(sim.style_from(0), model_->styles[0].name);
+    const Eigen::Vector2d start = sim.root_m(0);
+    run(sim, 5);
+    QVERIFY((sim.root_m(0) - start).norm() > 3);
+    run(sim, 15);
+    const SimulationMetrics m = sim.metrics();
+    qInfo("showcase of %d styles, 20 s: %lld collisions, closest %.2f m", sim.size(), m.collisions, m.min_distance_m.value_or(-1));
+    QCOMPARE(m.collisions, 0LL);
+    // Each stays on its own circle (within a metre).
+    for (int a = 0; a < sim.size(); ++a) {
+      const double r = s.generator->size_m + a * s.generator->spacing_m;
+      QVERIFY2(std::abs(sim.root_m(a).norm() - r) < 1.0, qPrintable(QString::number(a)));
+    }
+    // A model without a straight style cannot run it, and says so.
+    Model curves_only = *model_;
+    std::erase_if(curves_only.styles, [](const StyleModel& st) { return st.role == StyleRole::straight; });
+    QVERIFY_THROWS_EXCEPTION(ScenarioError, Simulation(curves_only, s, *maps_));
   }
 
   void perturbedStartsStillAvoid() {

@@ -122,6 +122,32 @@ class TestModel : public QObject {
     }
   }
 
+  // A style's role (StyleRole): a file without it takes the role the name suggests (the
+  // bundled model's curved walks turn); a role set is written and read back; an unknown one is
+  // an error naming the field.
+  void rolesRoundTrip() {
+    Model a = load_model(default_model_path());
+    QVERIFY(a.find_role(StyleRole::turn_left) == a.find_style("turn-left"));
+    QVERIFY(a.find_role(StyleRole::turn_right) == a.find_style("turn-right"));
+    QVERIFY(a.styles[static_cast<size_t>(a.find_style("normal"))].role == StyleRole::straight);
+    QVERIFY(default_role("turn-left-happy") == StyleRole::turn_left);
+    QVERIFY(default_role("turn-leftish") == StyleRole::straight);
+    a.styles[0].role = StyleRole::turn_right;
+    const std::string text = model_to_json(a);
+    const Model b = model_from_json(text, "roles.json");
+    QVERIFY(b.styles[0].role == StyleRole::turn_right);
+    QCOMPARE(b.find_role(StyleRole::turn_right), 0);
+    const std::string bad = replace_once(text, "\"role\": \"turn-right\"", "\"role\": \"sideways\"");
+    QVERIFY(bad != text);
+    try {
+      model_from_json(bad, "m.json");
+      QFAIL("no error");
+    } catch (const ModelError& e) {
+      QVERIFY2(std::string(e.what()).rfind("m.json: styles[0].role: expected", 0) == 0, e.what());
+      QVERIFY2(std::string(e.what()).find("sideways") != std::string::npos, e.what());
+    }
+  }
+
   void validationNamesTheField_data() {
     QTest::addColumn<QString>("from");
     QTest::addColumn<QString>("to");
