@@ -37,6 +37,7 @@ void resize(CrowdState& s, int avatars) {
   g.index.resize(n, 0);
   g.count.resize(n, 0);
   g.reached.resize(n, 0);
+  g.loop.resize(n, 0);
   g.orbit_rad.resize(n, 0);
   g.straight_until_s.resize(n, -1);
   g.last_heading_rad.resize(n, 0);
@@ -111,7 +112,7 @@ std::size_t bytes_per_avatar(const CrowdState& s) {
   entry(s.style_a, s.style_b, s.mu, s.turn, s.position_m, s.next_position_m, s.velocity_m_s, s.heading,
         s.speed_scale, s.planned_velocity_m_s);
   const Goals& g = s.goals;
-  entry(g.points_m, g.current_m, g.index, g.count, g.reached, g.orbit_rad, g.straight_until_s, g.last_heading_rad);
+  entry(g.points_m, g.current_m, g.index, g.count, g.reached, g.loop, g.orbit_rad, g.straight_until_s, g.last_heading_rad);
   const Sensed& se = s.sensed;
   entry(se.rate_rad_s, se.speed, se.emotion_m);
   const StepContacts& c = s.contacts;

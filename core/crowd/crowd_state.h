@@ -59,7 +59,8 @@ struct Goals {
   std::vector<Eigen::Vector2d> current_m;  // points_m[a][index[a]], kept flat for the hot loop
   std::vector<int> index;                  // the goal walked to; == count[a] when all are reached
   std::vector<int> count;                  // points_m[a].size()
-  std::vector<char> reached;               // 1 once the last goal is reached
+  std::vector<char> reached;               // 1 once the last goal is reached (never when looping)
+  std::vector<char> loop;                  // 1: after the last goal the first again (ScenarioAvatar::loop)
   // Orbit breaking (steer.h): signed heading change walked at the full turn near the goal, the
   // time until which the avatar walks straight on, and the legs' heading of the step before.
   std::vector<double> orbit_rad, straight_until_s, last_heading_rad;

@@ -9,7 +9,10 @@ namespace synergy {
 
 namespace {
 
-bool has_own_goals(const CrowdState& s, size_t a) { return !s.goals.points_m[a].empty() && s.social.leader[a] < 0; }
+// Goals of its own to reach: not a follower's, not a looping lap's.
+bool has_own_goals(const CrowdState& s, size_t a) {
+  return !s.goals.points_m[a].empty() && s.social.leader[a] < 0 && !s.goals.loop[a];
+}
 
 }  // namespace
 

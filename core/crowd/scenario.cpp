@@ -283,25 +283,28 @@ double circle_swap_duration_s(int avatars, double spacing_m) {
   return std::ceil(2 * r * 1.5 + 30);
 }
 
-std::vector<ScenarioAvatar> showcase_avatars(const ScenarioGenerator& g, const Model& model, double duration_s) {
+std::vector<ScenarioAvatar> showcase_avatars(const ScenarioGenerator& g, const Model& model) {
   std::vector<std::string> styles;
   for (const StyleModel& st : model.styles)
     if (st.role == StyleRole::straight && st.travel_deg == 0 && static_cast<int>(styles.size()) < g.avatars)
       styles.push_back(st.name);
   if (styles.empty())
     throw std::invalid_argument("showcase: expected a straight style that walks forwards in the model, found none");
-  // Goals every 2 m of arc (the goal radius is 1 m: the walker aims 1 to 2 m ahead on its
-  // circle), as far as 2 m/s would walk.
+  // One lap of goals about 2 m of arc apart (the goal radius is 1 m: the walker aims 1 to 2 m
+  // ahead on its circle), walked over and over.
   constexpr double kArc_m = 2;
-  const double length_m = 2 * std::max(duration_s, 0.0) + 2 * kArc_m;
   std::vector<ScenarioAvatar> out(styles.size());
   for (size_t i = 0; i < styles.size(); ++i) {
     ScenarioAvatar& v = out[i];
     const double r = g.size_m + static_cast<double>(i) * g.spacing_m;
+    const int n = std::max(8, static_cast<int>(std::round(2 * std::numbers::pi * r / kArc_m)));
     v.start_m = {0, -r};
     v.heading_rad = 0;
-    for (double arc = kArc_m; arc <= length_m; arc += kArc_m)
-      v.goals_m.emplace_back(r * std::sin(arc / r), -r * std::cos(arc / r));
+    for (int k = 1; k <= n; ++k) {
+      const double a = 2 * std::numbers::pi * k / n;
+      v.goals_m.emplace_back(r * std::sin(a), -r * std::cos(a));
+    }
+    v.loop = true;
     v.style = styles[i];
     v.group = static_cast<int>(i);
   }
@@ -312,7 +315,7 @@ Scenario for_model(const Scenario& s, const Model& model) {
   if (!s.generator || s.generator->type != "showcase") return s;
   Scenario out = s;
   try {
-    out.avatars = showcase_avatars(*s.generator, model, s.duration_s);
+    out.avatars = showcase_avatars(*s.generator, model);
   } catch (const std::invalid_argument&) {
     throw ScenarioError(s.source.empty() ? s.name : s.source, "generator.type",
                         "expected a model with a straight style that walks forwards for \"showcase\", found none");

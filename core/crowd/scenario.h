@@ -36,6 +36,7 @@ struct ScenarioAvatar {
   std::optional<double> phase_cycles;   // start phase of the oscillators, [0, 1); default: random
   int follow = -1;                      // index of the leader it follows, -1 none
   double follow_distance_m = 2;
+  bool loop = false;                    // the goals visited over and over (a showcase's lap)
 };
 
 struct Obstacle {
@@ -138,11 +139,12 @@ std::vector<ScenarioAvatar> generate_avatars(const ScenarioGenerator& g, std::ui
 // The avatars of a "showcase" generator for `model`: one per straight style that walks forwards
 // (StyleRole::straight, travel_deg 0), in the model's order, at most g.avatars, side by side on
 // concentric circles about the origin (radii g.size_m, + g.spacing_m, ...), all starting on the
-// negative y axis facing +x and walking their own circle anticlockwise for `duration_s`
-// (goals every 2 m of arc): a loop on which no two lanes cross, whatever the styles' speeds.
+// negative y axis facing +x and walking their own circle anticlockwise, lap after lap (a lap of
+// goals about 2 m apart, ScenarioAvatar::loop): lanes that never cross, whatever the styles'
+// speeds.
 // Start phases from the seed; every avatar its own group. Any model with such a style can run
 // it. Throws std::invalid_argument when the model has none.
-std::vector<ScenarioAvatar> showcase_avatars(const ScenarioGenerator& g, const Model& model, double duration_s);
+std::vector<ScenarioAvatar> showcase_avatars(const ScenarioGenerator& g, const Model& model);
 
 // `s` ready to run with `model`: a showcase's avatars made (showcase_avatars), any other
 // scenario as it is.

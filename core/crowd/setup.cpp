@@ -98,6 +98,7 @@ void place_avatars(CrowdState& s, const StyleSource& src, const SimulationOption
     s.speed[i] = av.speed;
     g.points_m[i] = av.goals_m;
     g.count[i] = static_cast<int>(av.goals_m.size());
+    g.loop[i] = av.loop && !av.goals_m.empty();
     g.current_m[i] = av.goals_m.empty() ? Eigen::Vector2d::Zero() : av.goals_m.front();
     double heading = 0;
     if (av.heading_rad)
@@ -110,7 +111,7 @@ void place_avatars(CrowdState& s, const StyleSource& src, const SimulationOption
     s.propagation[i].heading_rad = heading;
     g.last_heading_rad[i] = heading;
     s.position_m[i] = av.start_m;
-    s.contacts.straight_m[i] = av.follow < 0 ? straight_line_m(av.start_m, av.goals_m, options.navigation.goal_radius_m) : 0;
+    s.contacts.straight_m[i] = av.follow < 0 && !av.loop ? straight_line_m(av.start_m, av.goals_m, options.navigation.goal_radius_m) : 0;
     const size_t style = static_cast<size_t>(s.style_a[i]);
     s.omega0[i] = s.styles.mixes[style].omega0 * av.speed;
     s.cycle_s[i] = s.styles.period_s[style] / av.speed;

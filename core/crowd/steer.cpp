@@ -24,7 +24,8 @@ double goal_rate(CrowdState& s, const NavigationParams& nav, size_t i, const Eig
   } else if (g.index[i] < g.count[i]) {
     const Eigen::Vector2d goal = g.current_m[i];
     if ((goal - p).norm() <= nav.goal_radius_m) {
-      if (++g.index[i] == g.count[i]) {
+      if (++g.index[i] == g.count[i] && g.loop[i]) g.index[i] = 0;  // the lap again
+      if (g.index[i] == g.count[i]) {
         g.reached[i] = 1;
       } else {
         g.current_m[i] = g.points_m[i][static_cast<size_t>(g.index[i])];

@@ -46,7 +46,7 @@ struct SynthesisContext {
   // toward (StyleTable::pivots), the turn command yaws the held stance foot instead, turn x this
   // rate (NavigationParams::max_turn_rate_rad_s, the rate the heading controller asks of a full
   // turn: 0.5 rad/s, about 15 degrees a step at the bundled styles' cadence). The figure turns
-  // about the foot's contact point (synthesis/propagation.h), so the foot does not slide.
+  // about the ball of the stance foot (synthesis/propagation.h), as a walker pivots.
   double pivot_rate_rad_s = 0.5;
 };
 

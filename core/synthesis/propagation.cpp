@@ -42,6 +42,12 @@ Eigen::Vector3d world(const Pose& pose, const ContactPoint& c) {
          rotate(pose.orientations[static_cast<size_t>(c.joint)], c.local);
 }
 
+// `v` turned by `a` in floor coordinates (heading order: first axis toward the second).
+Eigen::Vector2d rotated(const Eigen::Vector2d& v, double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
 // Heading of the foot: from its heel to its toe, on the floor.
 double foot_heading(const FootContacts& fc, const Pose& pose, int side, int up) {
   const auto& pts = fc.points[static_cast<size_t>(side)];
@@ -254,9 +260,22 @@ void propagate_posed(const Model& m, const FootContacts& fc, PropagationState& s
     // Hold the contact of the frame before: turn about the vertical through that point so the
     // stance foot keeps its heading, and move the point back to its anchor; applied to the
     // pelvis's floor position and heading.
-    s.anchor_yaw += s.pivot_rad;
-    const double dyaw = wrap(s.anchor_yaw - foot_heading(fc, pose, s.side, up));
-    const Eigen::Vector2d point = ground_of(contact_position(fc, pose, s.side, s.point), up);
+    const double hold = wrap(s.anchor_yaw - foot_heading(fc, pose, s.side, up));
+    const Eigen::Vector3d held_at = contact_position(fc, pose, s.side, s.point);
+    const Eigen::Vector2d point = ground_of(held_at, up);
+    if (s.pivot_rad != 0) {
+      // A pivot turns the figure about the ball of the foot (its toe point) while that is on the
+      // floor, as a walker pivots, else about the held point (a heel strike): the held point's
+      // anchor moves by the pivot about that centre, and the foot's heading turns with it.
+      const int toe = fc.toe[static_cast<size_t>(s.side)];
+      const Eigen::Vector3d toe_at = contact_position(fc, pose, s.side, toe);
+      if (toe != s.point && toe_at(up) - held_at(up) < fc.release_height) {
+        const Eigen::Vector2d d = ground_of(toe_at, up) - point;  // centre from the held point
+        s.anchor += rotated(d, hold) - rotated(d, hold + s.pivot_rad);
+      }
+      s.anchor_yaw += s.pivot_rad;
+    }
+    const double dyaw = hold + s.pivot_rad;
     const Eigen::Vector2d pelvis = s.ground;
     // Rotation by dyaw in floor coordinates (heading order: first axis toward the second).
     const double c = std::cos(dyaw), sn = std::sin(dyaw);

@@ -15,7 +15,8 @@
 // point becomes the contact (anchored where it is); a switch from heel to toe, or from one foot
 // to the other, therefore loses no motion. So the legs, not a painted rotation, move and turn
 // the figure; the one exception is a pivot (PropagationState::pivot_rad), a yaw added to the
-// held foot's heading, which turns the figure about the held point. The height is set so the lowest point of the figure touches the floor.
+// held foot's heading, which turns the figure about the ball of that foot (its toe point) while
+// the toe is on the floor (within release_height of the held point), else about the held point. The height is set so the lowest point of the figure touches the floor.
 //
 // That holds one foot. The other slides in double support wherever the synthesized legs do
 // not keep the captured distance between the feet. So each foot also gets an offset from
@@ -90,8 +91,8 @@ struct PropagationState {
   // counts; at exactly zero no foot counts as swinging).
   Eigen::Vector2d travel{1, 0};
   // Yaw added to the held stance foot this frame (radians, positive left), set by the caller
-  // before each frame: the figure turns about the held contact point (pivot turning,
-  // crowd/synthesize.h). 0: the legs alone turn the figure.
+  // before each frame: the figure turns about the ball of the foot, or the held point in a heel
+  // strike (pivot turning, crowd/synthesize.h). 0: the legs alone turn the figure.
   double pivot_rad = 0;
   int stance = -1;               // joint index of the stance foot; -1 before the first frame
   int side = -1;                 // 0 left, 1 right foot (FootContacts index)

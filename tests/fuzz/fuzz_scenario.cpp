@@ -1,7 +1,8 @@
 // libFuzzer target for the scenario loader: any input must either give a scenario or raise
-// ScenarioError. A small scenario that loads is then run for a few steps with the bundled model
-// (an unknown style may still raise ScenarioError there): every root must stay finite. Anything
-// else (a crash, a sanitizer report, another exception, a non-finite root) is a finding.
+// ScenarioError (a showcase loads without avatars: they are made from the model). A small
+// scenario that loads is then run for a few steps with the bundled model (an unknown style may
+// still raise ScenarioError there): every root must stay finite. Anything else (a crash, a
+// sanitizer report, another exception, a non-finite root) is a finding.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -38,7 +39,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const synergy::ScenarioError&) {
     return 0;
   }
-  if (s.avatars.empty() || !(s.dt_s > 0) || !(s.duration_s > 0)) std::abort();
+  // Only a showcase has no avatars before it meets the model (scenario.h showcase_avatars).
+  const bool showcase = s.generator && s.generator->type == "showcase";
+  if ((s.avatars.empty() && !showcase) || !(s.dt_s > 0) || !(s.duration_s > 0)) std::abort();
   if (s.avatars.size() > 16) return 0;  // keep single inputs fast
   const Fixture& f = fixture();
   try {

@@ -520,24 +520,32 @@ class TestStudio : public QObject {
     QVERIFY(m->styles[static_cast<size_t>(m->find_style("normal"))].role == StyleRole::straight);
   }
 
+  void ownCaptureWalksInTheShowcase_data() {
+    QTest::addColumn<QString>("clip");
+    QTest::newRow("asf-amc") << "asf-amc/walking.amc";
+    QTest::newRow("one bvh") << "bandai/dataset-1_walk_happy_001.bvh";
+  }
+
   void ownCaptureWalksInTheShowcase() {
-    // A model learnt from one ASF/AMC clip of another lab (no curved walks, no style of the
-    // bundled scenarios): the default scenario cannot run with it, so the studio opens the
-    // showcase, says why, and the figure walks (pivot turning on its circle) within 10 s.
+    // A model learnt from one clip (an ASF/AMC capture of another lab, or a single BVH walk: no
+    // curved walks, not the styles of the bundled scenarios): the default scenario cannot run
+    // with it, so the studio opens the showcase, says why, and the figure walks (pivot turning
+    // on its circle) within 10 s.
     SYNERGY_REQUIRE_SHARED_DATA();
+    QFETCH(QString, clip);
     StudioWindow w(test_options());
     w.resize(1280, 800);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(w.waitUntilReady(60000));
-    w.data()->addFiles({QString::fromStdString(test::shared_data_dir() + "/asf-amc/walking.amc")});
+    w.data()->addFiles({QString::fromStdString(test::shared_data_dir() + "/") + clip});
     QCOMPARE(w.data()->roles(), QStringList{"straight"});
     QSignalSpy learned(w.data(), &DataPanel::learned);
     w.data()->learn();
     QTRY_COMPARE_WITH_TIMEOUT(learned.size(), 1, 120000);
     QElapsedTimer clock;
     clock.start();
-    QTRY_VERIFY_WITH_TIMEOUT(w.sceneReady() && w.modelData().model->find_style("walking") >= 0, 60000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.sceneReady() && w.modelData().model->inputs.size() == 1, 60000);
     const Simulation* sim = w.driver()->simulation();
     QCOMPARE(QString::fromStdString(sim->scenario().name), QString("showcase"));
     QCOMPARE(sim->size(), 1);
@@ -553,7 +561,7 @@ class TestStudio : public QObject {
     const Eigen::Vector3f root = w.scene()->root(0);
     const Eigen::Vector2d floor = floor_to_scene(sim->root_m(0), sim->model().up_axis);
     QVERIFY((Eigen::Vector2d(root.x(), root.z()) - floor).norm() < 0.3);
-    keep_image(w.view()->grabFramebuffer(), "test_studio_own_capture_showcase.png");
+    keep_image(w.view()->grabFramebuffer(), "test_studio_own_capture_" + QString(QTest::currentDataTag()).replace(' ', '_') + ".png");
   }
 
   void addToModelFitsNewStylesOnTheOpenModel() {

@@ -10,6 +10,8 @@
 #include "crowd/simulation.h"
 #include "mocap/bvh.h"
 #include "mocap/kinematics.h"
+#include "synergy/learn.h"
+#include "test_support.h"
 
 using namespace synergy;
 
@@ -387,9 +389,54 @@ class TestSimulation : public QObject {
     QVERIFY(Simulation(left_only, s, *maps_).state().styles.pivots());
   }
 
+  void ownCapturesWalkToTheirGoals_data() {
+    QTest::addColumn<QString>("clip");
+    QTest::addColumn<QString>("style");
+    QTest::newRow("asf-amc") << "asf-amc/walking.amc" << "walking";                  // CMU, metres, curves 15 deg a cycle
+    QTest::newRow("one bvh") << "bandai/dataset-1_walk_happy_001.bvh" << "happy";   // one clip, centimetres
+  }
+
+  void ownCapturesWalkToTheirGoals() {
+    // A model learnt from one clip, without curved walks: four walkers crossing as in
+    // meeting-emotions, and three sent 90 degrees left, 90 right and 180 behind, all reach their
+    // goals without a collision, pivoting with foot skate within 2 cm/s; the showcase runs it.
+    SYNERGY_REQUIRE_SHARED_DATA();
+    QFETCH(QString, clip);
+    QFETCH(QString, style);
+    LearnOptions o;
+    const Model m = learn_from_files({test::shared_data_dir() + "/" + clip.toStdString()}, o).model;
+    QCOMPARE(m.styles.size(), size_t{1});
+    const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, 0));
+    const auto walk = [&](std::vector<ScenarioAvatar> avatars, const char* what) {
+      Scenario s;
+      s.avatars = std::move(avatars);
+      for (ScenarioAvatar& a : s.avatars) a.style = style.toStdString();
+      Simulation sim(m, s, maps);
+      QVERIFY(sim.state().styles.pivots());
+      CrowdRecorder rec(sim, 30, 1000);
+      rec.record(sim);
+      run(sim, 30, [&] { rec.record(sim); });
+      const CrowdSkate skate = crowd_foot_skate(rec, sim);
+      const SimulationMetrics mt = sim.metrics();
+      qInfo("%s, %s: %d of %d goals, %lld collisions, foot skate worst %.2f cm/s", qPrintable(clip), what,
+            mt.goals_reached, sim.size(), mt.collisions, skate.worst_cm_s.value_or(-1));
+      QCOMPARE(mt.goals_reached, sim.size());
+      QCOMPARE(mt.collisions, 0LL);
+      QCOMPARE(skate.measured, sim.size());
+      QVERIFY(*skate.worst_cm_s <= 2.0);
+    };
+    walk({walker({9, 0}, M_PI, {{-9, 0}}, 0), walker({0, 9}, -M_PI / 2, {{0, -9}}, 1),
+          walker({-9, 0}, 0, {{9, 0}}, 2), walker({0, -9}, M_PI / 2, {{0, 9}}, 3)},
+         "crossing");
+    walk({walker({0, 0}, 0, {{0, 6}}, 0), walker({20, 0}, 0, {{20, -6}}, 1), walker({40, 0}, 0, {{34, 0}}, 2)},
+         "90 left, 90 right, 180 behind");
+    Simulation show(m, load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/showcase.json"), maps);
+    QCOMPARE(show.size(), 1);
+  }
+
   void showcaseWalksEveryStraightStyle() {
     // The bundled showcase: one avatar per straight style that walks forwards, each on its own
-    // circle; they walk 20 s without a collision.
+    // circle, lap after lap; 40 s (more than the inner circle's lap) without a collision.
     const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/showcase.json");
     QVERIFY(s.avatars.empty());
     Simulation sim(*model_, s, *maps_);
@@ -400,9 +447,10 @@ class TestSimulation : public QObject {
     const Eigen::Vector2d start = sim.root_m(0);
     run(sim, 5);
     QVERIFY((sim.root_m(0) - start).norm() > 3);
-    run(sim, 15);
+    run(sim, 35);
     const SimulationMetrics m = sim.metrics();
-    qInfo("showcase of %d styles, 20 s: %lld collisions, closest %.2f m", sim.size(), m.collisions, m.min_distance_m.value_or(-1));
+    QCOMPARE(m.goals_total, 0);  // laps have no last goal
+    qInfo("showcase of %d styles, 40 s: %lld collisions, closest %.2f m", sim.size(), m.collisions, m.min_distance_m.value_or(-1));
     QCOMPARE(m.collisions, 0LL);
     // Each stays on its own circle (within a metre).
     for (int a = 0; a < sim.size(); ++a) {
