@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "mocap/error.h"
@@ -89,8 +90,12 @@ std::vector<InputFile> inputs_of(const std::vector<std::string>& paths) {
   return inputs;
 }
 
-// The clip's skeleton against the model's: joint count, then each joint's name and parent.
+// The clip's skeleton against the model's: its up axis, joint count, then each joint's name and
+// parent.
 void check_model_skeleton(const Model& m, const Clip& clip, const std::string& path) {
+  const char* axes[] = {"X", "Y", "Z"};
+  if (clip.up_axis != m.up_axis && clip.up_axis >= 0 && clip.up_axis < 3 && m.up_axis >= 0 && m.up_axis < 3)
+    throw AnalysisError(path + ": up axis is " + axes[clip.up_axis] + ", the model's " + axes[m.up_axis]);
   const auto &want = m.skeleton.joints, &have = clip.skeleton.joints;
   if (have.size() != want.size())
     throw AnalysisError(path + ": skeleton has " + std::to_string(have.size()) +
@@ -174,6 +179,14 @@ UsableClips load_usable(const std::vector<std::string>& paths, const LearnOption
       use.skipped_because = no_cycle_reason(use, a);
       out.uses.push_back(std::move(use));
       continue;
+    }
+    // The model's length unit: a clip of the same skeleton in other units (metres against
+    // centimetres) would give weights and speeds a hundred times off.
+    if (onto && onto->hip_height > 0 && !(a.hip_height > 0.5 * onto->hip_height && a.hip_height < 2 * onto->hip_height)) {
+      char b[160];
+      std::snprintf(b, sizeof b, ": hip height %.4g units, the model's %.4g (another length unit?)", a.hip_height,
+                    onto->hip_height);
+      throw AnalysisError(path + b);
     }
     if (onto && a.signals.joints != onto->joints)
       throw AnalysisError(path + ": expected the model's " + std::to_string(onto->joints.size()) +

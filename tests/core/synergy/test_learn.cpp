@@ -217,6 +217,16 @@ class TestLearn : public QObject {
       QSKIP("shared ASF/AMC capture not found beside the project");
     QCOMPARE(what_of([&] { learn_onto(m, {amc}, {}, false); }),
              amc + ": skeleton has 34 joints, the model's 22");
+    // The same skeleton with another up axis, or in another length unit, is refused too.
+    Model z_up = m;
+    z_up.up_axis = 2;
+    const std::string sad = bandai("dataset-1_walk-back_sad_001");
+    QCOMPARE(what_of([&] { learn_onto(z_up, {sad}, {}, false); }), sad + ": up axis is Y, the model's Z");
+    Model metres = m;
+    metres.hip_height /= 100;
+    const std::string unit = what_of([&] { learn_onto(metres, {sad}, {}, false); });
+    QVERIFY2(unit.rfind(sad + ": hip height ", 0) == 0 && unit.find("(another length unit?)") != std::string::npos,
+             unit.c_str());
   }
 };
 
