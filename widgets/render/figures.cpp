@@ -241,9 +241,12 @@ void setup_scene(CrowdScene& scene, const Simulation& sim, const DisplaySkeleton
   };
   for (int a = 0; a < sim.size(); ++a) {
     grow(floor_to_scene(sim.root_m(a), up));
+    // A looping lap (the showcase's) is a route, not goals to mark: only the floor covers it.
+    const bool lap = sim.state().goals.loop[static_cast<size_t>(a)] != 0;
     for (const Eigen::Vector2d& g : sim.goals(a)) {
-      goals.push_back(floor_to_scene(g, up));
-      grow(goals.back());
+      const Eigen::Vector2d p = floor_to_scene(g, up);
+      grow(p);
+      if (!lap) goals.push_back(p);
     }
   }
   std::vector<SceneCircle> circles;
