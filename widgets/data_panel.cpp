@@ -54,7 +54,8 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
   setAcceptDrops(true);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(new QLabel(tr("Capture files (BVH, ASF/AMC). Drop files here; labels are editable: "
-                                  "clips with the same label are averaged into one style."),
+                                  "clips with the same label are averaged into one style. Role: which "
+                                  "styles crowds turn with."),
                                this));
   layout->itemAt(0)->widget()->setProperty("wordWrap", true);
   table_ = new QTableWidget(0, 3, this);
