@@ -72,7 +72,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// --role ROLE=LABEL,...: what each named style is for in a crowd (model.h StyleRole); the others
+// --role ROLE=STYLE,...: what each named style is for in a crowd (model.h StyleRole); the others
 // keep the role their names suggest.
 Option role_option() {
   return text("--role", "ROLE=STYLE,...",
