@@ -407,6 +407,13 @@ class TestSimulation : public QObject {
     const Model m = learn_from_files({test::shared_data_dir() + "/" + clip.toStdString()}, o).model;
     QCOMPARE(m.styles.size(), size_t{1});
     const std::vector<PhaseMaps> maps = train_maps(m, style_mix(m, 0));
+    // Smooth sources (the harmonic limit) give maps that fit: the largest residual within 1 % of
+    // a source's standard deviation.
+    double worst = 0;
+    for (const PhaseMaps& p : maps) worst = std::max(worst, p.residual_rms().maxCoeff());
+    qInfo("%s: sources kept to %d, %d, %d harmonics; maps' largest residual %.2f %% of a source's SD", qPrintable(clip),
+          m.source_harmonics[0], m.source_harmonics[1], m.source_harmonics[2], 100 * worst);
+    QVERIFY(worst <= 0.01);
     const auto walk = [&](std::vector<ScenarioAvatar> avatars, const char* what) {
       Scenario s;
       s.avatars = std::move(avatars);
