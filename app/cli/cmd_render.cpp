@@ -46,6 +46,22 @@ std::string default_codec(const std::string& path) {
   return "avc1";
 }
 
+// --camera overview | orbit | follow:N into the settings.
+constexpr double kOrbitDegS = 10;
+void parse_camera(const std::string& text, VideoSettings& s) {
+  if (text == "overview") return;
+  if (text == "orbit") {
+    s.orbit_deg_s = kOrbitDegS;
+    return;
+  }
+  if (text.rfind("follow:", 0) == 0 && text.size() > 7 && text.size() <= 14 &&
+      text.find_first_not_of("0123456789", 7) == std::string::npos) {
+    s.framed_avatar = std::stoi(text.substr(7));
+    return;
+  }
+  throw UsageError("--camera: expected overview, orbit or follow:N (N an avatar's index), found \"" + text + "\"");
+}
+
 int run_render(const Args& args) {
   if (args.positional().size() != 1) throw UsageError("expected one scenario file");
   const std::string output = args.value("--output");
@@ -53,7 +69,8 @@ int run_render(const Args& args) {
   Scenario scenario = load_scenario(scenario_path);
   if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0), scenario_path);
   VideoSettings s;
-  s.figure = parse_figure(args.value("--figure"));  // a usage error before the display's
+  s.figure = parse_figure(args.value("--figure"));  // usage errors before the display's
+  parse_camera(args.value("--camera", "overview"), s);
   require_display();
   s.path = output;
   parse_size(args.value("--size"), s.width, s.height);
@@ -122,7 +139,13 @@ const Command& render_command() {
                       .with_alias("-o")
                       .required("no output file")
                       .completes(Complete::file),
-                  model_option(), size_option(), figure_option(), number("--fps", "F", 1, 240, 30, "Frames per second"),
+                  model_option(), size_option(), figure_option(),
+                  text("--camera", "MODE",
+                       "overview (every avatar in frame as the crowd moves), orbit (the same, circling at 10 deg/s) "
+                       "or follow:N (avatar N close up, from where the overview starts)")
+                      .default_is("overview")
+                      .completes(Complete::words, "overview orbit follow:0"),
+                  number("--fps", "F", 1, 240, 30, "Frames per second"),
                   duration_option(3600),
                   text("--codec", "FOURCC", std::string("Video codec: ") + kCodecs)
                       .default_is("by the extension")

@@ -967,6 +967,24 @@ class TestCli : public QObject {
       QVERIFY2(err.contains("--figure: expected mannequin or skeleton, got 'wire'"), qPrintable(err));
       QVERIFY(!QFile::exists(dir.filePath("x.mp4")));
     }
+    // --camera too is checked before anything else (its framing: test_crowd_view).
+    for (const char* bad : {"side", "follow:", "follow:-1", "follow:x"}) {
+      Run r = run_synergy({"render", scenario, "-o", dir.filePath("x.mp4"), "--camera", bad});
+      QCOMPARE(r.code, 2);
+      QVERIFY2(r.err.contains(QString("--camera: expected overview, orbit or follow:N (N an avatar's index), found \"") +
+                              bad + "\""),
+               qPrintable(r.err));
+    }
+    if (!qEnvironmentVariableIsEmpty("DISPLAY")) {
+      Run r = run_synergy({"render", scenario, "-o", dir.filePath("x.mp4"), "--camera", "follow:2", "--duration", "0.2"});
+      QCOMPARE(r.code, 1);
+      QVERIFY2(r.err.contains("no avatar 2 to follow: the scenario has 2 (0 .. 1)"), qPrintable(r.err));
+      QVERIFY(!QFile::exists(dir.filePath("x.mp4")));
+      Run ok = run_synergy({"render", scenario, "-o", dir.filePath("y.mp4"), "--camera", "follow:1", "--duration", "0.2",
+                            "--size", "320x180"});
+      QCOMPARE(ok.code, 0);
+      QVERIFY(QFile::exists(dir.filePath("y.mp4")));
+    }
 #endif
   }
 

@@ -5,6 +5,7 @@
 // without an X display.
 #include <QSignalSpy>
 #include <QTest>
+#include <vtkCamera.h>
 #include <vtkNew.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
@@ -110,6 +111,60 @@ class TestCrowdView : public QObject {
     }
     qInfo("%s: %d frames, every avatar at least %.0f px inside the %d x %d view", qPrintable(scenario), frames,
           worst_margin, width, height);
+  }
+
+  // The cameras of synergy render --camera (CrowdScene::setFramedAvatar, setOrbit) on
+  // meeting-emotions at 1280 x 720 for 20 s, a frame every 0.1 s: follow:0 keeps avatar 0 in
+  // the picture and at least 120 px tall (feet to head) in every frame; orbit turns the view
+  // round the crowd and keeps every avatar inside.
+  void camerasFollowAndOrbit() {
+    const Scenario s = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    SimulationOptions o;
+    const DisplaySkeleton skeleton = display_skeleton(*model_);
+    for (const bool orbit : {false, true}) {
+      Simulation sim(*model_, s, *maps_, o);
+      View v(1280, 720);
+      CrowdScene scene(v.renderer);
+      setup_scene(scene, sim, skeleton, sim.units_per_m());
+      if (orbit)
+        scene.setOrbit(10);
+      else
+        scene.setFramedAvatar(0);
+      std::vector<Eigen::Vector3f> positions;
+      std::vector<Rgb> colours;
+      double smallest_px = 1e9, worst_margin = 1e9;
+      Eigen::Vector2d first_dir(0, 0), last_dir(0, 0);
+      const int steps_per_frame = static_cast<int>(std::lround(0.1 / sim.dt_s()));
+      for (int frame = 0; frame <= 200; ++frame) {
+        if (frame > 0)
+          for (int k = 0; k < steps_per_frame; ++k) sim.step(2);
+        fill_figures(sim, *model_, skeleton, sim.units_per_m(), positions, colours);
+        scene.setFigures(positions, colours);
+        scene.updateView(frame > 0 ? 0.1 : 0);
+        for (int a = 0; a < (orbit ? sim.size() : 1); ++a) {
+          const Eigen::Vector3f root = scene.root(a);
+          const Eigen::Vector2d feet = project(v.renderer, Eigen::Vector3f(root.x(), 0, root.z()));
+          const Eigen::Vector2d head = project(v.renderer, Eigen::Vector3f(root.x(), 1.75f, root.z()));
+          for (const Eigen::Vector2d& d : {feet, head})
+            worst_margin = std::min({worst_margin, d.x(), d.y(), 1280 - d.x(), 720 - d.y()});
+          smallest_px = std::min(smallest_px, (head - feet).norm());
+        }
+        double p[3], f[3];
+        v.renderer->GetActiveCamera()->GetPosition(p);
+        v.renderer->GetActiveCamera()->GetFocalPoint(f);
+        (frame == 0 ? first_dir : last_dir) = Eigen::Vector2d(f[0] - p[0], f[2] - p[2]).normalized();
+      }
+      const double turned = std::acos(std::clamp(first_dir.dot(last_dir), -1.0, 1.0)) * 180 / M_PI;
+      qInfo("%s: figures at least %.0f px tall, %.0f px inside the view; the view turned %.0f deg in 20 s",
+            orbit ? "orbit" : "follow:0", smallest_px, worst_margin, turned);
+      QVERIFY(worst_margin > 0);
+      if (orbit) {
+        QVERIFY2(turned > 120, qPrintable(QString::number(turned)));  // 200 deg: 160 as the smaller angle
+      } else {
+        QVERIFY2(smallest_px >= 120, qPrintable(QString::number(smallest_px)));
+        QVERIFY(turned < 1);
+      }
+    }
   }
 
   void followBringsTheAvatarToTheCentre() {

@@ -471,10 +471,16 @@ void CrowdScene::updateView(double dt_s) {
     hi = hi.cwiseMax(Eigen::Vector2d(r.x(), r.z()));
   }
   if (lo.x() > hi.x()) return;
-  const Eigen::Vector2d centre = 0.5 * (lo + hi);
+  // The sphere to keep in view: around the crowd, or around the framed avatar alone.
+  Eigen::Vector2d centre = 0.5 * (lo + hi);
   double spread = 0;
-  for (const Eigen::Vector3f& r : roots_)
-    if (r.allFinite()) spread = std::max(spread, (Eigen::Vector2d(r.x(), r.z()) - centre).norm());
+  if (const int one = framedAvatar(); one >= 0 && roots_[static_cast<size_t>(one)].allFinite()) {
+    const Eigen::Vector3f& r = roots_[static_cast<size_t>(one)];
+    centre = Eigen::Vector2d(r.x(), r.z());
+  } else {
+    for (const Eigen::Vector3f& r : roots_)
+      if (r.allFinite()) spread = std::max(spread, (Eigen::Vector2d(r.x(), r.z()) - centre).norm());
+  }
   // A body's margin around every root: half a metre sideways, from the feet to the head.
   constexpr double kFocusHeight = 0.8;
   const double radius = std::hypot(spread + 0.5, 1.0);
@@ -497,6 +503,11 @@ void CrowdScene::updateView(double dt_s) {
   double distance = back.norm();
   if (!(distance > 0)) return;
   back /= distance;
+  if (orbit_deg_s_ != 0 && dt_s > 0) {
+    // About the vertical (scene Y): anticlockwise seen from above.
+    const double a = orbit_deg_s_ * M_PI / 180 * dt_s, c = std::cos(a), sn = std::sin(a);
+    back = Eigen::Vector3d(c * back.x() + sn * back.z(), back.y(), -sn * back.x() + c * back.z());
+  }
   // The narrower of the two view angles must hold the sphere.
   const double half_v = 0.5 * camera->GetViewAngle() * M_PI / 180;
   const double aspect = renderer_->GetTiledAspectRatio();

@@ -141,6 +141,16 @@ class CrowdScene {
   // framing).
   void setFramingCrowd(bool on) { framing_ = on; }
   bool framingCrowd() const { return framing_; }
+  // What the framing keeps in view: the whole crowd (-1, the default) or one avatar close up (a
+  // follow camera: that avatar's body fills 90 % of the narrower view angle; the floor still
+  // grows under everyone). An index out of range frames the crowd.
+  void setFramedAvatar(int avatar) { framed_ = avatar; }
+  int framedAvatar() const { return framed_ >= 0 && framed_ < avatars_ ? framed_ : -1; }
+  // The framing camera turns about the vertical through its focal point at this rate (degrees
+  // per second of updateView's time, positive anticlockwise seen from above; 0: it keeps its
+  // direction).
+  void setOrbit(double deg_per_s) { orbit_deg_s_ = deg_per_s; }
+  double orbit() const { return orbit_deg_s_; }
   void updateView(double dt_s);
   // Clears every trail (after the avatars jumped, e.g. a restart of the scene).
   void clearTrails();
@@ -200,6 +210,8 @@ class CrowdScene {
   std::vector<SceneSegment> walls_;
 
   bool framing_ = true;
+  int framed_ = -1;
+  double orbit_deg_s_ = 0;
 
   int trail_length_ = 0;
   int trail_head_ = 0;

@@ -70,6 +70,12 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
   CrowdScene scene(renderer);
   setup_scene(scene, sim, skeleton, units_per_m);
   scene.setFigureMode(settings.figure);
+  if (settings.framed_avatar >= sim.size())
+    throw std::invalid_argument(settings.path + ": no avatar " + std::to_string(settings.framed_avatar) +
+                                " to follow: the scenario has " + std::to_string(sim.size()) + " (0 .. " +
+                                std::to_string(sim.size() - 1) + ")");
+  scene.setFramedAvatar(settings.framed_avatar);
+  scene.setOrbit(settings.orbit_deg_s);
 
   // Same directory (so the rename is atomic), same extension (OpenCV picks the container by it).
   const std::filesystem::path target(settings.path);

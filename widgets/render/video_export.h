@@ -29,6 +29,10 @@ struct VideoSettings {
   int multi_samples = 0;      // anti-aliasing
   std::optional<double> alpha;  // intra-avatar coupling; default: the scenario's
   FigureMode figure = FigureMode::mannequin;
+  // The camera (CrowdScene's framing): the whole crowd (-1) or one avatar close up, and the
+  // framing camera's orbit (degrees per simulated second, 0: none).
+  int framed_avatar = -1;
+  double orbit_deg_s = 0;
 };
 
 struct VideoResult {
