@@ -93,6 +93,15 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   figure_->addItem(tr("skeletons"), QStringLiteral("skeleton"));
   figure_->setToolTip(tr("Shaded bodies (far figures drawn as lines), or every figure as lines and dots"));
   scene_form->addRow(tr("Figures"), figure_);
+  camera_mode_ = new QComboBox(scene_box);
+  camera_mode_->addItem(tr("overview"));
+  camera_mode_->addItem(tr("orbit"));
+  camera_mode_->addItem(tr("close-up (selected)"));
+  camera_mode_->setToolTip(tr("Overview: every avatar in frame as the crowd moves; orbit: the same, circling at "
+                              "10°/s; close-up: the selected avatar (click one) filling the view. As synergy "
+                              "render --camera overview, orbit, follow:N. Moving the camera by hand stops it; Reset "
+                              "view starts it again"));
+  scene_form->addRow(tr("Camera"), camera_mode_);
   layout->addWidget(scene_box);
 
   auto* method_box = new QGroupBox(tr("Synergies and oscillators"), this);
@@ -182,6 +191,7 @@ ControlPanel::ControlPanel(SceneDriver* driver, QWidget* parent) : QWidget(paren
   connect(follow, &QCheckBox::toggled, this, &ControlPanel::followToggled);
   connect(loop, &QCheckBox::toggled, this, &ControlPanel::loopToggled);
   connect(camera, &QPushButton::clicked, this, &ControlPanel::resetCameraRequested);
+  connect(camera_mode_, &QComboBox::currentIndexChanged, this, &ControlPanel::cameraModeChosen);
   connect(emotion_on_, &QCheckBox::toggled, this, &ControlPanel::applyEmotion);
   connect(emotion_, &QSlider::valueChanged, this, [this] {
     if (!emotion_on_->isChecked()) emotion_on_->setChecked(true); else applyEmotion();

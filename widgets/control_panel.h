@@ -48,6 +48,9 @@ class ControlPanel : public QWidget {
   QComboBox* styleTo() const { return style_to_; }
   // The figures' display mode: "mannequin" or "skeleton" (item data: the mode's name).
   QComboBox* figureMode() const { return figure_; }
+  // The camera: 0 overview (the crowd in frame), 1 orbit (the same, circling), 2 close-up of the
+  // selected avatar (CrowdScene::setFramedAvatar); cameraModeChosen on a change.
+  QComboBox* cameraMode() const { return camera_mode_; }
   // Navigation: heading (the paper's eq. 11-13) or planner (ORCA); item data: "heading" or
   // "planner". Shows the running mode; choosing the other restarts the scene in it.
   QComboBox* navigation() const { return navigation_; }
@@ -60,6 +63,7 @@ class ControlPanel : public QWidget {
   void followToggled(bool on);
   void loopToggled(bool on);
   void resetCameraRequested();
+  void cameraModeChosen(int mode);
 
  private:
   int target() const;  // avatar the controls apply to, -1 for all
@@ -74,6 +78,7 @@ class ControlPanel : public QWidget {
   SceneDriver* driver_;
   QComboBox* scenario_;
   QComboBox* figure_;
+  QComboBox* camera_mode_;
   QSpinBox* avatars_;
   QComboBox* navigation_;
   QPushButton* play_;

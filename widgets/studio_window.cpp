@@ -83,6 +83,7 @@ StudioWindow::StudioWindow(const StudioOptions& options, QWidget* parent)
     const int picked = scene_->pick(p.x() * ratio, (view_->height() - p.y() - 1) * ratio);
     if (picked >= 0) {
       driver_->select(picked);
+      if (controls_->cameraMode()->currentIndex() == 2) scene_->setFramedAvatar(picked);  // the close-up goes along
       portraits_->clearHistory();
       controls_->refresh();
       view_->requestRender();
@@ -282,6 +283,13 @@ void StudioWindow::buildDocks() {
   connect(controls_, &ControlPanel::followToggled, this, [this](bool on) {
     scene_->setFollowed(on ? driver_->selected() : -1);
     scene_->setSelected(driver_->selected());
+  });
+  connect(controls_, &ControlPanel::cameraModeChosen, this, [this](int mode) {
+    scene_->setFramingCrowd(true);
+    scene_->setOrbit(mode == 1 ? 10 : 0);
+    scene_->setFramedAvatar(mode == 2 ? driver_->selected() : -1);
+    scene_->updateView(0);
+    view_->requestRender();
   });
   connect(controls_, &ControlPanel::resetCameraRequested, this, [this] {
     scene_->setFramingCrowd(true);

@@ -24,6 +24,7 @@
 #include <sys/stat.h>
 #include <sys/resource.h>
 #include <opencv2/videoio.hpp>
+#include <vtkCamera.h>
 #include <vtkRenderer.h>
 
 #include "clip_preview.h"
@@ -190,6 +191,54 @@ class TestStudio : public QObject {
     if (found < tried * 8 / 10)
       QFAIL(qPrintable(QString("%1 of %2 avatars seen in their colour; image %3")
                            .arg(found).arg(tried).arg(keep_image(image, "test_studio_colours.png"))));
+  }
+
+  void cameraModesFrameTheSelectedOrCircle() {
+    // The Camera box: close-up brings the selected avatar near (at least 120 px tall in the
+    // 3D view), orbit turns the view, overview frames the crowd again.
+    StudioWindow w(test_options("meeting-emotions"));
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY2(w.waitUntilReady(60000), qPrintable(w.lastMessage()));
+    w.driver()->pause();
+    w.driver()->select(1);
+    vtkRenderer* r = w.view()->renderer();
+    const auto project = [&](const Eigen::Vector3f& p) {
+      double world[4] = {p.x(), p.y(), p.z(), 1};
+      r->SetWorldPoint(world);
+      r->WorldToDisplay();
+      double d[3];
+      r->GetDisplayPoint(d);
+      return Eigen::Vector2d(d[0], d[1]);
+    };
+    const auto tall_px = [&](int a) {
+      const Eigen::Vector3f root = w.scene()->root(a);
+      return (project({root.x(), 1.75f, root.z()}) - project({root.x(), 0, root.z()})).norm() / w.view()->devicePixelRatioF();
+    };
+    const double overview_px = tall_px(1);
+    w.controls()->cameraMode()->setCurrentIndex(2);
+    w.driver()->advance(1.0);
+    const double close_px = tall_px(1);
+    QVERIFY(wait_for_frame(w.view()));
+    keep_image(w.view()->grabFramebuffer(), "test_studio_close_up.png");
+    const auto direction = [&] {
+      double p[3], f[3];
+      r->GetActiveCamera()->GetPosition(p);
+      r->GetActiveCamera()->GetFocalPoint(f);
+      return Eigen::Vector2d(f[0] - p[0], f[2] - p[2]).normalized();
+    };
+    const Eigen::Vector2d before = direction();
+    w.controls()->cameraMode()->setCurrentIndex(1);
+    w.driver()->advance(3.0);
+    const double turned = std::acos(std::clamp(before.dot(direction()), -1.0, 1.0)) * 180 / M_PI;
+    qInfo("selected avatar %.0f px tall in the overview, %.0f px in the close-up; orbit turned %.0f deg in 3 s",
+          overview_px, close_px, turned);
+    QVERIFY2(close_px >= 120 && close_px > 2 * overview_px, qPrintable(QString::number(close_px)));
+    QVERIFY2(turned > 20 && turned < 40, qPrintable(QString::number(turned)));
+    w.controls()->cameraMode()->setCurrentIndex(0);
+    QCOMPARE(w.scene()->framedAvatar(), -1);
+    QCOMPARE(w.scene()->orbit(), 0.0);
   }
 
   void couplingSliderLocksThePhases() {
