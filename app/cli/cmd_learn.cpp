@@ -87,18 +87,12 @@ using Roles = std::vector<std::pair<std::string, StyleRole>>;
 Roles parse_roles(const Args& a) {
   Roles out;
   if (!a.has("--role")) return out;
-  const std::string spec = a.value("--role");
-  size_t start = 0;
-  for (;;) {
-    const size_t end = spec.find(',', start);
-    const std::string item = spec.substr(start, end == std::string::npos ? std::string::npos : end - start);
+  for (const std::string& item : comma_items(a.value("--role"))) {
     const size_t eq = item.find('=');
     StyleRole role{};
     if (eq == std::string::npos || eq + 1 == item.size() || !role_from_name(item.substr(0, eq), role))
       throw UsageError("--role: expected ROLE=STYLE with ROLE straight, turn-left or turn-right, found \"" + item + "\"");
     out.emplace_back(item.substr(eq + 1), role);
-    if (end == std::string::npos) break;
-    start = end + 1;
   }
   return out;
 }

@@ -2,6 +2,9 @@
 // and labelled (load_options_table) and how the model is fitted (fit_options_table).
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "args.h"
 #include "synergy/learn.h"
 
@@ -40,6 +43,18 @@ inline Options fit_options_table(bool with_sources = true) {
            "as large ones")};
 }
 
+// "a,b,,c" -> {"a", "b", "", "c"}: the items of a comma-separated option value (--label, --role).
+inline std::vector<std::string> comma_items(const std::string& s) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  for (;;) {
+    const size_t k = s.find(',', start);
+    out.push_back(s.substr(start, k == std::string::npos ? std::string::npos : k - start));
+    if (k == std::string::npos) return out;
+    start = k + 1;
+  }
+}
+
 // The options of the two tables that `a`'s table has (LearnParameters' defaults for the others).
 inline LearnOptions learn_options(const Args& a, const std::vector<std::string>& files) {
   LearnOptions o;
@@ -59,14 +74,7 @@ inline LearnOptions learn_options(const Args& a, const std::vector<std::string>&
   o.load.amc_frame_rate_hz = a.number("--amc-fps");
   if (a.accepts("--label") && a.has("--label")) {
     // --label "a,b,,c": one label per file, empty = from the file name.
-    const std::string s = a.value("--label");
-    size_t start = 0;
-    for (;;) {
-      const size_t k = s.find(',', start);
-      o.labels.push_back(s.substr(start, k == std::string::npos ? std::string::npos : k - start));
-      if (k == std::string::npos) break;
-      start = k + 1;
-    }
+    o.labels = comma_items(a.value("--label"));
     if (o.labels.size() != files.size())
       throw UsageError("--label lists " + std::to_string(o.labels.size()) + " labels for " +
                        std::to_string(files.size()) + " files");

@@ -47,7 +47,10 @@ struct StyleTable {
   std::vector<double> beta;      // eq. 14's left/right balance for the style
   // The style's own heading change a cycle, walked from the maps (radians, positive left):
   // pivot turning (pivots()) cancels it, as eq. 14's beta cancels it in the balanced mix.
+  // Measured (about 40 ms a style) only once setup has found the crowd pivots (measure_drift);
+  // 0 otherwise.
   std::vector<double> drift_rad;
+  bool measure_drift = false;
   std::vector<double> speed_units_s;  // the style's captured walking speed, model units per second
   int left = -1, right = -1;     // indices of the curved walks; -1: none (the avatars pivot)
   bool pivots() const { return left < 0 || right < 0; }

@@ -58,6 +58,8 @@ void add_styles(CrowdState& s, const StyleSource& src) {
     s.styles.left = add(left, "turn_left_style");
     s.styles.right = add(right, "turn_right_style");
   }
+  // From here on the table's mode is known: a pivoting crowd measures its styles' drift.
+  s.styles.measure_drift = s.styles.pivots();
   // The curved walks came in before both were known: their beta now.
   for (size_t k = 0; k < s.styles.mixes.size(); ++k) s.styles.beta[k] = beta_of(s.styles, src, static_cast<int>(k));
   const size_t n = static_cast<size_t>(s.size);
@@ -138,7 +140,9 @@ int add_style(StyleTable& t, const StyleSource& src, const std::string& name) {
   t.speed_units_s.push_back(src.model.styles[static_cast<size_t>(s)].speed);
   const int added = static_cast<int>(t.mixes.size()) - 1;
   // The style's own turn a cycle, walked from its maps: what pivot turning cancels.
-  t.drift_rad.push_back(cycle_turn_rad(src.model, src.feet, maps_cycle(src.maps, t.mixes.back(), src.model.sample_count())));
+  t.drift_rad.push_back(t.measure_drift ? cycle_turn_rad(src.model, src.feet,
+                                                         maps_cycle(src.maps, t.mixes.back(), src.model.sample_count()))
+                                        : 0.0);
   t.beta.push_back(t.left >= 0 && t.right >= 0 ? beta_of(t, src, added) : 0.0);
   return added;
 }

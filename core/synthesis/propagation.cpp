@@ -277,10 +277,8 @@ void propagate_posed(const Model& m, const FootContacts& fc, PropagationState& s
     }
     const double dyaw = hold + s.pivot_rad;
     const Eigen::Vector2d pelvis = s.ground;
-    // Rotation by dyaw in floor coordinates (heading order: first axis toward the second).
-    const double c = std::cos(dyaw), sn = std::sin(dyaw);
-    auto rot = [&](const Eigen::Vector2d& v) { return Eigen::Vector2d(c * v.x() - sn * v.y(), sn * v.x() + c * v.y()); };
-    s.ground = s.anchor + rot(pelvis - point);
+    s.ground = s.anchor + rotated(pelvis - point, dyaw);
+    const double c = std::cos(dyaw), sn = std::sin(dyaw);  // the same rotation, for the pose below
     s.heading_rad += dyaw;
     // The pelvis's local transform as pose_frame writes it for the new ground and heading...
     Eigen::Quaterniond& qp = clip.rotation(frame, m.pelvis);
