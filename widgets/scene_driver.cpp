@@ -54,6 +54,7 @@ void SceneDriver::start(const ModelData& data, const Scenario& scenario) {
   }
   backlog_s_ = 0;
   ran_past_end_ = false;
+  paused_at_end_ = false;
   view_time_s_ = -1;
   pushFrame();
   Q_EMIT started();
@@ -95,6 +96,7 @@ bool SceneDriver::atEnd() const {
 void SceneDriver::play() {
   if (!sim_) return;
   if (atEnd()) ran_past_end_ = true;
+  paused_at_end_ = false;
   clock_.restart();
   backlog_s_ = 0;
   timer_.start();
@@ -235,6 +237,7 @@ void SceneDriver::advance(double seconds) {
       return;
     }
     pause();
+    paused_at_end_ = true;
     ran_past_end_ = true;  // a step or Play from here runs on
   }
   rate_steps_ += steps;

@@ -56,6 +56,8 @@ class SceneDriver : public QObject {
   void play();
   void pause();
   bool playing() const { return timer_.isActive(); }
+  // Paused by the scene itself at its end (not by the user): the next scene started plays.
+  bool pausedAtEnd() const { return paused_at_end_ && !playing(); }
   void stepOnce();  // one simulation step (while paused)
   void reset();     // the scenario from its start, keeping the live settings
   // At the scenario's duration the scene pauses (finished()); with looping it starts over
@@ -131,6 +133,7 @@ class SceneDriver : public QObject {
   double backlog_s_ = 0;
   bool looping_ = false;
   bool ran_past_end_ = false;  // played on after the end: do not pause there again
+  bool paused_at_end_ = false;  // the last pause was the end's
   double view_time_s_ = -1;    // simulated time of the last camera update (< 0: jump to it)
   double speed_factor_ = 1;
   int threads_ = 2;

@@ -528,11 +528,14 @@ bool StudioWindow::startScenario() { return scenario_loaded_ && startScenario(sc
 
 bool StudioWindow::startScenario(const Scenario& scenario) {
   if (!model_.maps) return false;
-  const bool was_playing = driver_->playing() || !driver_->running();
+  const bool was_playing = driver_->playing();
+  // The new scene plays unless the user paused the one before (one that paused at its own end,
+  // say while a model was learnt, does not count).
+  const bool play = was_playing || !driver_->running() || driver_->pausedAtEnd();
   try {
     driver_->pause();
     driver_->start(model_, scenario);
-    if (was_playing) driver_->play();
+    if (play) driver_->play();
     view_->requestRender();
     return true;
   } catch (const std::exception& e) {

@@ -254,8 +254,10 @@ class TestCrowdView : public QObject {
     driver.advance(0.6);  // past the end: stops exactly there
     QCOMPARE(finished.count(), 1);
     QVERIFY(!driver.playing());
+    QVERIFY(driver.pausedAtEnd());  // by itself, not by the user
     QVERIFY(std::abs(driver.simulation()->time_s() - 1.0) < 0.5 * s.dt_s);
     driver.play();  // runs on past the end when asked
+    QVERIFY(!driver.pausedAtEnd());
     driver.advance(0.5);
     QVERIFY(driver.simulation()->time_s() > 1.4);
     QCOMPARE(finished.count(), 1);
@@ -269,6 +271,7 @@ class TestCrowdView : public QObject {
     QVERIFY2(driver.simulation()->time_s() < 0.5, qPrintable(QString::number(driver.simulation()->time_s())));
     QCOMPARE(finished.count(), 1);
     driver.pause();
+    QVERIFY(!driver.pausedAtEnd());
   }
 };
 

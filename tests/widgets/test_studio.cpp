@@ -295,6 +295,22 @@ class TestStudio : public QObject {
   // the scene in planner mode, which walks as a Simulation with that mode does (and not as the
   // heading dynamics do); Reset and a new avatar count keep it, a different scenario starts in
   // its own (docs/gui.md, "What a restart keeps").
+  void aSceneThatEndedLetsTheNextOnePlay() {
+    // A scene that ran to its end pauses there; the next scene started (another scenario, or a
+    // model learnt meanwhile) plays. One the user paused stays paused.
+    StudioWindow w(test_options("follow-the-leader"));
+    QVERIFY(w.waitUntilReady(60000));
+    SceneDriver* driver = w.driver();
+    QVERIFY(driver->playing());
+    while (!driver->atEnd()) driver->advance(0.25);
+    QVERIFY(!driver->playing() && driver->pausedAtEnd());
+    QVERIFY(w.openScenario(QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json")));
+    QVERIFY(driver->playing());
+    driver->pause();
+    QVERIFY(w.openScenario(QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/follow-the-leader.json")));
+    QVERIFY(!driver->playing());
+  }
+
   void navigationToggleRunsThePlanner() {
     StudioWindow w(test_options("circle-swap"));
     w.show();
