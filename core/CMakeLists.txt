@@ -15,7 +15,8 @@ find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 # to compile. The modules from the bottom up (drive needs util only):
 #   util <- mocap <- model <- synergy
 #   util <- drive
-#   drive, mocap, model, synergy <- synthesis <- crowd
+#   body (the mannequin's geometry: Eigen only)
+#   drive, mocap, model, synergy <- synthesis <- crowd (and body, for the glTF export)
 function(synergy_core_module module)
   add_library(synergy_${module} STATIC ${ARGN})
   synergy_include_root(synergy_${module} ${CMAKE_CURRENT_SOURCE_DIR}/${module})
@@ -81,6 +82,9 @@ synergy_core_module(drive
 target_link_libraries(synergy_drive PUBLIC Eigen3::Eigen PRIVATE synergy_util ${LIBSVM_LIBRARY})
 target_include_directories(synergy_drive SYSTEM PRIVATE ${LIBSVM_INCLUDE_DIR})
 
+synergy_core_module(body body/mannequin.cpp)
+target_link_libraries(synergy_body PUBLIC Eigen3::Eigen)
+
 synergy_core_module(synthesis
   synthesis/synthesis.cpp
   synthesis/pose_batch.cpp
@@ -113,7 +117,7 @@ target_link_libraries(synergy_crowd
 # The whole method, for the front ends and the tests.
 add_library(synergy_core INTERFACE)
 target_link_libraries(synergy_core INTERFACE synergy_util synergy_mocap synergy_model synergy_synergy
-                      synergy_drive synergy_synthesis synergy_crowd synergy_version)
+                      synergy_drive synergy_body synergy_synthesis synergy_crowd synergy_version)
 
 # The crowd runtime's hot code at -O3 and without errno from the maths functions (these files
 # read errno nowhere): more avatar-steps a second (synergy bench runtime) with the same results

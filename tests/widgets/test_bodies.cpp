@@ -25,7 +25,7 @@
 #include "model/model.h"
 #include "render/crowd_scene.h"
 #include "render/figures.h"
-#include "render/mannequin.h"
+#include "body/mannequin.h"
 #include "scene_driver.h"
 #include "synthesis/synthesis.h"
 

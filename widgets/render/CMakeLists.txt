@@ -8,12 +8,11 @@ add_library(synergy_render STATIC
   body_bench.cpp
   crowd_scene.cpp
   figures.cpp
-  mannequin.cpp
   video_export.cpp
 )
 synergy_include_root(synergy_render ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(synergy_render
-  PUBLIC synergy_drive synergy_model synergy_crowd
+  PUBLIC synergy_body synergy_drive synergy_model synergy_crowd
   PRIVATE synergy_mocap ${VTK_LIBRARIES} ${OpenCV_LIBS} synergy_warnings)
 target_include_directories(synergy_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 vtk_module_autoinit(TARGETS synergy_render MODULES ${VTK_LIBRARIES})

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "render/mannequin.h"
+#include "body/mannequin.h"
 
 // VTK stays out of this header (synergy_render links it PRIVATE): the caller's renderer is the
 // one VTK type here, by pointer; the scene's VTK objects are in crowd_scene.cpp.

@@ -80,78 +80,6 @@ void fill_figures(const Simulation& sim, const Model& model, const DisplaySkelet
   }
 }
 
-namespace {
-
-// The mannequin's proportions are those of a 0.9 m hip height; `k` scales them to the model's.
-constexpr double kMannequinHipM = 0.9;
-
-struct BodyBuilder {
-  const std::vector<Eigen::Vector3f>& rest;  // displayed joints in a standing pose, metres, Y up
-  std::vector<std::vector<int>> children;
-  float k;
-  MannequinBody body;
-
-  float length(int a, int b) const { return (rest[static_cast<size_t>(b)] - rest[static_cast<size_t>(a)]).norm(); }
-  void add(int a, int b, float ra, float rb) { body.limbs.push_back({a, b, ra, rb, 0, 0}); }
-  // Highest point of the subtree at j.
-  float top(int j) const {
-    float y = rest[static_cast<size_t>(j)].y();
-    for (int c : children[static_cast<size_t>(j)]) y = std::max(y, top(c));
-    return y;
-  }
-  bool holds(int j, int joint) const {
-    if (j == joint) return true;
-    for (int c : children[static_cast<size_t>(j)])
-      if (holds(c, joint)) return true;
-    return false;
-  }
-  // Every bone below parent->j, each sized by `size(parent, j, depth)` (depth 0 for the bone into j).
-  template <class Size>
-  void chain(int parent, int j, int depth, const Size& size) {
-    size(parent, j, depth);
-    for (int c : children[static_cast<size_t>(j)]) chain(j, c, depth + 1, size);
-  }
-  // `pelvis_limb`: a limb across the hips will hold the hip joints' offsets.
-  void leg(int pelvis, int hip, bool pelvis_limb) {
-    int long_bones = 0;
-    chain(pelvis, hip, 0, [&](int a, int b, int) {
-      const float l = length(a, b);
-      if (l < 0.15f * k) {  // the hip joint's offset (inside the pelvis's limb), the foot and toes
-        if (long_bones > 0) add(a, b, 0.042f * k, 0.036f * k);
-        else if (!pelvis_limb) add(a, b, 0.09f * k, 0.09f * k);
-        return;
-      }
-      const float ratio = long_bones++ == 0 ? 0.19f : 0.13f;  // thigh, then shin
-      const float ra = ratio * l;
-      add(a, b, ra, (long_bones == 1 ? 0.72f : 0.75f) * ra);
-    });
-  }
-  void arm(int chest, int shoulder) {
-    int long_bones = 0;
-    chain(chest, shoulder, 0, [&](int a, int b, int depth) {
-      const float l = length(a, b);
-      if (depth == 0) add(a, b, 0.06f * k, 0.05f * k);  // across the shoulder
-      else if (l < 0.12f * k) add(a, b, 0.05f * k, 0.05f * k);
-      else {
-        const float ra = std::clamp((long_bones++ == 0 ? 0.2f : 0.16f) * l, 0.025f * k, 0.06f * k);
-        add(a, b, ra, 0.78f * ra);
-      }
-      // A hand past a long bone's leaf (the wrist); short leaf bones (fingers) are their own.
-      if (children[static_cast<size_t>(b)].empty() && l >= 0.12f * k) body.limbs.push_back({a, b, 0.04f * k, 0.033f * k, 0.025f * k, 0.085f * k});
-    });
-  }
-  void neck(int chest, int first) {
-    chain(chest, first, 0, [&](int a, int b, int depth) {
-      if (depth == 0) add(a, b, 0.125f * k, 0.06f * k);  // the upper chest narrowing to the neck
-      else add(a, b, 0.05f * k, 0.05f * k);
-      if (children[static_cast<size_t>(b)].empty())  // the head, above the neck's last joint
-        body.limbs.push_back({a, b, 0.095f * k, 0.095f * k, 0.05f * k, 0.1f * k});
-    });
-  }
-};
-
-}  // namespace
-
 MannequinBody mannequin_body(const Model& model, const DisplaySkeleton& skeleton, double units_per_m,
                              const Pose& standing) {
   const size_t n = skeleton.joints.size();
@@ -161,54 +89,14 @@ MannequinBody mannequin_body(const Model& model, const DisplaySkeleton& skeleton
     if (m < standing.positions.size())
       rest[j] = (to_display(standing.positions[m], model.up_axis) / units_per_m).cast<float>();
   }
-  const double hip_m = model.hip_height / units_per_m;
-  BodyBuilder b{rest, std::vector<std::vector<int>>(n), static_cast<float>(hip_m > 0 ? hip_m / kMannequinHipM : 1), {}};
-  b.body.height_m = hip_m > 0 ? 1.9 * hip_m : 1.7;
-  for (size_t j = 1; j < n; ++j) b.children[static_cast<size_t>(skeleton.parents[j])].push_back(static_cast<int>(j));
-  if (n == 0) return b.body;
-
   // Display index of a model joint (-1 if not displayed).
   auto shown = [&](int joint) {
     for (size_t j = 0; j < n; ++j)
       if (skeleton.joints[j] == joint) return static_cast<int>(j);
     return -1;
   };
-  const int feet[2] = {shown(model.feet.left), shown(model.feet.right)};
-  std::vector<int> legs;
-  int spine = -1;
-  for (int c : b.children[0]) {
-    if ((feet[0] >= 0 && b.holds(c, feet[0])) || (feet[1] >= 0 && b.holds(c, feet[1]))) legs.push_back(c);
-    else if (spine < 0 || b.top(c) > b.top(spine)) spine = c;
-  }
-  // The trunk: from the pelvis up its single-child chain to the joint the arms and neck leave.
-  int chest = -1;
-  if (spine >= 0 && b.top(spine) > rest[0].y() + 0.15f * b.k) {
-    int a = 0, j = spine;
-    while (true) {
-      b.add(a, j, 0.115f * b.k, 0.125f * b.k);
-      if (b.children[static_cast<size_t>(j)].size() != 1) break;
-      a = j;
-      j = b.children[static_cast<size_t>(j)][0];
-    }
-    if (b.children[static_cast<size_t>(j)].size() >= 2) chest = j;
-  }
-  if (chest < 0 || legs.empty()) {  // not a humanoid this can read: a capsule per bone
-    b.body.limbs.clear();
-    for (size_t j = 1; j < n; ++j) {
-      const float r = std::clamp(0.15f * b.length(skeleton.parents[j], static_cast<int>(j)), 0.02f * b.k, 0.1f * b.k);
-      b.add(skeleton.parents[j], static_cast<int>(j), r, r);
-    }
-    return b.body;
-  }
-  int head = -1;  // the branch reaching highest: the neck and head
-  for (int c : b.children[static_cast<size_t>(chest)])
-    if (head < 0 || b.top(c) > b.top(head)) head = c;
-  b.neck(chest, head);
-  for (int c : b.children[static_cast<size_t>(chest)])
-    if (c != head) b.arm(chest, c);
-  for (int hip : legs) b.leg(0, hip, legs.size() >= 2);
-  if (legs.size() >= 2) b.add(legs[0], legs[1], 0.1f * b.k, 0.1f * b.k);  // the pelvis across the hips
-  return b.body;
+  return mannequin_limbs(rest, skeleton.parents, shown(model.feet.left), shown(model.feet.right),
+                         model.hip_height / units_per_m);
 }
 
 void fill_contacts(const Simulation& sim, const DisplaySkeleton& skeleton, std::vector<int>& stance,

@@ -10,7 +10,7 @@
 #include "crowd/simulation.h"
 #include "model/model.h"
 #include "render/crowd_scene.h"
-#include "render/mannequin.h"
+#include "body/mannequin.h"
 
 namespace synergy {
 
@@ -32,20 +32,8 @@ Eigen::Vector3d to_display(const Eigen::Vector3d& p, int up_axis);
 // floor plane: (scene x, scene z).
 Eigen::Vector2d floor_to_scene(const Eigen::Vector2d& floor, int up_axis);
 
-// The mannequin of a skeleton (limbs over displayed joint indices, metres at body scale 1),
-// proportioned from the rest pose: the trunk from the pelvis up to the joint where the arms and
-// the neck branch off, the neck chain (the branch that stays nearest the spine's vertical) ending
-// in the head, the arms ending in hands, the legs (the pelvis's branches that stay below it). A
-// limb's radius follows its bone's length (thigh 0.19, shin 0.13, upper arm and forearm 0.2 of
-// it, tapering to 0.72-0.8 at the far end); the trunk, neck, head, hands, feet and the pelvis
-// (a limb across the hip joints) are sized by the hip height (the mannequin's 0.9 m scales them).
-// A skeleton of another shape (no branching above the pelvis) gets every bone at 0.15 of its
-// length.
-struct MannequinBody {
-  std::vector<Limb> limbs;
-  double height_m = 1.7;  // standing height at body scale 1 (for the level of detail)
-};
-// `standing`: a pose of the model (world joints, model units), e.g. an avatar's first.
+// The mannequin of a skeleton (mannequin_limbs, body/mannequin.h) over its displayed joints,
+// from a standing pose of the model (world joints, model units), e.g. an avatar's first.
 MannequinBody mannequin_body(const Model& model, const DisplaySkeleton& skeleton, double units_per_m,
                              const Pose& standing);
 

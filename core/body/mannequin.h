@@ -1,7 +1,8 @@
-// A mannequin's body as geometry: one tapered capsule per limb (a cylinder whose radius runs from
-// radius_a at one end to radius_b at the other, closed by a hemisphere of each end's radius),
-// written as vertices and normals into caller-owned arrays. Pure geometry, no VTK: CrowdScene
-// puts the vertices of all figures into one vtkPolyData; tests check the shapes directly.
+// A mannequin's body as geometry: its limbs proportioned from a skeleton's rest pose, and one
+// tapered capsule per limb (a cylinder whose radius runs from radius_a at one end to radius_b at
+// the other, closed by a hemisphere of each end's radius), written as vertices and normals into
+// caller-owned arrays. Pure geometry: CrowdScene puts the vertices of all figures into one
+// vtkPolyData, the glTF export skins them to the joints; tests check the shapes directly.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,6 +25,25 @@ struct Limb {
 // coincide (a zero-length bone: the capsule is a sphere of radius_a at the first end).
 bool limb_axis(const Limb& limb, const Eigen::Vector3f* joints, Eigen::Vector3f& from,
                Eigen::Vector3f& to);
+
+// The mannequin of a skeleton (limbs over its joint indices, metres at body scale 1),
+// proportioned from a rest pose: the trunk from the pelvis up to the joint where the arms and
+// the neck branch off, the neck chain (the branch that stays nearest the spine's vertical) ending
+// in the head, the arms ending in hands, the legs (the pelvis's branches that stay below it). A
+// limb's radius follows its bone's length (thigh 0.19, shin 0.13, upper arm and forearm 0.2 of
+// it, tapering to 0.72-0.8 at the far end); the trunk, neck, head, hands, feet and the pelvis
+// (a limb across the hip joints) are sized by the hip height (the mannequin's 0.9 m scales them).
+// A skeleton of another shape (no branching above the pelvis) gets every bone at 0.15 of its
+// length.
+struct MannequinBody {
+  std::vector<Limb> limbs;
+  double height_m = 1.7;  // standing height at body scale 1 (for the level of detail)
+};
+// `rest`: the joints in a standing (or T-) pose, metres, Y up, the pelvis first; `parents`:
+// each joint's parent (-1 for the pelvis, parents before children); the feet: joint indices
+// (-1: none); `hip_m`: the hip height (0: unknown, the mannequin's own).
+MannequinBody mannequin_limbs(const std::vector<Eigen::Vector3f>& rest, const std::vector<int>& parents,
+                              int left_foot, int right_foot, double hip_m);
 
 class CapsuleMesh {
  public:
