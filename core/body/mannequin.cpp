@@ -3,8 +3,32 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace synergy {
+
+Rgb style_colour(const std::string& name) {
+  struct Entry { const char* name; Rgb rgb; };
+  static const Entry kTable[] = {
+      {"happy", {250, 170, 20}},  {"sad", {40, 90, 200}},      {"angry", {210, 30, 30}},
+      {"neutral", {40, 150, 150}}, {"normal", {40, 150, 150}}, {"proud", {150, 60, 170}},
+      {"tired", {90, 130, 110}},  {"old", {140, 110, 80}},      {"not-confident", {80, 160, 200}},
+      {"active", {230, 100, 30}}, {"childish", {240, 120, 170}}, {"feminine", {220, 80, 140}},
+      {"masculinity", {60, 60, 140}}, {"musical", {40, 170, 120}}, {"giant", {110, 80, 40}},
+      {"chimpira", {170, 40, 80}}, {"turn-left", {100, 100, 100}}, {"turn-right", {100, 100, 100}}};
+  for (const Entry& e : kTable)
+    if (name == e.name) return e.rgb;
+  const std::size_t h = std::hash<std::string>{}(name);
+  return {static_cast<std::uint8_t>(60 + h % 160), static_cast<std::uint8_t>(60 + (h / 160) % 160),
+          static_cast<std::uint8_t>(60 + (h / 25600) % 160)};
+}
+
+Rgb mix_colour(const Rgb& a, const Rgb& b, double mu) {
+  mu = std::isfinite(mu) ? std::clamp(mu, 0.0, 1.0) : 0.0;
+  Rgb out;
+  for (size_t k = 0; k < 3; ++k) out[k] = static_cast<std::uint8_t>(std::lround((1 - mu) * a[k] + mu * b[k]));
+  return out;
+}
 
 bool limb_axis(const Limb& limb, const Eigen::Vector3f* joints, Eigen::Vector3f& from,
                Eigen::Vector3f& to) {
@@ -127,7 +151,7 @@ struct BodyBuilder {
     chain(pelvis, hip, 0, [&](int a, int b, int) {
       const float l = length(a, b);
       if (l < 0.15f * k) {  // the hip joint's offset (inside the pelvis's limb), the foot and toes
-        if (long_bones > 0) add(a, b, 0.042f * k, 0.036f * k);
+        if (long_bones > 0) add(a, b, 0.042f * k, 0.018f * k);
         else if (!pelvis_limb) add(a, b, 0.09f * k, 0.09f * k);
         return;
       }

@@ -6,9 +6,19 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 namespace synergy {
+
+using Rgb = std::array<std::uint8_t, 3>;  // sRGB
+
+// The colour of a style by its name (happy warm, sad blue, angry red, ...; others from a hash).
+Rgb style_colour(const std::string& name);
+// Two styles' colours mixed by the emotion mu (0: a, 1: b; clamped).
+Rgb mix_colour(const Rgb& a, const Rgb& b, double mu);
 
 // One limb of a figure, between two of its displayed joints `a` and `b` (metres; the radii are
 // scaled by the avatar's body scale). A bone's limb runs from joint a to joint b. A limb beyond

@@ -24,7 +24,6 @@ class vtkRenderer;
 
 namespace synergy {
 
-using Rgb = std::array<std::uint8_t, 3>;
 
 // How figures are drawn: shaded bodies or lines and dots.
 enum class FigureMode { mannequin, skeleton };

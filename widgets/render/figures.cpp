@@ -22,28 +22,8 @@ DisplaySkeleton display_skeleton(const Model& model) {
   return out;
 }
 
-Rgb style_colour(const std::string& name) {
-  struct Entry { const char* name; Rgb rgb; };
-  static const Entry kTable[] = {
-      {"happy", {250, 170, 20}},  {"sad", {40, 90, 200}},      {"angry", {210, 30, 30}},
-      {"neutral", {40, 150, 150}}, {"normal", {40, 150, 150}}, {"proud", {150, 60, 170}},
-      {"tired", {90, 130, 110}},  {"old", {140, 110, 80}},      {"not-confident", {80, 160, 200}},
-      {"active", {230, 100, 30}}, {"childish", {240, 120, 170}}, {"feminine", {220, 80, 140}},
-      {"masculinity", {60, 60, 140}}, {"musical", {40, 170, 120}}, {"giant", {110, 80, 40}},
-      {"chimpira", {170, 40, 80}}, {"turn-left", {100, 100, 100}}, {"turn-right", {100, 100, 100}}};
-  for (const Entry& e : kTable)
-    if (name == e.name) return e.rgb;
-  const std::size_t h = std::hash<std::string>{}(name);
-  return {static_cast<std::uint8_t>(60 + h % 160), static_cast<std::uint8_t>(60 + (h / 160) % 160),
-          static_cast<std::uint8_t>(60 + (h / 25600) % 160)};
-}
-
 Rgb avatar_colour(const Simulation& sim, int avatar) {
-  const Rgb a = style_colour(sim.style_from(avatar)), b = style_colour(sim.style_to(avatar));
-  const double mu = std::clamp(sim.emotion(avatar), 0.0, 1.0);
-  Rgb out;
-  for (size_t k = 0; k < 3; ++k) out[k] = static_cast<std::uint8_t>(std::lround((1 - mu) * a[k] + mu * b[k]));
-  return out;
+  return mix_colour(style_colour(sim.style_from(avatar)), style_colour(sim.style_to(avatar)), sim.emotion(avatar));
 }
 
 Eigen::Vector3d to_display(const Eigen::Vector3d& p, int up) {

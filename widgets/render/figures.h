@@ -21,8 +21,6 @@ struct DisplaySkeleton {
 
 DisplaySkeleton display_skeleton(const Model& model);
 
-// The colour of a style by its name (happy warm, sad blue, angry red, ...; others from a hash).
-Rgb style_colour(const std::string& name);
 // The avatar's colour: its two styles' colours mixed by its emotion mu.
 Rgb avatar_colour(const Simulation& sim, int avatar);
 
