@@ -1,10 +1,13 @@
 # The method: one library per module (synergy_util ... synergy_crowd) and synergy_core, all of
-# them. Eigen, libsvm and small libraries only — no Qt, VTK or OpenCV.
+# them. Eigen, libsvm and small libraries only (nlohmann-json, TinyGLTF) — no Qt, VTK or OpenCV.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 # JSON for model and scenario files: Debian's nlohmann-json3 (header-only, well kept), read
 # through util's field walker (util/json_fields.h), written by model.cpp.
 find_package(nlohmann_json 3.10 REQUIRED)
+# glTF 2.0 export (crowd/gltf.cpp): Debian's TinyGLTF (2.7, a shared library there), which
+# writes the JSON, the GLB container and the embedded buffer to the specification.
+find_package(TinyGLTF 2.7 REQUIRED)
 # Support vector regression for the phase-space maps: Debian's libsvm (3.24).
 find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
 find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
@@ -106,13 +109,15 @@ synergy_core_module(crowd
   crowd/measure.cpp
   crowd/grid.cpp
   crowd/export.cpp
+  crowd/gltf.cpp
   crowd/crowd_skate.cpp
   crowd/navigation.cpp
   crowd/scenario.cpp
   crowd/simulation.cpp
 )
 target_link_libraries(synergy_crowd
-  PUBLIC synergy_drive synergy_mocap synergy_model synergy_synthesis synergy_util Eigen3::Eigen)
+  PUBLIC synergy_body synergy_drive synergy_mocap synergy_model synergy_synthesis synergy_util Eigen3::Eigen
+  PRIVATE TinyGLTF::TinyGLTF synergy_version)
 
 # The whole method, for the front ends and the tests.
 add_library(synergy_core INTERFACE)

@@ -81,5 +81,8 @@ synergy_add_test(core/crowd/test_simulation.cpp LABELS core)
 synergy_add_test(core/crowd/test_stages.cpp LABELS core)
 synergy_add_test(core/crowd/test_scenario.cpp LABELS core)
 synergy_add_test(core/crowd/test_plan.cpp LABELS core)
+# The glTF export read back with TinyGLTF's loader.
+find_package(TinyGLTF 2.7 REQUIRED)
+synergy_add_test(core/crowd/test_gltf.cpp LABELS core LIBS TinyGLTF::TinyGLTF)
 synergy_add_test(core/util/test_save_failure.cpp LABELS core)
 synergy_add_test(core/util/test_json_fields.cpp LABELS core)

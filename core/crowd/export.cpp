@@ -29,6 +29,20 @@ Clip export_bvh_clip(const Model& model, const Clip& clip, const BvhExport& how)
   return standard_bvh_clip(clip, o);
 }
 
+GltfFigure gltf_figure(const Model& model, const Clip& clip, double model_units_per_m, double body_scale,
+                       const std::string& name, const Rgb& colour) {
+  GltfFigure f;
+  f.name = name;
+  f.colour = colour;
+  f.clip = export_bvh_clip(model, clip, BvhExport{model_units_per_m, 1});
+  auto joint_name = [&](int j) {
+    return j >= 0 && static_cast<size_t>(j) < model.skeleton.joints.size() ? model.skeleton.joints[static_cast<size_t>(j)].name : std::string();
+  };
+  f.limbs = gltf_limbs(f.clip, joint_name(model.feet.left), joint_name(model.feet.right),
+                       model.hip_height * body_scale / model_units_per_m);
+  return f;
+}
+
 CrowdRecorder::CrowdRecorder(const Simulation& sim, double fps, long long frames, long long max_bytes)
     : fps_(fps), steps_per_frame_(1 / (fps * sim.dt_s())), joints_(sim.frames().joint_count()), avatars_(sim.size()) {
   if (!(fps > 0) || !std::isfinite(steps_per_frame_))
@@ -87,6 +101,8 @@ void CrowdRecorder::record(const Simulation& sim) {
   capture(sim, now_r_, now_);
   if (calls_++ == 0) {
     start_s_ = sim.time_s();
+    first_emotion_.resize(now_.size());
+    for (size_t a = 0; a < now_.size(); ++a) first_emotion_[a] = now_[a].emotion;
     before_r_ = now_r_;
     before_ = now_;
     emit(1);
@@ -128,13 +144,36 @@ Clip CrowdRecorder::bvh_clip(const Simulation& sim, int a, const BvhExport& how)
   return export_bvh_clip(sim.model(), clip(sim, a), how);
 }
 
-void CrowdRecorder::write(const Simulation& sim, const std::string& dir, const BvhExport& how) const {
+namespace {
+void make_directory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the directory (" + ec.message() + ")");
+}
+}  // namespace
+
+void CrowdRecorder::write_paths(const std::string& dir) const {
+  write_file_atomic((std::filesystem::path(dir) / "paths.csv").string(), csv_);
+}
+
+void CrowdRecorder::write(const Simulation& sim, const std::string& dir, const BvhExport& how) const {
+  make_directory(dir);
   for (int a = 0; a < sim.size(); ++a)
     write_bvh(bvh_clip(sim, a, how), (std::filesystem::path(dir) / ("avatar_" + std::to_string(a) + ".bvh")).string());
-  write_file_atomic((std::filesystem::path(dir) / "paths.csv").string(), csv_);
+  write_paths(dir);
+}
+
+void CrowdRecorder::write_gltf(const Simulation& sim, const std::string& dir, bool binary) const {
+  make_directory(dir);
+  std::vector<GltfFigure> figures;
+  figures.reserve(static_cast<size_t>(sim.size()));
+  for (int a = 0; a < sim.size(); ++a) {
+    const double mu = first_emotion_.empty() ? sim.emotion(a) : first_emotion_[static_cast<size_t>(a)];
+    figures.push_back(gltf_figure(sim.model(), clip(sim, a), sim.units_per_m(), sim.scale(a), "avatar_" + std::to_string(a),
+                                  mix_colour(style_colour(sim.style_from(a)), style_colour(sim.style_to(a)), mu)));
+  }
+  synergy::write_gltf(figures, (std::filesystem::path(dir) / (binary ? "crowd.glb" : "crowd.gltf")).string());
+  write_paths(dir);
 }
 
 }  // namespace synergy

@@ -1,11 +1,13 @@
 // Recording a simulation for export: one BVH per avatar (its scaled skeleton, the local joint
-// rotations and root translation of every recorded frame) and a CSV of the root paths.
+// rotations and root translation of every recorded frame) or one glTF file of the whole crowd,
+// and a CSV of the root paths.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
+#include "crowd/gltf.h"
 #include "crowd/simulation.h"
 
 namespace synergy {
@@ -21,6 +23,12 @@ struct BvhExport {
 // the floor's x along the file's X and its y along -Z (Y up). Throws std::invalid_argument as
 // standard_bvh_clip.
 Clip export_bvh_clip(const Model& model, const Clip& clip, const BvhExport& how = {});
+
+// The glTF figure of a walk of `model` (a clip in the model's form, skeleton scaled by
+// `body_scale`): its standard BVH clip in metres (export_bvh_clip) and its mannequin, the body
+// proportioned from the model's hip height times `body_scale`.
+GltfFigure gltf_figure(const Model& model, const Clip& clip, double model_units_per_m, double body_scale,
+                       const std::string& name, const Rgb& colour);
 
 class CrowdRecorder {
  public:
@@ -45,8 +53,13 @@ class CrowdRecorder {
   // emotion, turn) in `dir` (created if needed), each file written atomically. Throws
   // std::runtime_error naming the file on I/O failure.
   void write(const Simulation& sim, const std::string& dir, const BvhExport& how = {}) const;
+  // crowd.glb (or .gltf with `binary` false): every avatar as a figure "avatar_<index>" in the
+  // colour of its styles mixed by its emotion at the start (style_colour), metres; and
+  // paths.csv, in `dir` (created if needed), each written atomically. Throws as write().
+  void write_gltf(const Simulation& sim, const std::string& dir, bool binary = true) const;
 
  private:
+  void write_paths(const std::string& dir) const;
   struct Step {  // one avatar's recorded state at one step
     Eigen::Vector3d root;
     Eigen::Vector2d floor_m;
@@ -63,6 +76,7 @@ class CrowdRecorder {
   std::vector<Eigen::Vector3d> roots_;         // frame, avatar (unscaled local translation)
   std::vector<Eigen::Quaterniond> before_r_, now_r_;  // the last two steps (avatar, joint)
   std::vector<Step> before_, now_;
+  std::vector<double> first_emotion_;  // each avatar's emotion at the first record()
   std::string csv_;
 };
 
