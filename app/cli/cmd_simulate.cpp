@@ -32,6 +32,11 @@ int run_simulate(const Args& args) {
   const std::string path = args.positional()[0];
   BvhExport bvh;
   bvh.file_units_per_m = bvh_file_units_per_m(args);
+  const std::string format = args.value("--format");
+  if (format != "bvh" && format != "glb" && format != "gltf")
+    throw UsageError("--format: expected bvh, glb or gltf, found \"" + format + "\"");
+  if (format != "bvh" && args.value("--units") != "m")
+    throw UsageError("--units: glTF is in metres (the specification's unit); --units is for --format bvh");
   Scenario scenario = load_scenario(path);
   if (args.has("--avatars")) scenario = with_avatar_count(scenario, args.integer("--avatars", 0), path);
   if (args.has("--duration")) scenario.duration_s = args.number("--duration", 0);
@@ -66,7 +71,10 @@ int run_simulate(const Args& args) {
     if (recorder) recorder->record(sim);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (recorder) recorder->write(sim, args.value("--out"), bvh);
+  if (recorder) {
+    if (format == "bvh") recorder->write(sim, args.value("--out"), bvh);
+    else recorder->write_gltf(sim, args.value("--out"), format == "glb");
+  }
   const SimulationMetrics m = sim.metrics();
   // The crowd's foot skate, from the recorded walks (the captures' rule, crowd_skate.h).
   std::optional<CrowdSkate> skate;
@@ -132,7 +140,11 @@ int run_simulate(const Args& args) {
         break;  // one reason says it; the count above says how many
       }
   }
-  if (recorder) std::printf("wrote                  %d BVH files and paths.csv to %s\n", m.avatars, args.value("--out").c_str());
+  if (recorder && format == "bvh")
+    std::printf("wrote                  %d BVH files and paths.csv to %s\n", m.avatars, args.value("--out").c_str());
+  else if (recorder)
+    std::printf("wrote                  crowd.%s (%d avatars, %d frames at %g fps) and paths.csv to %s\n", format.c_str(),
+                m.avatars, recorder->frames(), recorder->fps(), args.value("--out").c_str());
   return 0;
 }
 
@@ -164,9 +176,13 @@ const Command& simulate_command() {
                "foot_skate_measured (avatars with a figure).",
       .options = {model_option(), scenario_avatars_option(), duration_option(1e6),
                   text("--out", "DIR",
-                       "Write avatar_<i>.bvh per avatar (standard BVH: Y up, the floor's x along X and its y along "
-                       "-Z, a T-pose rest pose, docs/export.md) and paths.csv of the root paths to DIR")
+                       "Write the crowd's animation (--format) and paths.csv of the root paths to DIR")
                       .completes(Complete::directory),
+                  text("--format", "FORMAT", "bvh",
+                       "What --out writes: bvh, avatar_<i>.bvh per avatar (standard BVH: Y up, the floor's x along X "
+                       "and its y along -Z, a T-pose rest pose); glb or gltf, crowd.glb / crowd.gltf holding every "
+                       "avatar as a skinned mannequin in its colour (glTF 2.0, metres, Y up); docs/export.md")
+                      .completes(Complete::words, "bvh glb gltf"),
                   export_fps_option(), bvh_units_option(), threads_option(),
                   sensing_hz_option(),
                   text("--navigation", "MODE",

@@ -1,4 +1,4 @@
-// synergy synthesize: one figure's walk, as the crowd plays it, to a BVH file (docs/export.md).
+// synergy synthesize: one figure's walk, as the crowd plays it, to a BVH or glTF file (docs/export.md).
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -100,10 +100,13 @@ int run_synthesize(const Args& args) {
   if (!args.positional().empty())
     throw UsageError("unexpected operand \"" + args.positional()[0] + "\"");
   const std::string out = args.value("--output");
-  if (out.size() < 5 || out.substr(out.size() - 4) != ".bvh")
-    throw UsageError("-o: expected a file name ending in .bvh, found \"" + out + "\"");
+  const bool gltf = is_gltf_path(out);
+  if (!gltf && (out.size() < 5 || out.substr(out.size() - 4) != ".bvh"))
+    throw UsageError("-o: expected a file name ending in .bvh, .glb or .gltf, found \"" + out + "\"");
   BvhExport how;
   how.file_units_per_m = bvh_file_units_per_m(args);
+  if (gltf && how.file_units_per_m != 1)
+    throw UsageError("--units: glTF is in metres (the specification's unit); --units is for .bvh");
   const std::string model_path = args.value("--model", default_model_path());
   const Model model = load_crowd_model(model_path);
   const int style = checked_style(model, "--style", args.value("--style"));
@@ -162,7 +165,13 @@ int run_synthesize(const Args& args) {
   if (args.flag("--in-place"))  // the pelvis kept over the start: the floor axes' motion removed
     for (int f = 0; f < clip.frame_count(); ++f)
       for (int axis : {(up + 1) % 3, (up + 2) % 3}) clip.translation(f, pelvis)(axis) = start(axis);
-  write_bvh(export_bvh_clip(model, clip, how), out);
+  const std::string& style_name = model.styles[static_cast<size_t>(style)].name;
+  if (gltf)
+    write_gltf({gltf_figure(model, clip, units_per_m, 1, style_name,
+                            mix_colour(style_colour(style_name), style_colour(morphing ? to_name : style_name), mu))},
+               out);
+  else
+    write_bvh(export_bvh_clip(model, clip, how), out);
   Eigen::Vector3d moved = end - start;
   moved(up) = 0;
   std::printf("model     %s\n", model_path.c_str());
@@ -177,8 +186,8 @@ int run_synthesize(const Args& args) {
       walked_m, seconds, walked_m / seconds, moved.norm() / units_per_m,
       turned_rad * 180 / kPi, w.steady_rad_s * 180 / kPi, duration > 4 ? "2 s" : "0 s",
       args.flag("--in-place") ? "; written in place" : "");
-  std::printf("wrote     %s: %d frames at %g fps, %s\n", out.c_str(), clip.frame_count(), fps,
-              how.file_units_per_m == 1 ? "metres" : "centimetres");
+  std::printf("wrote     %s: %d frames at %g fps, %s%s\n", out.c_str(), clip.frame_count(), fps,
+              how.file_units_per_m == 1 ? "metres" : "centimetres", gltf ? ", a skinned mannequin (glTF 2.0)" : "");
   return 0;
 }
 
@@ -187,7 +196,7 @@ int run_synthesize(const Args& args) {
 const Command& synthesize_command() {
   static const Command c{
       .name = "synthesize",
-      .summary = "Write one figure's synthesized walk (a style, a morph, a turn) as BVH",
+      .summary = "Write one figure's synthesized walk (a style, a morph, a turn) as BVH or glTF",
       .about =
           "Walks one figure as the crowd runtime plays it, with no scenario: the oscillators and "
           "the phase-space "
@@ -197,7 +206,8 @@ const Command& synthesize_command() {
           "second. Writes the "
           "walk as standard BVH (docs/export.md: Y up, the floor's x along X and its y along -Z, a "
           "T-pose rest "
-          "pose) and prints the distance walked, the speed and the heading change.",
+          "pose), or as glTF 2.0 (.glb, .gltf: the same skeleton as a skin, a mannequin skinned to it, "
+          "metres) and prints the distance walked, the speed and the heading change.",
       .options = {model_option(),
                   text("--style", "STYLE", "The style to walk (one of the model's)")
                       .required("--style: which style?"),
@@ -215,9 +225,9 @@ const Command& synthesize_command() {
                   flag(
                       "--in-place",
                       "Keep the pelvis over the start: the walk without its travel over the floor"),
-                  text("--output", "OUT.bvh", "The BVH file to write (atomically)")
+                  text("--output", "OUT", "The file to write (atomically): OUT.bvh, OUT.glb or OUT.gltf")
                       .with_alias("-o")
-                      .required("-o: which file to write? (-o OUT.bvh)")
+                      .required("-o: which file to write? (-o OUT.bvh, OUT.glb or OUT.gltf)")
                       .completes(Complete::file)},
       .run = run_synthesize};
   return c;

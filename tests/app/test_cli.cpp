@@ -670,6 +670,18 @@ class TestCli : public QObject {
     QCOMPARE(bad.code, 2);
     QVERIFY2(bad.err.contains("--units: expected m or cm, found \"ft\""), qPrintable(bad.err));
     QVERIFY(!QFileInfo::exists(dir.path() + "/ft"));
+    // --format glb: one crowd.glb beside paths.csv, nothing else.
+    Run glb = run_synergy({"simulate", scenario, "--duration", "1", "--fps", "25", "--format", "glb", "--out", dir.path() + "/glb"});
+    QVERIFY2(glb.code == 0, qPrintable(glb.err));
+    QVERIFY2(glb.out.contains("crowd.glb (4 avatars, 26 frames at 25 fps) and paths.csv"), qPrintable(glb.out));
+    QCOMPARE(QDir(dir.path() + "/glb").entryList(QDir::Files), (QStringList{"crowd.glb", "paths.csv"}));
+    Run fbx = run_synergy({"simulate", scenario, "--duration", "1", "--format", "fbx", "--out", dir.path() + "/fbx"});
+    QCOMPARE(fbx.code, 2);
+    QVERIFY2(fbx.err.contains("--format: expected bvh, glb or gltf, found \"fbx\""), qPrintable(fbx.err));
+    Run gltf_cm = run_synergy({"simulate", scenario, "--duration", "1", "--format", "gltf", "--units", "cm", "--out", dir.path() + "/cm2"});
+    QCOMPARE(gltf_cm.code, 2);
+    QVERIFY2(gltf_cm.err.contains("--units: glTF is in metres"), qPrintable(gltf_cm.err));
+    QVERIFY(!QFileInfo::exists(dir.path() + "/fbx") && !QFileInfo::exists(dir.path() + "/cm2"));
   }
 
   void synthesizeWritesOneWalk() {
@@ -713,6 +725,18 @@ class TestCli : public QObject {
     QVERIFY2(std::abs(rate - 15) <= 0.3, qPrintable(t.out));
     const synergy::Clip k = synergy::read_bvh(curve.toStdString());
     QVERIFY(-k.translation(k.frame_count() - 1, 0).z() > 2);
+
+    // glTF, binary and JSON: the same walk (test_gltf reads the files back joint by joint;
+    // scripts/check-clients validates them and reads them with three.js).
+    for (const char* name : {"straight.glb", "straight.gltf"}) {
+      Run g = run_synergy({"synthesize", "--style", "normal", "--duration", "4", "--fps", "25", "-o", dir.filePath(name)});
+      QVERIFY2(g.code == 0, qPrintable(g.err));
+      QVERIFY2(g.out.contains("101 frames at 25 fps, metres, a skinned mannequin (glTF 2.0)"), qPrintable(g.out));
+      QFile f(dir.filePath(name));
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      const QByteArray head = f.read(4);
+      QCOMPARE(head, QByteArray(QString(name).endsWith(".glb") ? "glTF" : "{\n  "));
+    }
   }
 
   void synthesizeRefusesBadInput() {
@@ -736,9 +760,12 @@ class TestCli : public QObject {
     Run mu = run_synergy({"synthesize", "--style", "normal", "--mu", "0.3", "-o", out});
     QCOMPARE(mu.code, 2);
     QVERIFY2(mu.err.contains("--mu: needs --to"), qPrintable(mu.err));
-    Run glb = run_synergy({"synthesize", "--style", "normal", "-o", dir.filePath("walk.glb")});
-    QCOMPARE(glb.code, 2);
-    QVERIFY2(glb.err.contains("-o: expected a file name ending in .bvh"), qPrintable(glb.err));
+    Run fbx = run_synergy({"synthesize", "--style", "normal", "-o", dir.filePath("walk.fbx")});
+    QCOMPARE(fbx.code, 2);
+    QVERIFY2(fbx.err.contains("-o: expected a file name ending in .bvh, .glb or .gltf"), qPrintable(fbx.err));
+    Run cm = run_synergy({"synthesize", "--style", "normal", "--units", "cm", "-o", dir.filePath("walk.glb")});
+    QCOMPARE(cm.code, 2);
+    QVERIFY2(cm.err.contains("--units: glTF is in metres"), qPrintable(cm.err));
     Run none = run_synergy({"synthesize", "-o", out});
     QCOMPARE(none.code, 2);
     QVERIFY2(none.err.contains("--style: which style?"), qPrintable(none.err));
