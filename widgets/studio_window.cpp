@@ -337,6 +337,7 @@ void StudioWindow::buildMenus() {
   rebuildRecentMenu();
   file->addSeparator();
   file->addAction(tr("Export video…"), this, &StudioWindow::exportVideoWithDialog);
+  file->addAction(tr("Export animation…"), this, &StudioWindow::exportAnimationWithDialog);
   record_action_ = file->addAction(tr("Record live view"));
   record_action_->setCheckable(true);
   record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
@@ -670,6 +671,95 @@ void StudioWindow::exportVideoWithDialog() {
   s.alpha = driver_->alpha();
   s.figure = driver_->figureMode();  // the figures as the view draws them
   exportVideo(s, true);
+}
+
+bool StudioWindow::exportAnimation(const AnimationExport& how, bool show_progress) {
+  if (!model_.maps || !scenario_loaded_) {
+    report(tr("%1: no scene to export yet").arg(QString::fromStdString(how.path)), true);
+    return false;
+  }
+  const bool was_playing = driver_->playing();
+  driver_->pause();
+  std::unique_ptr<QProgressDialog> dialog;
+  if (show_progress) {
+    dialog = std::make_unique<QProgressDialog>(tr("Writing %1…").arg(QString::fromStdString(how.path)), tr("Cancel"), 0,
+                                               1000, this);
+    dialog->setWindowModality(Qt::WindowModal);
+    dialog->setMinimumDuration(0);
+  }
+  bool ok = true;
+  try {
+    // The running scene's scenario: a showcase's avatars are the model's (Simulation makes them).
+    const AnimationResult r = export_animation(*model_.model, driver_->scenario(), *model_.maps, how,
+                                               [&](long long step, long long steps) {
+                                                 if (!dialog) return true;
+                                                 dialog->setValue(static_cast<int>(1000.0 * static_cast<double>(step) /
+                                                                                   static_cast<double>(std::max(1LL, steps))));
+                                                 QApplication::processEvents();
+                                                 return !dialog->wasCanceled();
+                                               });
+    if (r.cancelled) {
+      report(tr("Animation export cancelled: %1 not written").arg(QString::fromStdString(how.path)));
+      ok = false;
+    } else {
+      report(tr("Saved animation %1: %2 at %3 fps, %4 frames (%5 s from the scenario's start)")
+                 .arg(QString::fromStdString(how.path))
+                 .arg(how.avatar < 0 ? tr("every avatar") : tr("avatar %1").arg(how.avatar))
+                 .arg(how.fps)
+                 .arg(r.frames)
+                 .arg(how.duration_s));
+      addRecent(QString::fromStdString(how.path));
+    }
+  } catch (const std::exception& e) {
+    report(QString::fromStdString(e.what()), true);
+    ok = false;
+  }
+  if (was_playing) driver_->play();
+  return ok;
+}
+
+void StudioWindow::exportAnimationWithDialog() {
+  QDialog dialog(this);
+  dialog.setWindowTitle(tr("Export animation"));
+  auto* form = new QFormLayout(&dialog);
+  auto* path = new QLineEdit(QDir::home().filePath(QFileInfo(scenario_path_).completeBaseName() + QStringLiteral(".glb")), &dialog);
+  path->setMinimumWidth(360);
+  auto* browse = new QPushButton(tr("…"), &dialog);
+  auto* path_row = new QHBoxLayout;
+  path_row->addWidget(path, 1);
+  path_row->addWidget(browse);
+  form->addRow(tr("File"), path_row);
+  auto* who = new QComboBox(&dialog);
+  who->addItem(tr("The selected avatar (%1)").arg(driver_->selected()), driver_->selected());
+  who->addItem(tr("Every avatar (glTF only)"), -1);
+  form->addRow(tr("Avatars"), who);
+  auto* fps = new QSpinBox(&dialog);
+  fps->setRange(1, 240);
+  fps->setValue(30);
+  form->addRow(tr("Frames per second"), fps);
+  auto* duration = new QDoubleSpinBox(&dialog);
+  duration->setRange(0.1, 3600);
+  duration->setValue(std::min(20.0, scenario_.duration_s));
+  duration->setSuffix(tr(" s"));
+  form->addRow(tr("Duration (simulated)"), duration);
+  form->addRow(new QLabel(tr("From the scenario's start, at the current α; in metres (docs/export.md)."), &dialog));
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+  form->addRow(buttons);
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  connect(browse, &QPushButton::clicked, &dialog, [&] {
+    const QString p = QFileDialog::getSaveFileName(&dialog, tr("Export animation"), path->text(),
+                                                   tr("glTF binary (*.glb);;glTF (*.gltf);;BVH (*.bvh)"));
+    if (!p.isEmpty()) path->setText(p);
+  });
+  if (dialog.exec() != QDialog::Accepted) return;
+  AnimationExport how;
+  how.path = path->text().toStdString();
+  how.avatar = who->currentData().toInt();
+  how.fps = fps->value();
+  how.duration_s = duration->value();
+  how.alpha = driver_->alpha();
+  exportAnimation(how, true);
 }
 
 bool StudioWindow::startRecording(const QString& path, double fps, const QString& codec) {

@@ -6,6 +6,7 @@
 #include <QMainWindow>
 #include <memory>
 
+#include "crowd/export.h"
 #include "crowd/scenario.h"
 #include "render/model_data.h"
 
@@ -51,6 +52,9 @@ class StudioWindow : public QMainWindow {
   bool openScenario(const QString& path);
   // Exports a video of the current scenario (see export_video); errors go to the message area.
   bool exportVideo(const VideoSettings& settings, bool show_progress = true);
+  // Exports the current scenario's animation from its start (export_animation: one avatar as
+  // BVH or glTF, or every avatar as glTF); errors go to the message area.
+  bool exportAnimation(const AnimationExport& how, bool show_progress = true);
   bool saveScreenshot(const QString& path);
   // Records the live view (see LiveRecorder); stopRecording returns the frames kept.
   bool startRecording(const QString& path, double fps = 30, const QString& codec = QStringLiteral("avc1"));
@@ -100,6 +104,7 @@ class StudioWindow : public QMainWindow {
   int avatarCount() const;  // of the scenario as it runs
   void onStepped();
   void exportVideoWithDialog();
+  void exportAnimationWithDialog();
   void addRecent(const QString& path);
   void rebuildRecentMenu();
   QStringList bundledScenarios(QStringList* names) const;

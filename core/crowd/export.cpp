@@ -163,17 +163,63 @@ void CrowdRecorder::write(const Simulation& sim, const std::string& dir, const B
   write_paths(dir);
 }
 
-void CrowdRecorder::write_gltf(const Simulation& sim, const std::string& dir, bool binary) const {
-  make_directory(dir);
+GltfFigure CrowdRecorder::gltf_figure(const Simulation& sim, int a) const {
+  const double mu = first_emotion_.empty() ? sim.emotion(a) : first_emotion_[static_cast<size_t>(a)];
+  return synergy::gltf_figure(sim.model(), clip(sim, a), sim.units_per_m(), sim.scale(a), "avatar_" + std::to_string(a),
+                              mix_colour(style_colour(sim.style_from(a)), style_colour(sim.style_to(a)), mu));
+}
+
+std::vector<GltfFigure> CrowdRecorder::gltf_figures(const Simulation& sim) const {
   std::vector<GltfFigure> figures;
   figures.reserve(static_cast<size_t>(sim.size()));
-  for (int a = 0; a < sim.size(); ++a) {
-    const double mu = first_emotion_.empty() ? sim.emotion(a) : first_emotion_[static_cast<size_t>(a)];
-    figures.push_back(gltf_figure(sim.model(), clip(sim, a), sim.units_per_m(), sim.scale(a), "avatar_" + std::to_string(a),
-                                  mix_colour(style_colour(sim.style_from(a)), style_colour(sim.style_to(a)), mu)));
-  }
-  synergy::write_gltf(figures, (std::filesystem::path(dir) / (binary ? "crowd.glb" : "crowd.gltf")).string());
+  for (int a = 0; a < sim.size(); ++a) figures.push_back(gltf_figure(sim, a));
+  return figures;
+}
+
+void CrowdRecorder::write_gltf(const Simulation& sim, const std::string& dir, bool binary) const {
+  make_directory(dir);
+  synergy::write_gltf(gltf_figures(sim), (std::filesystem::path(dir) / (binary ? "crowd.glb" : "crowd.gltf")).string());
   write_paths(dir);
+}
+
+AnimationResult export_animation(const Model& model, const Scenario& scenario, const std::vector<PhaseMaps>& maps,
+                                 const AnimationExport& how,
+                                 const std::function<bool(long long, long long)>& progress) {
+  const bool gltf = is_gltf_path(how.path);
+  const bool bvh = how.path.size() > 4 && how.path.substr(how.path.size() - 4) == ".bvh";
+  if (!gltf && !bvh) throw std::invalid_argument(how.path + ": expected a file name ending in .bvh, .glb or .gltf");
+  if (bvh && how.avatar < 0)
+    throw std::invalid_argument(how.path + ": a BVH file holds one figure: choose an avatar, or write .glb for the crowd");
+  if (!(how.fps > 0) || !(how.duration_s > 0) || !std::isfinite(how.fps) || !std::isfinite(how.duration_s))
+    throw std::invalid_argument(how.path + ": expected a positive frame rate and duration");
+  Scenario run = scenario;
+  run.duration_s = how.duration_s;
+  Simulation sim(model, run, maps, SimulationOptions{});
+  if (how.alpha) sim.set_alpha(*how.alpha);
+  if (how.avatar >= sim.size())
+    throw std::invalid_argument(how.path + ": no avatar " + std::to_string(how.avatar) + ": the scenario has " +
+                                std::to_string(sim.size()));
+  const long long steps = std::llround(how.duration_s / sim.dt_s());
+  CrowdRecorder rec(sim, how.fps, std::llround(how.duration_s * how.fps) + 2);
+  rec.record(sim);
+  AnimationResult result;
+  for (long long k = 0; k < steps; ++k) {
+    if (progress && k % 32 == 0 && !progress(k, steps)) {
+      result.cancelled = true;
+      return result;
+    }
+    sim.step(1);
+    rec.record(sim);
+  }
+  result.frames = rec.frames();
+  if (bvh) {
+    write_bvh(rec.bvh_clip(sim, how.avatar, BvhExport{sim.units_per_m(), 1}), how.path);
+  } else if (how.avatar >= 0) {
+    write_gltf({rec.gltf_figure(sim, how.avatar)}, how.path);
+  } else {
+    write_gltf(rec.gltf_figures(sim), how.path);
+  }
+  return result;
 }
 
 }  // namespace synergy

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +59,9 @@ class CrowdRecorder {
   // colour of its styles mixed by its emotion at the start (style_colour), metres; and
   // paths.csv, in `dir` (created if needed), each written atomically. Throws as write().
   void write_gltf(const Simulation& sim, const std::string& dir, bool binary = true) const;
+  // The figures write_gltf writes: avatar a's, and all.
+  GltfFigure gltf_figure(const Simulation& sim, int a) const;
+  std::vector<GltfFigure> gltf_figures(const Simulation& sim) const;
 
  private:
   void write_paths(const std::string& dir) const;
@@ -79,5 +84,26 @@ class CrowdRecorder {
   std::vector<double> first_emotion_;  // each avatar's emotion at the first record()
   std::string csv_;
 };
+
+// A scenario's animation from its start to a file (the studio's File > Export animation…).
+struct AnimationExport {
+  std::string path;         // .bvh (one avatar), .glb or .gltf (one avatar or all)
+  int avatar = -1;          // -1: every avatar (glTF only)
+  double fps = 30;
+  double duration_s = 10;   // simulated seconds
+  std::optional<double> alpha;  // the coupling within each avatar (eq. 8), else the scenario's
+};
+struct AnimationResult {
+  int frames = 0;
+  bool cancelled = false;   // progress() said stop: nothing written
+};
+// Runs `scenario` (its own Simulation, from the start) for how.duration_s, recording at how.fps,
+// and writes the file atomically: BVH in metres (export_bvh_clip), glTF as write_gltf.
+// `progress(step, steps)` is called every few steps; false cancels. Throws std::invalid_argument
+// naming the file for a bad path, format, avatar, rate or duration, std::runtime_error naming it
+// if it cannot be written.
+AnimationResult export_animation(const Model& model, const Scenario& scenario, const std::vector<PhaseMaps>& maps,
+                                 const AnimationExport& how,
+                                 const std::function<bool(long long, long long)>& progress = {});
 
 }  // namespace synergy

@@ -690,6 +690,49 @@ class TestStudio : public QObject {
     QCOMPARE(w.modelData().model, before);
   }
 
+  void exportsAnAnimationThatReadsBack() {
+    // File > Export animation…: the running scenario from its start, one avatar as BVH (read
+    // back: 2 s at 25 fps, 51 frames, frame 0 the start) or every avatar as one glTF file; a
+    // request that cannot be met says why and writes nothing.
+    StudioWindow w(test_options("follow-the-leader"));
+    QVERIFY(w.waitUntilReady(60000));
+    QTemporaryDir dir;
+    AnimationExport a;
+    a.path = dir.filePath("leader.bvh").toStdString();
+    a.avatar = 1;
+    a.fps = 25;
+    a.duration_s = 2;
+    QVERIFY2(w.exportAnimation(a, false), qPrintable(w.lastMessage()));
+    QVERIFY2(w.lastMessage().startsWith("Saved animation") && w.lastMessage().contains("avatar 1 at 25 fps, 51 frames"),
+             qPrintable(w.lastMessage()));
+    const Clip c = read_bvh(a.path);
+    QCOMPARE(c.frame_count(), 51);
+    QVERIFY(std::abs(c.frame_time_s - 0.04) < 1e-12);
+    const Simulation* sim = w.driver()->simulation();
+    const Eigen::Vector2d start = sim->scenario().avatars[1].start_m;  // the floor's x along X, y along -Z
+    QVERIFY(std::abs(c.translation(0, 0).x() - start.x()) < 0.05 && std::abs(-c.translation(0, 0).z() - start.y()) < 0.05);
+    a.path = dir.filePath("crowd.glb").toStdString();
+    a.avatar = -1;
+    QVERIFY2(w.exportAnimation(a, false), qPrintable(w.lastMessage()));
+    QFile glb(QString::fromStdString(a.path));
+    QVERIFY(glb.open(QIODevice::ReadOnly));
+    QCOMPARE(glb.read(4), QByteArray("glTF"));
+    QVERIFY(w.lastMessage().contains("every avatar"));
+
+    a.path = dir.filePath("crowd.bvh").toStdString();
+    QVERIFY(!w.exportAnimation(a, false));
+    QVERIFY2(w.lastMessage().contains("crowd.bvh: a BVH file holds one figure"), qPrintable(w.lastMessage()));
+    a.avatar = 7;
+    QVERIFY(!w.exportAnimation(a, false));
+    QVERIFY2(w.lastMessage().contains("no avatar 7: the scenario has 2"), qPrintable(w.lastMessage()));
+    a.avatar = 0;
+    a.path = dir.filePath("missing/walk.glb").toStdString();
+    QVERIFY(!w.exportAnimation(a, false));
+    QVERIFY2(w.lastMessage().contains("missing/walk.glb"), qPrintable(w.lastMessage()));
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files), (QStringList{"crowd.glb", "leader.bvh"}));
+    QVERIFY(w.driver()->playing());  // the scene goes on
+  }
+
   void exportsAVideoThatReadsBack() {
     StudioWindow w(test_options("follow-the-leader"));
     QVERIFY(w.waitUntilReady(60000));
