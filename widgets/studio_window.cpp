@@ -626,6 +626,7 @@ void StudioWindow::exportVideoWithDialog() {
   dialog.setWindowTitle(tr("Export video"));
   auto* form = new QFormLayout(&dialog);
   auto* path = new QLineEdit(QDir::home().filePath(QFileInfo(scenario_path_).completeBaseName() + QStringLiteral(".mp4")), &dialog);
+  path->setMinimumWidth(360);  // the whole path in view, not only its end
   auto* browse = new QPushButton(tr("…"), &dialog);
   auto* path_row = new QHBoxLayout;
   path_row->addWidget(path, 1);
@@ -723,7 +724,7 @@ void StudioWindow::exportAnimationWithDialog() {
   dialog.setWindowTitle(tr("Export animation"));
   auto* form = new QFormLayout(&dialog);
   auto* path = new QLineEdit(QDir::home().filePath(QFileInfo(scenario_path_).completeBaseName() + QStringLiteral(".glb")), &dialog);
-  path->setMinimumWidth(360);
+  path->setMinimumWidth(360);  // the whole path in view, not only its end
   auto* browse = new QPushButton(tr("…"), &dialog);
   auto* path_row = new QHBoxLayout;
   path_row->addWidget(path, 1);

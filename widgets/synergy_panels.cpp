@@ -4,11 +4,13 @@
 #include <cmath>
 
 #include <QCheckBox>
+#include <QCursor>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QScrollArea>
 #include <QSplitter>
 #include <QTextStream>
+#include <QToolTip>
 #include <QVBoxLayout>
 #include <QtCharts/QChart>
 #include <QtCharts/QLegend>
@@ -272,9 +274,20 @@ QString WeightsPanel::csv() const { return matrix_csv(matrix_); }
 // ---- VafPanel ----------------------------------------------------------------------------------
 
 VafPanel::VafPanel(QWidget* parent) : PlotPanel(tr("Variance accounted for"), parent) {
-  view_ = make_chart_view(this);
-  setCanvas(view_);
+  // The chart (what Export writes) with a readout line under it.
+  auto* shown = new QWidget(this);
+  auto* column = new QVBoxLayout(shown);
+  column->setContentsMargins(0, 0, 0, 0);
+  view_ = make_chart_view(shown);
+  readout_ = new QLabel(tr("Point at a marker for its value"), shown);
+  // The readout takes the width there is (the tooltip says it whole): it must not widen the dock.
+  readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  column->addWidget(view_, 1);
+  column->addWidget(readout_);
+  setCanvas(view_, shown);
 }
+
+QString VafPanel::readout() const { return readout_->text(); }
 
 void VafPanel::setModel(const ModelData& data) {
   data_ = data;
@@ -292,6 +305,7 @@ void VafPanel::setModel(const ModelData& data) {
     line->setName(QString::fromLatin1(name));
     line->setPen(QPen(source_colour(colour), 2));
     auto* dots = new QScatterSeries;
+    dots->setName(QString::fromLatin1(name));  // its legend marker is hidden: the line's shows
     dots->setMarkerSize(7);
     dots->setColor(source_colour(colour++));
     for (size_t k = 0; k < values->size(); ++k) {
@@ -303,6 +317,14 @@ void VafPanel::setModel(const ModelData& data) {
     chart->addSeries(line);
     chart->addSeries(dots);
     chart->legend()->markers(dots).first()->setVisible(false);
+    const QString model = QString::fromLatin1(name);
+    connect(dots, &QScatterSeries::hovered, this, [this, model](const QPointF& p, bool over) {
+      if (!over) return;
+      const int k = static_cast<int>(std::lround(p.x()));
+      const QString count = k == 1 ? tr("1 component") : tr("%1 components").arg(k);
+      readout_->setText(tr("%1, %2: VAF %3").arg(model, count).arg(p.y(), 0, 'f', 4));
+      QToolTip::showText(QCursor::pos(), readout_->text(), view_);
+    });
   }
   set_axes(chart, tr("number of components"), 0.5, k_max + 0.5, tr("VAF"), std::max(0.0, lo), 1.0);
   // Components are counted: a tick and a whole-number label at each count, none between. VAF

@@ -74,10 +74,13 @@ class VafPanel : public PlotPanel {
   void setModel(const ModelData& data);
   QString csv() const override;
   QChart* chart() const { return view_->chart(); }
+  // What the pointer is over: "PCA, 3 components: VAF 0.9412" (also as a tooltip), or the hint.
+  QString readout() const;
 
  private:
   ModelData data_;
   QChartView* view_;
+  QLabel* readout_;
 };
 
 class SvrPanel : public PlotPanel {

@@ -28,7 +28,9 @@ void add_styles(CrowdState& s, const StyleSource& src) {
     if (k < 0) {
       std::string have;
       for (const auto& st : src.model.styles) have += (have.empty() ? "" : ", ") + st.name;
-      throw ScenarioError(file, field, "expected a style of the model (" + have + "), found \"" + name + "\"");
+      throw ScenarioError(file, field,
+                          "expected a style of the model (" + have + "), found \"" + name +
+                              "\" (the bundled showcase scenario walks any model's own styles)");
     }
     // The crowd's steering takes the heading for the direction of travel (steer.h, plan.h): a
     // style that walks backwards would turn on the spot. Refused until the legs are told apart.

@@ -935,7 +935,7 @@ class TestCli : public QObject {
     QCOMPARE(style.code, 1);
     QVERIFY2(style.err.startsWith("synergy simulate: " + bad("scenarios/unknown_style.json") +
                                   ": avatars[0].style: expected a style of the model (") &&
-                 style.err.endsWith("), found \"moonwalk\"\n"),
+                 style.err.endsWith("), found \"moonwalk\" (the bundled showcase scenario walks any model's own styles)\n"),
              qPrintable(style.err));
   }
 

@@ -6,6 +6,7 @@
 #include <QtCharts/QChart>
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
+#include <QtCharts/QScatterSeries>
 #include <QtTest>
 
 #include "model/model.h"
@@ -82,6 +83,13 @@ class TestPlots : public QObject {
     const VafTable& t = data_.model->vaf_table;
     for (const std::vector<double>* row : {&t.anechoic, &t.pca, &t.ica, &t.fourier})
       for (double v : *row) QVERIFY(y->min() <= v);  // every value in view
+    // Pointing at a marker says its model, count and value.
+    QScatterSeries* pca_dots = nullptr;
+    for (QAbstractSeries* series : vaf.chart()->series())
+      if (series->name() == "PCA" && qobject_cast<QScatterSeries*>(series)) pca_dots = qobject_cast<QScatterSeries*>(series);
+    QVERIFY(pca_dots);
+    Q_EMIT pca_dots->hovered(pca_dots->at(2), true);
+    QCOMPARE(vaf.readout(), QString("PCA, 3 components: VAF %1").arg(t.pca[2], 0, 'f', 4));
   }
 
   void svrShowsTargetPredictionAndAllResiduals() {

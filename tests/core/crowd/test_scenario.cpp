@@ -121,7 +121,7 @@ class TestScenario : public QObject {
       QFAIL("no error");
     } catch (const ScenarioError& e) {
       QCOMPARE(std::string(e.what()), bad("unknown_style.json") + ": avatars[0].style: expected a style of the model (" +
-                                           have + "), found \"moonwalk\"");
+                                           have + "), found \"moonwalk\" (the bundled showcase scenario walks any model's own styles)");
     }
   }
 
