@@ -130,6 +130,12 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
     for (int r : indices) table_->removeRow(r);
   });
   connect(table_, &QTableWidget::currentCellChanged, this, [this](int row) { preview(row); });
+  connect(table_, &QTableWidget::itemChanged, this, [this](QTableWidgetItem* item) {
+    if (item->column() != 1) return;
+    auto* box = qobject_cast<QComboBox*>(table_->cellWidget(item->row(), 2));
+    if (box && !box->property("chosen").toBool())
+      box->setCurrentText(QString::fromLatin1(role_name(default_role(item->text().trimmed().toStdString()))));
+  });
   connect(learn_, &QPushButton::clicked, this, &DataPanel::learn);
   connect(add_to_model_, &QPushButton::clicked, this, &DataPanel::addToModel);
   connect(cancel_, &QPushButton::clicked, this, &DataPanel::cancel);
@@ -159,6 +165,8 @@ void DataPanel::addFiles(const QStringList& paths) {
     for (StyleRole k : {StyleRole::straight, StyleRole::turn_left, StyleRole::turn_right})
       role->addItem(QString::fromLatin1(role_name(k)));
     role->setCurrentText(QString::fromLatin1(role_name(default_role(label))));
+    // Until the user picks a role, it follows the label (a clip relabelled turn-left turns left).
+    connect(role, &QComboBox::activated, role, [role] { role->setProperty("chosen", true); });
     table_->setCellWidget(r, 2, role);
   }
 }
@@ -177,6 +185,7 @@ bool DataPanel::setRole(int row, const QString& role) {
   const int k = box ? box->findText(role) : -1;
   if (k < 0) return false;
   box->setCurrentIndex(k);
+  box->setProperty("chosen", true);
   return true;
 }
 

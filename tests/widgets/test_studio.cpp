@@ -571,6 +571,16 @@ class TestStudio : public QObject {
     // A role set in the table reaches the learnt style (the other keeps its name's).
     QVERIFY(w.data()->setRole(2, "turn-left"));
     QVERIFY(!w.data()->setRole(2, "sideways"));
+    // A relabelled clip's role follows its new label until a role is chosen for it.
+    auto* table = w.data()->findChild<QTableWidget*>();
+    QVERIFY(table);
+    table->item(1, 1)->setText("turn-right-slow");
+    QCOMPARE(w.data()->roles()[1], QString("turn-right"));
+    table->item(1, 1)->setText("normal");
+    QCOMPARE(w.data()->roles()[1], QString("straight"));
+    table->item(2, 1)->setText("turn-right");  // chosen above: stays turn-left
+    QCOMPARE(w.data()->roles()[2], QString("turn-left"));
+    table->item(2, 1)->setText("sad");
     QSignalSpy learned(w.data(), &DataPanel::learned), messages(w.data(), &DataPanel::message);
     w.data()->learn();
     QTRY_COMPARE_WITH_TIMEOUT(learned.size(), 1, 120000);
