@@ -2,7 +2,9 @@
 // within the limbs' reach, one soft shadow per figure lies on the floor, a stance mark lies under
 // the stance foot only, the display mode and the level of detail switch between bodies and
 // lines, and a rendered close-up shows a shaded body with a shadow darker than the floor.
-// The render needs an X display (xvfb-run); the image is kept in test_bodies_images/.
+// Rendered frames match the baselines in tests/data/baselines/ (regenerate them with
+// SYNERGY_BASELINE_UPDATE=1, in a commit of their own, after looking at them).
+// The render needs an X display (xvfb-run); the images are kept in test_bodies_images/.
 #include <vtkCamera.h>
 #include <vtkNew.h>
 #include <vtkRenderWindow.h>
@@ -73,6 +75,68 @@ QString keep_image(const QImage& image, const QString& name) {
   const QString path = dir.absoluteFilePath(QStringLiteral("test_bodies_images/") + name);
   image.save(path);
   return path;
+}
+
+// The window's pixels as an image (VTK's rows run bottom up).
+QImage grab(View& v, int w, int h) {
+  vtkNew<vtkUnsignedCharArray> pixels;
+  v.window->GetPixelData(0, 0, w - 1, h - 1, 0, pixels);
+  QImage image(w, h, QImage::Format_RGB888);
+  const unsigned char* src = pixels->GetPointer(0);
+  for (int y = 0; y < h; ++y) memcpy(image.scanLine(h - 1 - y), src + static_cast<size_t>(y) * w * 3, static_cast<size_t>(w) * 3);
+  return image;
+}
+
+// How far a render is from its baseline, as F3D compares its renders: each image smoothed by a
+// 3x3 box (an edge that moves by a pixel between rasterisers is not a difference), then the
+// share of pixels whose largest channel differs by more than 32 of 255, and the mean difference.
+struct ImageDifference {
+  double differing = 1;  // share of pixels, 0..1
+  double mean = 255;
+  QImage map;            // the difference times 4, for a person to look at
+};
+ImageDifference compare_images(const QImage& actual, const QImage& baseline) {
+  ImageDifference d;
+  if (actual.size() != baseline.size()) return d;
+  const int w = actual.width(), h = actual.height();
+  auto smooth = [&](const QImage& in) {
+    const QImage rgb = in.convertToFormat(QImage::Format_RGB888);
+    std::vector<float> out(static_cast<size_t>(w) * h * 3);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c) {
+          float sum = 0;
+          int n = 0;
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int xx = x + dx, yy = y + dy;
+              if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+              sum += rgb.constScanLine(yy)[3 * xx + c];
+              ++n;
+            }
+          out[(static_cast<size_t>(y) * w + x) * 3 + c] = sum / static_cast<float>(n);
+        }
+    return out;
+  };
+  const std::vector<float> a = smooth(actual), b = smooth(baseline);
+  d.map = QImage(w, h, QImage::Format_RGB888);
+  long differing = 0;
+  double total = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float worst = 0;
+      for (int c = 0; c < 3; ++c) {
+        const size_t i = (static_cast<size_t>(y) * w + x) * 3 + c;
+        const float diff = std::abs(a[i] - b[i]);
+        worst = std::max(worst, diff);
+        d.map.scanLine(y)[3 * x + c] = static_cast<uchar>(std::min(255.0f, 4 * diff));
+      }
+      total += worst;
+      if (worst > 32) ++differing;
+    }
+  d.differing = static_cast<double>(differing) / (static_cast<double>(w) * h);
+  d.mean = total / (static_cast<double>(w) * h);
+  return d;
 }
 
 }  // namespace
@@ -384,6 +448,62 @@ class TestBodies : public QObject {
 
   // A close-up drawn by VTK: the body is smoothly shaded (many shades of its colour), the floor
   // under it darker than the floor beside it (the shadow).
+  // Two fixed frames of meeting-emotions (fixed steps, size, camera, no anti-aliasing): the
+  // overview the scene sets up and a close-up of avatar 0 as mannequins with their shadows.
+  QImage render_frame(bool close_up, int steps) {
+    auto sim = meeting(steps);
+    View v(320, 240);
+    CrowdScene scene(v.renderer);
+    const DisplaySkeleton skeleton = display_skeleton(*model_);
+    setup_scene(scene, *sim, skeleton, units_per_m_);
+    scene.setFramingCrowd(false);
+    Frame f;
+    f.fill(*sim, *model_, skeleton, units_per_m_);
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    if (close_up) {
+      const Eigen::Vector3f r0 = scene.root(0);
+      vtkCamera* camera = v.renderer->GetActiveCamera();
+      camera->SetFocalPoint(r0.x(), 0.8, r0.z());
+      camera->SetPosition(r0.x() + 1.6, 1.9, r0.z() + 2.4);
+      v.renderer->ResetCameraClippingRange();
+      scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    }
+    v.window->Render();
+    return grab(v, 320, 240);
+  }
+
+  void rendersMatchTheBaselines() {
+    const bool update = qEnvironmentVariableIsSet("SYNERGY_BASELINE_UPDATE");
+    const QString dir = QStringLiteral(SYNERGY_TEST_DATA_DIR "/baselines/");
+    for (const bool close_up : {false, true}) {
+      const QString name = close_up ? QStringLiteral("meeting-emotions-close-up.png") : QStringLiteral("meeting-emotions-overview.png");
+      const QImage actual = render_frame(close_up, 240);
+      if (update) {
+        QVERIFY(actual.save(dir + name));
+        qInfo("wrote %s", qPrintable(dir + name));
+        continue;
+      }
+      const QImage baseline(dir + name);
+      QVERIFY2(!baseline.isNull(), qPrintable(dir + name + ": no baseline (SYNERGY_BASELINE_UPDATE=1 writes it)"));
+      const ImageDifference d = compare_images(actual, baseline);
+      qInfo("%s: %.3f %% of the pixels differ, mean difference %.2f of 255", qPrintable(name), 100 * d.differing, d.mean);
+      if (d.differing > 0.005) {
+        const QString a = keep_image(actual, "actual-" + name), m = keep_image(d.map, "difference-" + name);
+        QFAIL(qPrintable(QString("%1 differs from its baseline in %2 % of the pixels (at most 0.5 %); the render: %3, "
+                                 "the difference: %4")
+                             .arg(name)
+                             .arg(100 * d.differing, 0, 'f', 2)
+                             .arg(a, m)));
+      }
+      // The measure sees a real change: the same view a second later (the figures 1.2 m on).
+      if (!close_up) {
+        const ImageDifference later = compare_images(render_frame(false, 360), baseline);
+        qInfo("a second later: %.3f %% differ", 100 * later.differing);
+        QVERIFY2(later.differing > 0.005, qPrintable(QString::number(later.differing)));
+      }
+    }
+  }
+
   void closeUpRender() {
     auto sim = meeting(40);
     View v(640, 480);
