@@ -472,6 +472,52 @@ class TestBodies : public QObject {
     return grab(v, 320, 240);
   }
 
+  void overviewFramesTheCrowdClosely() {
+    // The default camera at 1280x720 in meeting-emotions: every figure, feet to head, inside the
+    // frame at every frame of 6 s (30 frames a second, the camera easing as in the studio), and
+    // as large as that allows: each figure's height in pixels at 1 s and at 6 s is printed.
+    const Scenario sc = load_scenario(SYNERGY_RESOURCES_DIR "/scenarios/meeting-emotions.json");
+    SimulationOptions o;
+    o.units_per_m = units_per_m_;
+    Simulation sim(*model_, sc, *maps_, o);
+    View v(1280, 720);
+    CrowdScene scene(v.renderer);
+    const DisplaySkeleton skeleton = display_skeleton(*model_);
+    setup_scene(scene, sim, skeleton, units_per_m_);
+    Frame f;
+    auto project = [&](const Eigen::Vector3f& p) {
+      double world[4] = {p.x(), p.y(), p.z(), 1};
+      v.renderer->SetWorldPoint(world);
+      v.renderer->WorldToDisplay();
+      double d[3];
+      v.renderer->GetDisplayPoint(d);
+      return Eigen::Vector2d(d[0], d[1]);
+    };
+    const QRectF frame(0, 0, 1280, 720);
+    double smallest[2] = {1e9, 1e9}, largest[2] = {0, 0};
+    for (int k = 0; k <= 180; ++k) {
+      if (k > 0)
+        for (int s = 0; s < 4; ++s) sim.step(2);
+      f.fill(sim, *model_, skeleton, units_per_m_);
+      scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+      scene.updateView(k == 0 ? 0 : 1.0 / 30);
+      for (int a = 0; a < sim.size(); ++a) {
+        const Eigen::Vector3f r = scene.root(a);
+        const Eigen::Vector2d feet = project({r.x(), 0, r.z()}), head = project({r.x(), 1.75f, r.z()});
+        QVERIFY2(frame.contains(feet.x(), feet.y()) && frame.contains(head.x(), head.y()),
+                 qPrintable(QString("avatar %1 out of the frame at %2 s").arg(a).arg(k / 30.0)));
+        const int at = k == 30 ? 0 : k == 180 ? 1 : -1;
+        if (at < 0) continue;
+        smallest[at] = std::min(smallest[at], (head - feet).norm());
+        largest[at] = std::max(largest[at], (head - feet).norm());
+      }
+    }
+    qInfo("figures %.0f .. %.0f px tall at 1 s, %.0f .. %.0f px at 6 s (1280x720, all in frame)", smallest[0],
+          largest[0], smallest[1], largest[1]);
+    // The framing uses the frame: the nearest figure is not lost in the floor.
+    QVERIFY2(largest[0] > 60 && largest[1] > 90, qPrintable(QString("%1 %2").arg(largest[0]).arg(largest[1])));
+  }
+
   void rendersMatchTheBaselines() {
     const bool update = qEnvironmentVariableIsSet("SYNERGY_BASELINE_UPDATE");
     const QString dir = QStringLiteral(SYNERGY_TEST_DATA_DIR "/baselines/");

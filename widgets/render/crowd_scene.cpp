@@ -1,5 +1,7 @@
 #include "render/crowd_scene.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -471,19 +473,13 @@ void CrowdScene::updateView(double dt_s) {
     hi = hi.cwiseMax(Eigen::Vector2d(r.x(), r.z()));
   }
   if (lo.x() > hi.x()) return;
-  // The sphere to keep in view: around the crowd, or around the framed avatar alone.
+  // What to keep in view: the crowd, or the framed avatar alone; the camera looks at its middle.
   Eigen::Vector2d centre = 0.5 * (lo + hi);
-  double spread = 0;
   if (const int one = framedAvatar(); one >= 0 && roots_[static_cast<size_t>(one)].allFinite()) {
     const Eigen::Vector3f& r = roots_[static_cast<size_t>(one)];
     centre = Eigen::Vector2d(r.x(), r.z());
-  } else {
-    for (const Eigen::Vector3f& r : roots_)
-      if (r.allFinite()) spread = std::max(spread, (Eigen::Vector2d(r.x(), r.z()) - centre).norm());
   }
-  // A body's margin around every root: half a metre sideways, from the feet to the head.
-  constexpr double kFocusHeight = 0.8;
-  const double radius = std::hypot(spread + 0.5, 1.0);
+  constexpr double kFocusHeight = 0.8;  // a standing figure's middle
 
   // Floor under the crowd: grown (never shrunk) when someone comes within 2 m of its edge.
   const double reach = (hi - floor_centre_).cwiseMax(floor_centre_ - lo).maxCoeff();
@@ -508,16 +504,38 @@ void CrowdScene::updateView(double dt_s) {
     const double a = orbit_deg_s_ * M_PI / 180 * dt_s, c = std::cos(a), sn = std::sin(a);
     back = Eigen::Vector3d(c * back.x() + sn * back.z(), back.y(), -sn * back.x() + c * back.z());
   }
-  // The narrower of the two view angles must hold the sphere.
-  const double half_v = 0.5 * camera->GetViewAngle() * M_PI / 180;
+  const double tan_v = std::tan(0.5 * camera->GetViewAngle() * M_PI / 180);
   const double aspect = renderer_->GetTiledAspectRatio();
-  const double half = std::min(half_v, std::atan(std::tan(half_v) * (aspect > 0 ? aspect : 1)));
-  const Eigen::Vector3d sphere_centre(centre.x(), kFocusHeight, centre.y());
+  const double tan_h = tan_v * (aspect > 0 ? aspect : 1);
+  const Eigen::Vector3d target(centre.x(), kFocusHeight, centre.y());
   const auto ease = [dt_s](double tau) { return dt_s <= 0 ? 1.0 : 1 - std::exp(-dt_s / tau); };
-  focal += (sphere_centre - focal) * ease(0.3);
-  // Seen from the (lagging) focal point the sphere reaches out to radius + the lag; it must fit
-  // within 90 % of the view. Outward at once (nobody leaves the picture), inward over seconds.
-  const double wanted = 1.1 * (radius + (sphere_centre - focal).norm()) / std::sin(half);
+  focal += (target - focal) * ease(0.3);
+  // The camera's axes for this direction (the view up stays the scene's Y).
+  const Eigen::Vector3d forward = -back;
+  Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitY());
+  if (right.norm() < 1e-9) right = Eigen::Vector3d::UnitX();
+  right.normalize();
+  const Eigen::Vector3d up = right.cross(forward);
+  // Every framed figure, its feet and its head (half a metre aside either way), must project
+  // within 90 % of the view from the (lagging) focal point: a point q (from the focal point) at
+  // distance d is in view while |q.right| <= 0.9 tan_h (d + q.forward), and so for up. Outward
+  // at once (nobody leaves the picture), inward over seconds.
+  double wanted = 0;
+  auto hold = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = p - focal;
+    const double depth = q.dot(forward);
+    wanted = std::max(wanted, (std::abs(q.dot(right)) + 0.5) / (0.9 * tan_h) - depth);
+    wanted = std::max(wanted, std::abs(q.dot(up)) / (0.9 * tan_v) - depth);
+  };
+  const int one = framedAvatar();
+  for (size_t a = 0; a < roots_.size(); ++a) {
+    const Eigen::Vector3f& r = roots_[a];
+    if (!r.allFinite() || (one >= 0 && static_cast<int>(a) != one)) continue;
+    hold(Eigen::Vector3d(r.x(), 0, r.z()));
+    hold(Eigen::Vector3d(r.x(), 2 * kFocusHeight + 0.2, r.z()));
+  }
+  // Not closer than a lone figure's sphere (its feet to its head, half a metre around) fills.
+  wanted = std::max(wanted, 1.1 * std::hypot(0.5, 1.0) / std::sin(std::atan(std::min(tan_v, tan_h))));
   distance = wanted > distance ? wanted : distance + (wanted - distance) * ease(2.0);
   const Eigen::Vector3d position = focal + back * distance;
   camera->SetFocalPoint(focal.data());
