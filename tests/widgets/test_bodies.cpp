@@ -2,7 +2,8 @@
 // within the limbs' reach, one soft shadow per figure lies on the floor, a stance mark lies under
 // the stance foot only, the display mode and the level of detail switch between bodies and
 // lines, and a rendered close-up shows a shaded body with a shadow darker than the floor.
-// Rendered frames match the baselines in tests/data/baselines/ (regenerate them with
+// The default camera keeps every avatar of every bundled scenario in frame, as large as that
+// allows. Rendered frames match the baselines in tests/data/baselines/ (regenerate them with
 // SYNERGY_BASELINE_UPDATE=1, in a commit of their own, after looking at them).
 // The render needs an X display (xvfb-run); the images are kept in test_bodies_images/.
 #include <vtkCamera.h>
@@ -516,6 +517,50 @@ class TestBodies : public QObject {
           largest[0], smallest[1], largest[1]);
     // The framing uses the frame: the nearest figure is not lost in the floor.
     QVERIFY2(largest[0] > 60 && largest[1] > 90, qPrintable(QString("%1 %2").arg(largest[0]).arg(largest[1])));
+  }
+
+  void everyBundledScenarioStaysInFrame() {
+    // Each bundled scenario for its whole duration under the default camera (640x360, ten
+    // frames a second, easing as in the studio): every avatar's feet and head in the frame.
+    const QStringList names = QDir(SYNERGY_RESOURCES_DIR "/scenarios").entryList({"*.json"}, QDir::Files, QDir::Name);
+    QVERIFY(names.size() >= 9);
+    for (const QString& name : names) {
+      const Scenario sc = load_scenario((SYNERGY_RESOURCES_DIR "/scenarios/" + name).toStdString());
+      SimulationOptions o;
+      o.units_per_m = units_per_m_;
+      Simulation sim(*model_, sc, *maps_, o);
+      View v(640, 360);
+      CrowdScene scene(v.renderer);
+      const DisplaySkeleton skeleton = display_skeleton(*model_);
+      setup_scene(scene, sim, skeleton, units_per_m_);
+      Frame f;
+      const int steps_per_frame = static_cast<int>(std::lround(0.1 / sim.dt_s()));
+      const int frames = static_cast<int>(std::lround(sc.duration_s * 10));
+      int worst_frame = -1, out = 0;
+      for (int k = 0; k <= frames; ++k) {
+        if (k > 0)
+          for (int s = 0; s < steps_per_frame; ++s) sim.step(2);
+        f.fill(sim, *model_, skeleton, units_per_m_);
+        scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+        scene.updateView(k == 0 ? 0 : 0.1);
+        for (int a = 0; a < sim.size(); ++a) {
+          const Eigen::Vector3f r = scene.root(a);
+          for (const float y : {0.0f, 1.75f}) {
+            double world[4] = {r.x(), y, r.z(), 1}, d[3];
+            v.renderer->SetWorldPoint(world);
+            v.renderer->WorldToDisplay();
+            v.renderer->GetDisplayPoint(d);
+            if (d[0] < 0 || d[0] > 640 || d[1] < 0 || d[1] > 360) {
+              ++out;
+              if (worst_frame < 0) worst_frame = k;
+            }
+          }
+        }
+      }
+      qInfo("%s: %d avatars, %.0f s, %d frames: %d points out of the frame", qPrintable(name), sim.size(),
+            sc.duration_s, frames + 1, out);
+      QVERIFY2(out == 0, qPrintable(QString("%1: an avatar leaves the frame at %2 s").arg(name).arg(worst_frame / 10.0)));
+    }
   }
 
   void rendersMatchTheBaselines() {
