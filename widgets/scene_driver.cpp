@@ -236,8 +236,8 @@ void SceneDriver::advance(double seconds) {
       if (was_playing && !playing()) play();
       return;
     }
+    paused_at_end_ = playing();  // a Step the user took to the end is the user's pause
     pause();
-    paused_at_end_ = true;
     ran_past_end_ = true;  // a step or Play from here runs on
   }
   rate_steps_ += steps;

@@ -1,5 +1,6 @@
 #include "crowd/export.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -186,8 +187,11 @@ AnimationResult export_animation(const Model& model, const Scenario& scenario, c
                                  const AnimationExport& how,
                                  const std::function<bool(long long, long long)>& progress) {
   const bool gltf = is_gltf_path(how.path);
-  const bool bvh = how.path.size() > 4 && how.path.substr(how.path.size() - 4) == ".bvh";
+  std::string ext = how.path.size() > 4 ? how.path.substr(how.path.size() - 4) : std::string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool bvh = ext == ".bvh";
   if (!gltf && !bvh) throw std::invalid_argument(how.path + ": expected a file name ending in .bvh, .glb or .gltf");
+  if (how.avatar < -1) throw std::invalid_argument(how.path + ": no avatar " + std::to_string(how.avatar));
   if (bvh && how.avatar < 0)
     throw std::invalid_argument(how.path + ": a BVH file holds one figure: choose an avatar, or write .glb for the crowd");
   if (!(how.fps > 0) || !(how.duration_s > 0) || !std::isfinite(how.fps) || !std::isfinite(how.duration_s))

@@ -674,7 +674,7 @@ class TestCli : public QObject {
     Run glb = run_synergy({"simulate", scenario, "--duration", "1", "--fps", "25", "--format", "glb", "--out", dir.path() + "/glb"});
     QVERIFY2(glb.code == 0, qPrintable(glb.err));
     QVERIFY2(glb.out.contains("crowd.glb (4 avatars, 26 frames at 25 fps) and paths.csv"), qPrintable(glb.out));
-    QCOMPARE(QDir(dir.path() + "/glb").entryList(QDir::Files), (QStringList{"crowd.glb", "paths.csv"}));
+    QCOMPARE(QDir(dir.path() + "/glb").entryList(QDir::Files | QDir::Hidden), (QStringList{"crowd.glb", "paths.csv"}));
     Run fbx = run_synergy({"simulate", scenario, "--duration", "1", "--format", "fbx", "--out", dir.path() + "/fbx"});
     QCOMPARE(fbx.code, 2);
     QVERIFY2(fbx.err.contains("--format: expected bvh, glb or gltf, found \"fbx\""), qPrintable(fbx.err));

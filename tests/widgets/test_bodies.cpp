@@ -447,8 +447,6 @@ class TestBodies : public QObject {
     QCOMPARE(driven.mannequinsDrawn(), driver.simulation()->size());
   }
 
-  // A close-up drawn by VTK: the body is smoothly shaded (many shades of its colour), the floor
-  // under it darker than the floor beside it (the shadow).
   // Two fixed frames of meeting-emotions (fixed steps, size, camera, no anti-aliasing): the
   // overview the scene sets up and a close-up of avatar 0 as mannequins with their shadows.
   QImage render_frame(bool close_up, int steps) {
@@ -595,6 +593,8 @@ class TestBodies : public QObject {
     }
   }
 
+  // A close-up drawn by VTK: the body is smoothly shaded (many shades of its colour), the floor
+  // under it darker than the floor beside it (the shadow).
   void closeUpRender() {
     auto sim = meeting(40);
     View v(640, 480);

@@ -291,10 +291,6 @@ class TestStudio : public QObject {
     QVERIFY(!c->lockStep()->toolTip().isEmpty());
   }
 
-  // The Controls' Navigation box: the scenario's mode by default; choosing the planner restarts
-  // the scene in planner mode, which walks as a Simulation with that mode does (and not as the
-  // heading dynamics do); Reset and a new avatar count keep it, a different scenario starts in
-  // its own (docs/gui.md, "What a restart keeps").
   void aSceneThatEndedLetsTheNextOnePlay() {
     // A scene that ran to its end pauses there; the next scene started (another scenario, or a
     // model learnt meanwhile) plays. One the user paused stays paused.
@@ -311,6 +307,10 @@ class TestStudio : public QObject {
     QVERIFY(!driver->playing());
   }
 
+  // The Controls' Navigation box: the scenario's mode by default; choosing the planner restarts
+  // the scene in planner mode, which walks as a Simulation with that mode does (and not as the
+  // heading dynamics do); Reset and a new avatar count keep it, a different scenario starts in
+  // its own (docs/gui.md, "What a restart keeps").
   void navigationToggleRunsThePlanner() {
     StudioWindow w(test_options("circle-swap"));
     w.show();
@@ -739,7 +739,7 @@ class TestStudio : public QObject {
     a.path = dir.filePath("missing/walk.glb").toStdString();
     QVERIFY(!w.exportAnimation(a, false));
     QVERIFY2(w.lastMessage().contains("missing/walk.glb"), qPrintable(w.lastMessage()));
-    QCOMPARE(QDir(dir.path()).entryList(QDir::Files), (QStringList{"crowd.glb", "leader.bvh"}));
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden), (QStringList{"crowd.glb", "leader.bvh"}));
     QVERIFY(w.driver()->playing());  // the scene goes on
   }
 

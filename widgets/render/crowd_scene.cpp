@@ -254,6 +254,7 @@ void CrowdScene::setSkeleton(const std::vector<int>& parents, int avatars) {
   selected_ = selected_ < avatars_ ? selected_ : -1;
   followed_ = followed_ < avatars_ ? followed_ : -1;
   roots_.assign(static_cast<size_t>(avatars_), Eigen::Vector3f::Zero());
+  root_scales_.assign(static_cast<size_t>(avatars_), 1.0f);
   rebuildTopology();
   trail_.assign(static_cast<size_t>(avatars_) * static_cast<size_t>(trail_length_), Eigen::Vector3f::Zero());
   trail_filled_ = 0;
@@ -426,6 +427,7 @@ void CrowdScene::setFigures(const std::vector<Eigen::Vector3f>& positions, const
       rgb[3 * p + 2] = c[2];
     }
     roots_[a] = joints ? positions[a * joints] : Eigen::Vector3f::Zero();
+    root_scales_[a] = scales.empty() || !(scales[a] > 0) || !std::isfinite(scales[a]) ? 1.0f : scales[a];
   }
   vtk_->points->Modified();
   vtk_->colours->Modified();
@@ -475,7 +477,9 @@ void CrowdScene::updateView(double dt_s) {
   if (lo.x() > hi.x()) return;
   // What to keep in view: the crowd, or the framed avatar alone; the camera looks at its middle.
   Eigen::Vector2d centre = 0.5 * (lo + hi);
-  if (const int one = framedAvatar(); one >= 0 && roots_[static_cast<size_t>(one)].allFinite()) {
+  int one = framedAvatar();  // -1: the crowd (also when the framed avatar has no finite root)
+  if (one >= 0 && !roots_[static_cast<size_t>(one)].allFinite()) one = -1;
+  if (one >= 0) {
     const Eigen::Vector3f& r = roots_[static_cast<size_t>(one)];
     centre = Eigen::Vector2d(r.x(), r.z());
   }
@@ -527,15 +531,17 @@ void CrowdScene::updateView(double dt_s) {
     wanted = std::max(wanted, (std::abs(q.dot(right)) + 0.5) / (0.9 * tan_h) - depth);
     wanted = std::max(wanted, std::abs(q.dot(up)) / (0.9 * tan_v) - depth);
   };
-  const int one = framedAvatar();
+  double tallest = 0;
   for (size_t a = 0; a < roots_.size(); ++a) {
     const Eigen::Vector3f& r = roots_[a];
     if (!r.allFinite() || (one >= 0 && static_cast<int>(a) != one)) continue;
+    const double head = body_height_m_ * root_scales_[a];  // the figure's standing height
+    tallest = std::max(tallest, head);
     hold(Eigen::Vector3d(r.x(), 0, r.z()));
-    hold(Eigen::Vector3d(r.x(), 2 * kFocusHeight + 0.2, r.z()));
+    hold(Eigen::Vector3d(r.x(), head + 0.1, r.z()));
   }
   // Not closer than a lone figure's sphere (its feet to its head, half a metre around) fills.
-  wanted = std::max(wanted, 1.1 * std::hypot(0.5, 1.0) / std::sin(std::atan(std::min(tan_v, tan_h))));
+  wanted = std::max(wanted, 1.1 * std::hypot(0.5, 0.5 * std::max(tallest, 1.0) + 0.1) / std::sin(std::atan(std::min(tan_v, tan_h))));
   distance = wanted > distance ? wanted : distance + (wanted - distance) * ease(2.0);
   const Eigen::Vector3d position = focal + back * distance;
   camera->SetFocalPoint(focal.data());

@@ -185,6 +185,7 @@ class CrowdScene {
   int followed_ = -1;
   Eigen::Vector3f last_followed_{0, 0, 0};
   std::vector<Eigen::Vector3f> roots_;
+  std::vector<float> root_scales_;  // each avatar's body scale, as setFigures had it
 
   std::vector<Limb> limbs_;
   double body_height_m_ = 1.7;

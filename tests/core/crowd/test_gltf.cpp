@@ -212,7 +212,18 @@ class TestGltf : public QObject {
     QVERIFY(is_gltf_path("x/Walk.GLB") && is_gltf_path("a.gltf") && !is_gltf_path("a.bvh") && !is_gltf_path("glb"));
     // An unwritable path: the error names it, nothing is left.
     a.limbs.clear();
-    QVERIFY_THROWS_EXCEPTION(std::runtime_error, write_gltf({a}, "/nonexistent-dir/walk.glb"));
+    QTemporaryDir dir;
+    QFile blocker(dir.filePath("file"));  // a directory that is a file
+    QVERIFY(blocker.open(QIODevice::WriteOnly));
+    blocker.close();
+    const std::string path = dir.filePath("file/walk.glb").toStdString();
+    try {
+      write_gltf({a}, path);
+      QFAIL("no error");
+    } catch (const std::runtime_error& e) {
+      QVERIFY2(std::string(e.what()).find(path) != std::string::npos, e.what());
+    }
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden | QDir::NoDotAndDotDot), QStringList{"file"});
   }
 };
 
