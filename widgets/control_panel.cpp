@@ -1,5 +1,6 @@
 #include "control_panel.h"
 
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QFileInfo>
@@ -8,6 +9,7 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QProxyStyle>
 #include <QPushButton>
 #include <QRadioButton>
 #include <QSlider>
@@ -22,10 +24,29 @@ namespace synergy {
 namespace {
 constexpr int kSteps = 1000;
 
+// A click on a slider's track puts the handle where the click was (Qt's default moves it by a
+// page step toward the click), as in animation tools; the handle still drags.
+class JumpToClickStyle : public QProxyStyle {
+ public:
+  int styleHint(StyleHint hint, const QStyleOption* option, const QWidget* widget,
+                QStyleHintReturn* returned) const override {
+    if (hint == SH_Slider_AbsoluteSetButtons) return Qt::LeftButton | Qt::MiddleButton;
+    return QProxyStyle::styleHint(hint, option, widget, returned);
+  }
+};
+
 QSlider* make_slider(QWidget* parent) {
   auto* s = new QSlider(Qt::Horizontal, parent);
   s->setRange(0, kSteps);
+  s->setSingleStep(kSteps / 100);  // arrow keys: 1 % of the range
+  s->setPageStep(kSteps / 10);     // Page Up/Down: 10 %
   s->setMinimumWidth(90);
+  static JumpToClickStyle* style = [] {  // one for every slider, alive as long as the program
+    auto* st = new JumpToClickStyle;
+    st->setParent(qApp);
+    return st;
+  }();
+  s->setStyle(style);
   return s;
 }
 double to_value(const QSlider* s, double lo, double hi) { return lo + (hi - lo) * s->value() / kSteps; }

@@ -36,6 +36,12 @@ class ControlPanel : public QWidget {
   static constexpr double kPhaseGainMax = 0.5;      // inter-avatar coupling: the phase term's gain
   static constexpr double kOmegaScaleMin = 0.5, kOmegaScaleMax = 1.6;
 
+  QComboBox* scenarioBox() const { return scenario_; }
+  QSpinBox* avatarCount() const { return avatars_; }
+  QPushButton* playButton() const { return play_; }
+  QPushButton* stepButton() const { return step_; }
+  QPushButton* resetButton() const { return reset_; }
+  QSlider* speedSlider() const { return sim_speed_; }
   QSlider* alphaSlider() const { return alpha_; }
   QSlider* emotionSlider() const { return emotion_; }
   QSlider* omegaSlider() const { return omega_; }

@@ -67,6 +67,9 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
       tr("What the style is for in a crowd: a straight walk, or a curved walk the avatars morph toward to turn "
          "left or right (without both, they turn by pivoting on the stance foot; synergy learn --role)"));
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  // Five files in view at any window size (the preview below takes the rest; the tab scrolls).
+  table_->setMinimumHeight(table_->horizontalHeader()->sizeHint().height() +
+                           5 * table_->verticalHeader()->defaultSectionSize() + 2 * table_->frameWidth());
   preview_ = new ClipPreview(this);
   auto* split = new QSplitter(Qt::Vertical, this);
   split->addWidget(table_);
@@ -98,6 +101,9 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
                           "--balance-styles)"));
   row->addWidget(balance_);
   row->addStretch(1);
+  layout->addLayout(row);
+  // and the actions on a third: the panel fits a side dock of a 1024-pixel window.
+  row = new QHBoxLayout;
   learn_ = new QPushButton(tr("Learn"), this);
   learn_->setObjectName(QStringLiteral("learn"));
   add_to_model_ = new QPushButton(tr("Add to model"), this);
@@ -112,6 +118,7 @@ DataPanel::DataPanel(QWidget* parent) : QWidget(parent) {
   row->addWidget(learn_);
   row->addWidget(add_to_model_);
   row->addWidget(cancel_);
+  row->addStretch(1);
   layout->addLayout(row);
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 1000);
