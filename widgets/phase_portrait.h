@@ -26,6 +26,7 @@ class PhasePortraitPanel : public PlotPanel {
   const std::deque<Eigen::Vector2d>& history(int j) const { return history_[static_cast<size_t>(j)]; }
   QString csv() const override;
   void setAvatarLabel(const QString& label);
+  QString avatarLabel() const { return avatar_; }  // whose oscillators are shown
 
  private:
   friend class PortraitCanvas;

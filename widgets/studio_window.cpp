@@ -74,6 +74,7 @@ StudioWindow::StudioWindow(const StudioOptions& options, QWidget* parent)
   connect(driver_, &SceneDriver::stepped, this, &StudioWindow::onStepped);
   connect(driver_, &SceneDriver::started, this, [this] {
     portraits_->clearHistory();
+    showSelectedOscillators();  // the start state, before the first step (a paused scene shows it)
     view_->requestRender();
   });
   connect(driver_, &SceneDriver::error, this, [this](const QString& m) { report(m, true); });
@@ -85,6 +86,7 @@ StudioWindow::StudioWindow(const StudioOptions& options, QWidget* parent)
       driver_->select(picked);
       if (controls_->cameraMode()->currentIndex() == 2) scene_->setFramedAvatar(picked);  // the close-up goes along
       portraits_->clearHistory();
+      showSelectedOscillators();  // now, also while paused (not at the next step)
       controls_->refresh();
       view_->requestRender();
     }
@@ -175,9 +177,17 @@ void StudioWindow::showEvent(QShowEvent* event) {
   // they scroll vertically, never clip on the right; the 3D view gives up the room — as far as
   // the Synergies dock (220 px) and the view (320 px) keep their minimums, so that a narrow
   // window keeps the size asked for (the Controls then scroll sideways).
-  if (auto* area = qobject_cast<QScrollArea*>(findChild<QDockWidget*>(QStringLiteral("controls"))->widget())) {
-    const int needed = controls_->minimumSizeHint().width() + area->verticalScrollBar()->sizeHint().width() + 2;
-    area->setMinimumWidth(std::min(needed, std::max(220, width() - 220 - 320 - 20)));  // 20: frames, splitters
+  auto* controls_area = qobject_cast<QScrollArea*>(findChild<QDockWidget*>(QStringLiteral("controls"))->widget());
+  if (controls_area) {
+    const int needed = controls_->minimumSizeHint().width() + controls_area->verticalScrollBar()->sizeHint().width() + 2;
+    controls_area->setMinimumWidth(std::min(needed, std::max(220, width() - 220 - 320 - 20)));  // 20: frames, splitters
+  }
+  // The Synergies dock likewise as wide as its widest tab needs, with what the Controls and the
+  // view leave.
+  if (auto* area = qobject_cast<QScrollArea*>(findChild<QDockWidget*>(QStringLiteral("synergies"))->widget())) {
+    const int needed = area->widget()->minimumSizeHint().width() + area->verticalScrollBar()->sizeHint().width() + 2;
+    const int left = width() - (controls_area ? controls_area->minimumWidth() : 220) - 320 - 20;
+    area->setMinimumWidth(std::min(needed, std::max(220, left)));
   }
   if (docks_sized_) return;
   docks_sized_ = true;
@@ -407,7 +417,13 @@ void StudioWindow::report(const QString& text, bool error) {
   last_message_ = text;
   const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("HH:mm:ss"));
   messages_->appendPlainText(QStringLiteral("%1  %2%3").arg(stamp, error ? tr("error: ") : QString(), text));
-  statusBar()->showMessage(text, 8000);
+  // The status bar shows one line: a message longer than its room loses its middle (a file's
+  // name stays at the start, the reason at the end); the Messages panel and the tooltip hold it
+  // whole. An error stays until the next message.
+  const int room = std::max(80, statusBar()->width() - (status_ ? status_->width() : 0) - 40);
+  const QString line = QString(text).replace(QLatin1Char('\n'), QLatin1Char(' '));
+  statusBar()->showMessage(statusBar()->fontMetrics().elidedText(line, Qt::ElideMiddle, room), error ? 0 : 8000);
+  statusBar()->setToolTip(text);
 }
 
 bool StudioWindow::openModel(const QString& path) {
@@ -559,6 +575,10 @@ bool StudioWindow::waitUntilReady(int timeout_ms) {
 
 void StudioWindow::onStepped() {
   view_->requestRender();
+  showSelectedOscillators();
+}
+
+void StudioWindow::showSelectedOscillators() {
   const Simulation* sim = driver_->simulation();
   if (!sim || !portraits_->isVisible()) return;
   const int a = driver_->selected();
@@ -594,7 +614,9 @@ bool StudioWindow::exportVideo(const VideoSettings& settings, bool show_progress
   }
   bool ok = true;
   try {
-    const VideoResult r = export_video(model_, scenario_, settings, [&](int frame, int total) {
+    const ModelData data = model_;  // kept alive whatever is adopted meanwhile (see exportAnimation)
+    const Scenario scenario = scenario_;
+    const VideoResult r = export_video(data, scenario, settings, [&](int frame, int total) {
       if (!dialog) return true;
       dialog->setValue(static_cast<int>(1000.0 * frame / std::max(1, total)));
       QApplication::processEvents();
@@ -691,7 +713,11 @@ bool StudioWindow::exportAnimation(const AnimationExport& how, bool show_progres
   bool ok = true;
   try {
     // The running scene's scenario: a showcase's avatars are the model's (Simulation makes them).
-    const AnimationResult r = export_animation(*model_.model, driver_->scenario(), *model_.maps, how,
+    // Our own references to the model and maps: a model adopted while the progress dialog
+    // processes events must not free the ones this export runs on.
+    const ModelData data = model_;
+    const Scenario scenario = driver_->scenario();
+    const AnimationResult r = export_animation(*data.model, scenario, *data.maps, how,
                                                [&](long long step, long long steps) {
                                                  if (!dialog) return true;
                                                  dialog->setValue(static_cast<int>(1000.0 * static_cast<double>(step) /
@@ -709,7 +735,6 @@ bool StudioWindow::exportAnimation(const AnimationExport& how, bool show_progres
                  .arg(how.fps)
                  .arg(r.frames)
                  .arg(how.duration_s));
-      addRecent(QString::fromStdString(how.path));
     }
   } catch (const std::exception& e) {
     report(QString::fromStdString(e.what()), true);

@@ -103,6 +103,7 @@ class StudioWindow : public QMainWindow {
   void showcaseInstead();
   int avatarCount() const;  // of the scenario as it runs
   void onStepped();
+  void showSelectedOscillators();  // the selected avatar's oscillator states into the portraits
   void exportVideoWithDialog();
   void exportAnimationWithDialog();
   void addRecent(const QString& path);
