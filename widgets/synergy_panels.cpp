@@ -31,6 +31,21 @@ const QColor kSourceColours[] = {QColor(31, 119, 180), QColor(214, 39, 40), QCol
 
 QColor source_colour(int j) { return kSourceColours[j % 8]; }
 
+// Pointing at a line or a marker of `series` shows the sample nearest the pointer's phase in a
+// tooltip: the series' name, the phase and the value.
+void show_values_on_hover(QXYSeries* series, QChartView* view) {
+  QObject::connect(series, &QXYSeries::hovered, view, [series, view](const QPointF& p, bool over) {
+    if (!over || series->count() == 0) return;
+    int nearest = 0;
+    for (int k = 1; k < series->count(); ++k)
+      if (std::abs(series->at(k).x() - p.x()) < std::abs(series->at(nearest).x() - p.x())) nearest = k;
+    const QPointF q = series->at(nearest);
+    QToolTip::showText(QCursor::pos(),
+                       QObject::tr("%1 at phase %2: %3").arg(series->name()).arg(q.x(), 0, 'f', 3).arg(q.y(), 0, 'f', 3),
+                       view);
+  });
+}
+
 QChartView* make_chart_view(QWidget* parent) {
   auto* chart = new QChart;
   chart->legend()->setAlignment(Qt::AlignBottom);
@@ -151,6 +166,7 @@ void SourcesPanel::rebuild() {
     s->setName(QStringLiteral("s%1").arg(j + 1));
     s->setPen(QPen(source_colour(j), 2));
     for (int t = 0; t <= n; ++t) s->append(static_cast<double>(t) / n, m.sources(t % n, j));
+    show_values_on_hover(s, view_);
     lo = std::min(lo, m.sources.col(j).minCoeff());
     hi = std::max(hi, m.sources.col(j).maxCoeff());
     chart->addSeries(s);
@@ -167,6 +183,7 @@ void SourcesPanel::rebuild() {
       QPen pen(source_colour(j), 1.5, Qt::DashLine);
       ds->setPen(pen);
       for (int t = 0; t <= n; ++t) ds->append(static_cast<double>(t) / n, d(t % n));
+      show_values_on_hover(ds, view_);
       chart->addSeries(ds);
       chart->legend()->markers(ds).first()->setVisible(false);
       shifts << QStringLiteral("<span style=\"color:%1\">%2</span>").arg(source_colour(j).name(), shifted.toHtmlEscaped());
@@ -291,6 +308,7 @@ QString VafPanel::readout() const { return readout_->text(); }
 
 void VafPanel::setModel(const ModelData& data) {
   data_ = data;
+  readout_->setText(tr("Point at a marker for its value"));
   QChart* chart = view_->chart();
   chart->removeAllSeries();
   if (!data_.model) return;
@@ -445,6 +463,8 @@ void SvrPanel::rebuild() {
   p->setColor(Qt::black);
   for (int l = 0; l <= n; ++l) t->append(static_cast<double>(l) / n, target(l % n, i));
   for (int l = 0; l < n; ++l) p->append(static_cast<double>(l) / n, predicted(l, i));
+  show_values_on_hover(t, view_);
+  show_values_on_hover(p, view_);
   chart->addSeries(t);
   chart->addSeries(p);
   caption_->setText(tr("%1, source %2: residual %3 %")

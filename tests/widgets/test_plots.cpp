@@ -3,6 +3,7 @@
 #include <QFile>
 #include <QImage>
 #include <QTemporaryDir>
+#include <QToolTip>
 #include <QtCharts/QChart>
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
@@ -41,6 +42,16 @@ class TestPlots : public QObject {
     const QStringList lines = panel.csv().split('\n', Qt::SkipEmptyParts);
     QCOMPARE(lines.size(), m.sample_count() + 1);
     QVERIFY(lines[0].startsWith("phase,s1,s2,s3,s1_delayed_for_"));
+    // Pointing at a line says which it is and its value at the nearest sample.
+    panel.show();
+    s1 = qobject_cast<QLineSeries*>(panel.chart()->series().first());  // setSignal made the series anew
+    QVERIFY(s1 && s1->name() == "s1");
+    Q_EMIT s1->hovered(QPointF(s1->at(5).x() + 0.2 / m.sample_count(), 0), true);
+    QCOMPARE(QToolTip::text(), QString("s1 at phase %1: %2").arg(s1->at(5).x(), 0, 'f', 3).arg(m.sources(5, 0), 0, 'f', 3));
+    auto* delayed = qobject_cast<QLineSeries*>(panel.chart()->series().at(1));
+    QVERIFY(delayed && delayed->name().startsWith("s1(t "));
+    Q_EMIT delayed->hovered(delayed->at(7), true);
+    QVERIFY2(QToolTip::text().startsWith(delayed->name() + " at phase "), qPrintable(QToolTip::text()));
   }
 
   void delaysAndWeightsAreTheModelsMatrices() {
@@ -109,6 +120,14 @@ class TestPlots : public QObject {
       worst = std::max(worst, std::abs(c[1].toDouble() - c[2].toDouble()));
     }
     QVERIFY2(worst < 0.1, qPrintable(QString::number(worst)));
+    // Pointing at a prediction marker gives its value.
+    svr.show();
+    auto* prediction = qobject_cast<QScatterSeries*>(svr.chart()->series().at(1));
+    QVERIFY(prediction);
+    Q_EMIT prediction->hovered(prediction->at(3), true);
+    QCOMPARE(QToolTip::text(), QString("SVR prediction at phase %1: %2")
+                                   .arg(prediction->at(3).x(), 0, 'f', 3)
+                                   .arg(lines[4].split(',')[2].toDouble(), 0, 'f', 3));
   }
 
   void phasePortraitKeepsNormalisedStates() {
