@@ -63,14 +63,15 @@ if(SYNERGY_BUILD_GUI)
   synergy_add_test(widgets/test_monkey.cpp LABELS widgets gui LIBS synergy_widgets)
   synergy_add_test(widgets/test_crowd_view.cpp LABELS widgets LIBS synergy_widgets)
   synergy_add_test(widgets/test_bodies.cpp LABELS widgets gui LIBS synergy_widgets)
+  synergy_add_test(widgets/test_walkthrough.cpp LABELS widgets gui LIBS synergy_widgets)
   if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
     # Under ASan the GUI tests (and the studio test_about_panel starts) keep every shared library
     # loaded to the end: see keep_loaded.cpp. ASan must then be told that it is not first in the
     # preload list.
     add_library(synergy_keep_loaded SHARED keep_loaded.cpp)
-    set_tests_properties(test_about_panel test_plots test_studio test_monkey test_crowd_view test_bodies PROPERTIES ENVIRONMENT
+    set_tests_properties(test_about_panel test_plots test_studio test_monkey test_crowd_view test_bodies test_walkthrough PROPERTIES ENVIRONMENT
       "LD_PRELOAD=$<TARGET_FILE:synergy_keep_loaded>;ASAN_OPTIONS=detect_leaks=1:verify_asan_link_order=0")
-    foreach(t test_about_panel test_plots test_studio test_monkey test_crowd_view test_bodies)
+    foreach(t test_about_panel test_plots test_studio test_monkey test_crowd_view test_bodies test_walkthrough)
       add_dependencies(${t} synergy_keep_loaded)
     endforeach()
   endif()
