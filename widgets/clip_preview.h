@@ -1,6 +1,7 @@
 // A captured style beside its model in 3D: the averaged gait cycle of the selected clip (left)
-// and the model's reconstruction of that style (eq. 1, right), both walking in place and
-// looping at the captured period — how much of the walk the few synergies carry.
+// and the model's synergies fitted to it (right), both walking in place and looping at the
+// captured period (ComparisonFigures, as synergy render --compare) — how much of the walk the
+// few synergies carry.
 #pragma once
 
 #include <QElapsedTimer>
@@ -9,8 +10,8 @@
 #include <memory>
 
 #include "model/model.h"
+#include "render/comparison.h"
 #include "render/crowd_scene.h"
-#include "render/figures.h"
 #include "synthesis/evaluate.h"
 #include "synthesis/synthesis.h"
 
@@ -32,8 +33,8 @@ class ClipPreview : public QWidget {
   void show(std::shared_ptr<const Model> model, const CycleComparison& comparison, const StyleFit& fit);
   void clear(const QString& why);
   bool showing() const { return model_ != nullptr; }
-  const CycleComparison& comparison() const { return comparison_; }
-  const StyleFit& fit() const { return fit_; }
+  const CycleComparison& comparison() const;
+  const StyleFit& fit() const;
   VtkView* view() const { return view_; }
 
  private:
@@ -43,10 +44,7 @@ class ClipPreview : public QWidget {
   QLabel* caption_;
   std::unique_ptr<CrowdScene> scene_;
   std::shared_ptr<const Model> model_;
-  CycleComparison comparison_;
-  StyleFit fit_;
-  Clip frames_;
-  DisplaySkeleton skeleton_;
+  std::unique_ptr<ComparisonFigures> figures_;  // on model_, which it refers to
   QTimer timer_;
   QElapsedTimer clock_;
 };

@@ -226,25 +226,10 @@ void DataPanel::preview(int row) {
   const QString path = table_->item(row, 0)->data(Qt::UserRole).toString();
   const QString label = table_->item(row, 1)->text().trimmed();
   try {
-    LearnOptions options;
-    options.labels = {label.toStdString()};
-    const std::vector<LabelledClip> clips = load_clips({path.toStdString()}, options);
     // The clip's averaged cycle in the model's signals; beside it the model's synergies fitted
     // to it, and, if the model has a style of the clip's label, how that style explains it.
-    const TrialSet set = build_trials(clips, &model_->reference_rotations);
-    if (set.trials.empty()) throw std::invalid_argument(path.toStdString() + ": no gait cycle to compare");
-    const Trial& trial = set.trials.front();
-    CycleComparison comparison;
-    comparison.style = trial.name;
-    comparison.captured = trial.cycle;
-    comparison.period_s = trial.frequency_hz > 0 ? 1.0 / trial.frequency_hz : 1.0;
-    comparison.vaf = std::numeric_limits<double>::quiet_NaN();
-    const StyleFit fit = fit_style_onto(*model_, comparison.captured);  // checks the cycle's shape
-    if (const int style = model_->find_style(trial.name); style >= 0) {
-      comparison.model = model_cycle(*model_, style);
-      comparison.vaf = vaf({comparison.captured}, {comparison.model});
-    }
-    preview_->show(model_, comparison, fit);
+    const ClipComparison c = compare_clip(*model_, path.toStdString(), label.toStdString());
+    preview_->show(model_, c.cycle, c.fit);
   } catch (const std::exception& e) {
     const QString why = QString::fromStdString(e.what());
     preview_->clear(tr("Cannot compare %1 with the model: %2").arg(QFileInfo(path).fileName(), why));

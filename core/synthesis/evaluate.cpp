@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
 #include "mocap/foot_contact.h"
 #include "mocap/kinematics.h"
 #include "mocap/signals.h"
+#include "synergy/learn.h"
 #include "synergy/vaf.h"
 #include "synthesis/propagation.h"
 
@@ -269,6 +271,30 @@ CycleComparison compare_cycle(const Model& m, const std::vector<LabelledClip>& c
   out.model = model_cycle(m, s);
   out.vaf = vaf({out.captured}, {out.model});
   out.period_s = trial.frequency_hz > 0 ? 1.0 / trial.frequency_hz : 1.0;
+  return out;
+}
+
+ClipComparison compare_clip(const Model& m, const std::string& path, const std::string& label) {
+  LearnOptions options;
+  if (!label.empty()) options.labels = {label};
+  const std::vector<LabelledClip> clips = load_clips({path}, options);
+  const TrialSet set = build_trials(clips, &m.reference_rotations);
+  if (set.trials.empty()) throw std::invalid_argument(path + ": no gait cycle to compare");
+  const Trial& trial = set.trials.front();
+  ClipComparison out;
+  out.cycle.style = trial.name;
+  out.cycle.captured = trial.cycle;
+  out.cycle.period_s = trial.frequency_hz > 0 ? 1.0 / trial.frequency_hz : 1.0;
+  out.cycle.vaf = std::numeric_limits<double>::quiet_NaN();
+  try {
+    out.fit = fit_style_onto(m, out.cycle.captured);  // checks the cycle's shape
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+  if (const int style = m.find_style(trial.name); style >= 0) {
+    out.cycle.model = model_cycle(m, style);
+    out.cycle.vaf = vaf({out.cycle.captured}, {out.cycle.model});
+  }
   return out;
 }
 

@@ -61,4 +61,17 @@ struct CycleComparison {
 // not match, AnalysisError as build_trials does.
 CycleComparison compare_cycle(const Model& model, const std::vector<LabelledClip>& clips);
 
+// One capture file beside a model, whether or not the model learned it (the studio's Data tab
+// and synergy render --compare): `cycle` its averaged gait cycle against the model's reference
+// rotations, with the model's style of the clip's label as `cycle.model` and its VAF (NaN and an
+// empty `model` when the model has no such style); `fit` the model's sources and delays fitted
+// to the cycle (fit_style_onto). `label`: the style label (empty: from the file name). Throws
+// FileError/AnalysisError naming the file (unreadable, no gait cycle) and std::invalid_argument
+// when the clip's skeleton does not give the model's signals.
+struct ClipComparison {
+  CycleComparison cycle;
+  StyleFit fit;
+};
+ClipComparison compare_clip(const Model& model, const std::string& path, const std::string& label = {});
+
 }  // namespace synergy

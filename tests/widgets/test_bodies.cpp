@@ -26,11 +26,13 @@
 #include "drive/phase_map.h"
 #include "mocap/analysis.h"
 #include "model/model.h"
+#include "render/comparison.h"
 #include "render/crowd_scene.h"
 #include "render/figures.h"
 #include "body/mannequin.h"
 #include "scene_driver.h"
 #include "synthesis/synthesis.h"
+#include "test_support.h"
 
 using namespace synergy;
 
@@ -165,6 +167,64 @@ class TestBodies : public QObject {
     maps_ = std::make_shared<std::vector<PhaseMaps>>(
         train_maps(*model_, style_mix(*model_, model_->find_style("normal"))));
     units_per_m_ = 1.0 / guess_metres_per_unit(model_->hip_height);
+  }
+
+  // The side-by-side of a clip (synergy render --compare, the Data tab): the capture left and
+  // the model's fit right, 1.2 m apart, each on the floor, close to each other where the fit is
+  // good, moving over the cycle and looping at the captured period; drawn, both show.
+  void comparisonWalksTheClipBesideItsFit() {
+    SYNERGY_REQUIRE_SHARED_DATA();
+    const ClipComparison c = compare_clip(*model_, synergy::test::bandai_dir() + "/dataset-1_walk_happy_001.bvh");
+    QVERIFY2(c.fit.vaf > 0.9, qPrintable(QString::number(c.fit.vaf)));
+    ComparisonFigures figures(*model_, c);
+    std::vector<Eigen::Vector3f> a, b, later;
+    std::vector<Rgb> colours;
+    figures.pose(0.3, a, colours);
+    const size_t joints = display_skeleton(*model_).joints.size();
+    QCOMPARE(a.size(), 2 * joints);
+    QCOMPARE(colours.size(), size_t{2});
+    double apart = 0, worst = 0, low0 = 1e9, low1 = 1e9;
+    for (size_t j = 0; j < joints; ++j) {
+      apart += (a[joints + j].x() - a[j].x()) / joints;
+      const Eigen::Vector3f d = a[joints + j] - a[j] - Eigen::Vector3f(1.2f, 0, 0);
+      worst = std::max(worst, static_cast<double>(d.norm()));
+      low0 = std::min(low0, static_cast<double>(a[j].y()));
+      low1 = std::min(low1, static_cast<double>(a[joints + j].y()));
+    }
+    qInfo("figures %.3f m apart; the fit's joints within %.3f m of the capture's", apart, worst);
+    QVERIFY(std::abs(apart - 1.2) < 0.05);
+    QVERIFY2(worst < 0.08, qPrintable(QString::number(worst)));
+    QCOMPARE(low0, 0.0);
+    QCOMPARE(low1, 0.0);
+    figures.pose(0.3 + c.cycle.period_s, b, colours);  // a period later: the same pose
+    figures.pose(0.3 + c.cycle.period_s / 2, later, colours);  // half a cycle: the feet swapped
+    double same = 0, moved = 0;
+    for (size_t j = 0; j < a.size(); ++j) {
+      same = std::max(same, static_cast<double>((a[j] - b[j]).norm()));
+      moved = std::max(moved, static_cast<double>((a[j] - later[j]).norm()));
+    }
+    QVERIFY2(same < 1e-3, qPrintable(QString::number(same)));
+    QVERIFY2(moved > 0.2, qPrintable(QString::number(moved)));
+    // Drawn: the grey capture in the left half of the frame, the coloured fit in the right.
+    View v(480, 270);
+    CrowdScene scene(v.renderer);
+    figures.setup(scene);
+    scene.setFigures(a, colours);
+    v.window->Render();
+    const QImage image = grab(v, 480, 270);
+    keep_image(image, "comparison.png");
+    int grey_left = 0, grey_right = 0, colour_left = 0, colour_right = 0;
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) {
+        const QColor p = image.pixelColor(x, y);
+        const bool grey = std::abs(p.red() - p.green()) < 8 && std::abs(p.green() - p.blue()) < 8 && p.value() < 110;
+        const bool coloured = p.saturation() > 120;
+        (x < image.width() / 2 ? grey_left : grey_right) += grey;
+        (x < image.width() / 2 ? colour_left : colour_right) += coloured;
+      }
+    qInfo("grey pixels left %d right %d; coloured left %d right %d", grey_left, grey_right, colour_left, colour_right);
+    QVERIFY(grey_left > 500 && grey_left > 5 * grey_right);
+    QVERIFY(colour_right > 500 && colour_right > 5 * colour_left);
   }
 
   // A scenario's walls stand along their segments: the scene keeps them in its floor

@@ -6,6 +6,7 @@
 # widgets above it.
 add_library(synergy_render STATIC
   body_bench.cpp
+  comparison.cpp
   crowd_scene.cpp
   figures.cpp
   video_export.cpp
