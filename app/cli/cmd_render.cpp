@@ -9,6 +9,7 @@
 #include "renderer.h"
 
 #ifdef SYNERGY_WITH_RENDER
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <signal.h>
@@ -16,6 +17,7 @@
 #include "crowd/scenario.h"
 #include "render/video_export.h"
 #include "resources.h"
+#include "synthesis/evaluate.h"
 #endif
 
 namespace synergy::cli {
@@ -62,8 +64,80 @@ void parse_camera(const std::string& text, VideoSettings& s) {
   throw UsageError("--camera: expected overview, orbit or follow:N (N an avatar's index), found \"" + text + "\"");
 }
 
+// synergy render --compare CLIP: the clip's averaged cycle beside the model's synergies fitted
+// to it (export_comparison_video).
+int run_compare(const Args& args) {
+  if (!args.positional().empty())
+    throw UsageError("--compare renders a capture file, not a scenario: give one or the other");
+  if (args.has("--camera") || args.has("--avatars"))
+    throw UsageError(std::string("--compare has its own camera and two figures: ") +
+                     (args.has("--camera") ? "--camera" : "--avatars") + " does not apply");
+  const std::string output = args.value("--output");
+  const std::string clip = args.value("--compare");
+  VideoSettings s;
+  s.figure = parse_figure(args.value("--figure"));
+  require_display();
+  s.path = output;
+  parse_size(args.value("--size"), s.width, s.height);
+  s.fps = args.number("--fps");
+  s.codec = args.value("--codec", default_codec(output));
+  s.duration_s = 1;  // checked below once the clip's period is known
+  std::string bad = check_video_settings(s);
+  if (!bad.empty()) throw UsageError(bad);
+  const ModelData data = load_model_data(args.value("--model", default_model_path()));
+  const ClipComparison c = compare_clip(*data.model, clip, args.value("--label", ""));
+  s.duration_s = args.has("--duration") ? args.number("--duration") : 3 * c.cycle.period_s;  // three cycles
+  bad = check_video_settings(s);
+  if (!bad.empty()) throw UsageError(bad);
+  const bool tty = !args.flag("--json");
+  stop_export_on_interrupt();
+  const VideoResult r = export_comparison_video(*data.model, c, s, [tty](int frame, int total) {
+    if (tty && (frame % 30 == 0 || frame == total)) {
+      std::fprintf(stderr, "\rrendering frame %d of %d", frame, total);
+      if (frame == total) std::fputc('\n', stderr);
+    }
+    return g_interrupted == 0;
+  });
+  if (r.cancelled) {
+    if (tty) std::fputc('\n', stderr);
+    std::fprintf(stderr, "synergy render: %s: interrupted after %d of %d frames%s\n", output.c_str(), r.frames,
+                 r.frames_planned, r.frames > 0 ? "; kept as a finalised, playable video" : "; no file was written");
+  }
+  const bool has_style = !std::isnan(c.cycle.vaf);
+  if (args.flag("--json")) {
+    std::cout << nlohmann::json{{"output", output},
+                                {"compare", clip},
+                                {"style", c.cycle.style},
+                                {"fit_vaf", c.fit.vaf},
+                                {"style_vaf", has_style ? nlohmann::json(c.cycle.vaf) : nlohmann::json()},
+                                {"period_s", c.cycle.period_s},
+                                {"frames", r.frames},
+                                {"width", s.width},
+                                {"height", s.height},
+                                {"fps", s.fps},
+                                {"codec", s.codec},
+                                {"figure", figure_mode_name(s.figure)},
+                                {"seconds", r.seconds},
+                                {"render_fps", r.render_fps()},
+                                {"cancelled", r.cancelled},
+                                {"frames_planned", r.frames_planned}}
+                     .dump()
+              << "\n";
+  } else if (!r.cancelled) {
+    std::printf("%s: %d frames %dx%d at %g fps (%s), rendered in %.1f s (%.1f frames/s)\n", output.c_str(), r.frames,
+                s.width, s.height, s.fps, s.codec.c_str(), r.seconds, r.render_fps());
+    char style_vaf[64] = "none in the model";
+    if (has_style) std::snprintf(style_vaf, sizeof style_vaf, "VAF %.3f", c.cycle.vaf);
+    std::printf("left: %s, its averaged gait cycle (period %.2f s); right: the model's sources and delays fitted to it, "
+                "VAF %.3f; the model's style \"%s\": %s\n",
+                clip.c_str(), c.cycle.period_s, c.fit.vaf, c.cycle.style.c_str(), style_vaf);
+  }
+  return r.cancelled ? 130 : 0;
+}
+
 int run_render(const Args& args) {
-  if (args.positional().size() != 1) throw UsageError("expected one scenario file");
+  if (args.has("--compare")) return run_compare(args);
+  if (args.positional().size() != 1) throw UsageError("expected one scenario file (or --compare CLIP)");
   const std::string output = args.value("--output");
   const std::string scenario_path = args.positional()[0];
   Scenario scenario = load_scenario(scenario_path);
@@ -126,12 +200,16 @@ const Command& render_command() {
   static const Command c{
       .name = "render",
       .summary = "Render a scenario to a video file (H.264 .mp4 by default; needs an X display)",
-      .operands = "SCENARIO",
+      .operands = "SCENARIO | --compare CLIP",
       .about = "Renders the scenario offline to a video: the simulation advances a fixed number of steps per frame "
                "(not wall-clock), so the video is smooth on any machine. The file is written under a temporary name "
                "and renamed when complete; on an error no file is left (an older file of that name stays as it "
                "was). Interrupted (Ctrl-C, SIGTERM), it stops after the current frame and keeps the frames written "
                "as a finalised, playable file, says so and exits with status 130; a second Ctrl-C stops at once.\n"
+               "With --compare CLIP instead of a scenario it renders a capture file beside the model: the clip's "
+               "averaged gait cycle (left, grey) and the model's sources and delays fitted to it (right), the same "
+               "body and camera, walking in place at the captured period (three cycles unless --duration), and "
+               "prints both VAFs, as the studio's Data tab shows them.\n"
                "Needs an X display (Debian's VTK has no EGL/OSMesa): on a machine without one, run it as\n"
                "  xvfb-run -a -s '-screen 0 1280x800x24' synergy render ...",
       .options = {text("--output", "VIDEO",
@@ -151,6 +229,12 @@ const Command& render_command() {
                       .default_is("by the extension")
                       .completes(Complete::words, kCodecs),
                   scenario_avatars_option(), integer("--threads", "T", 1, 64, 2, "Crowd step threads"),
+                  text("--compare", "CLIP",
+                       "A capture file (BVH, or ASF/AMC's .amc) to render beside the model's synergies fitted to it, "
+                       "instead of a scenario")
+                      .completes(Complete::capture),
+                  text("--label", "STYLE", "With --compare: the clip's style label")
+                      .default_is("from the file name"),
                   flag("--json", "Print the result as JSON")},
       .run = run_render,
       .operand_completion = {Complete::json}};

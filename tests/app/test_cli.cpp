@@ -1015,6 +1015,51 @@ class TestCli : public QObject {
 #endif
   }
 
+  // synergy render --compare CLIP: a capture beside the model's synergies fitted to it, three
+  // captured cycles long by default, both VAFs printed; a scenario or a camera with it is a
+  // usage error, a missing clip an error naming it, and neither leaves a file.
+  void renderCompareShowsAClipBesideItsFit() {
+#ifndef SYNERGY_TEST_RENDER
+    QSKIP("this build has no renderer (SYNERGY_BUILD_GUI=OFF)");
+#else
+    SYNERGY_REQUIRE_SHARED_DATA();
+    if (qEnvironmentVariableIsEmpty("DISPLAY")) QSKIP("synergy render needs an X display (run under xvfb-run)");
+    const QString clip = QString::fromStdString(synergy::test::bandai_dir() + "/dataset-1_walk_sad_001.bvh");
+    QTemporaryDir dir;
+    const QString video = dir.filePath("sad.mp4");
+    Run r = run_synergy({"render", "--compare", clip, "-o", video, "--size", "320x180", "--fps", "10", "--json"});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QJsonObject o = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(o["style"].toString(), QString("sad"));
+    const double period = o["period_s"].toDouble();
+    QVERIFY2(period > 0.8 && period < 2.0, qPrintable(r.out));  // a walking stride (sad: 1.66 s)
+    QCOMPARE(o["frames"].toInt(), static_cast<int>(std::lround(3 * period * 10)));
+    // The bundled model learned this clip: its own style and the fit explain it about as well.
+    QVERIFY2(o["fit_vaf"].toDouble() > 0.9 && o["style_vaf"].toDouble() > 0.9, qPrintable(r.out));
+    QVERIFY(o["fit_vaf"].toDouble() >= o["style_vaf"].toDouble() - 1e-9);  // least squares is never worse
+    QVERIFY(QFileInfo(video).size() > 1000);
+    // Readable text, and a label the model lacks: no style VAF, the fit still.
+    Run text = run_synergy({"render", "--compare", clip, "--label", "moonwalk", "-o", dir.filePath("m.mp4"), "--size",
+                            "320x180", "--duration", "0.5"});
+    QVERIFY2(text.code == 0, qPrintable(text.err));
+    QVERIFY2(text.out.contains("right: the model's sources and delays fitted to it, VAF 0.") &&
+                 text.out.contains("the model's style \"moonwalk\": none in the model"),
+             qPrintable(text.out));
+    // Refusals.
+    const QString scenario = QStringLiteral(SYNERGY_RESOURCES_DIR "/scenarios/follow-the-leader.json");
+    Run both = run_synergy({"render", scenario, "--compare", clip, "-o", dir.filePath("x.mp4")});
+    QCOMPARE(both.code, 2);
+    QVERIFY2(both.err.contains("--compare renders a capture file, not a scenario: give one or the other"), qPrintable(both.err));
+    Run camera = run_synergy({"render", "--compare", clip, "--camera", "orbit", "-o", dir.filePath("x.mp4")});
+    QCOMPARE(camera.code, 2);
+    QVERIFY2(camera.err.contains("--camera does not apply"), qPrintable(camera.err));
+    Run missing = run_synergy({"render", "--compare", dir.filePath("none.bvh"), "-o", dir.filePath("x.mp4")});
+    QCOMPARE(missing.code, 1);
+    QVERIFY2(missing.err.contains(dir.filePath("none.bvh")), qPrintable(missing.err));
+    QVERIFY(!QFile::exists(dir.filePath("x.mp4")));
+#endif
+  }
+
   // synergy render interrupted (SIGINT, as Ctrl-C) stops after the current frame and keeps what
   // it wrote as a finalised, playable file, says so and exits 130; a write that fails part-way
   // (a 64 KiB file-size limit: write(2) fails with EFBIG) leaves no new file and the older one as

@@ -14,6 +14,7 @@
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "render/comparison.h"
 #include "render/crowd_scene.h"
 #include "render/figures.h"
 
@@ -47,36 +48,14 @@ std::string check_video_file(const std::string& path, int frames) {
   return {};
 }
 
-VideoResult export_video(const ModelData& data, const Scenario& scenario, const VideoSettings& settings,
-                         const std::function<bool(int, int)>& progress) {
-  const std::string bad = check_video_settings(settings);
-  if (!bad.empty()) throw std::runtime_error(settings.path + ": " + bad);
-  if (!data.model || !data.maps) throw std::runtime_error(settings.path + ": no model to render");
+namespace {
+
+// Renders `window` once per frame after `draw(frame)` has posed its scene (frame 0: the start)
+// and writes the frames to settings.path as export_video documents: under a temporary name,
+// checked and renamed when complete, removed on an error, finalised when `progress` cancels.
+VideoResult write_video(const VideoSettings& settings, vtkRenderWindow* window, const std::function<void(int)>& draw,
+                        const std::function<bool(int, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-
-  SimulationOptions options;
-  const double units_per_m = units_per_metre(*data.model);
-  options.units_per_m = units_per_m;
-  Simulation sim(*data.model, scenario, *data.maps, options);
-  if (settings.alpha) sim.set_alpha(*settings.alpha);
-  const DisplaySkeleton skeleton = display_skeleton(*data.model);
-
-  vtkNew<vtkRenderer> renderer;
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(true);
-  window->SetSize(settings.width, settings.height);
-  window->SetMultiSamples(settings.multi_samples);
-  window->AddRenderer(renderer);
-  CrowdScene scene(renderer);
-  setup_scene(scene, sim, skeleton, units_per_m);
-  scene.setFigureMode(settings.figure);
-  if (settings.framed_avatar >= sim.size())
-    throw std::invalid_argument(settings.path + ": no avatar " + std::to_string(settings.framed_avatar) +
-                                " to follow: the scenario has " + std::to_string(sim.size()) + " (0 .. " +
-                                std::to_string(sim.size() - 1) + ")");
-  scene.setFramedAvatar(settings.framed_avatar);
-  scene.setOrbit(settings.orbit_deg_s);
-
   // Same directory (so the rename is atomic), same extension (OpenCV picks the container by it).
   const std::filesystem::path target(settings.path);
   std::filesystem::path temp = target;
@@ -92,27 +71,11 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
 
   VideoResult result;
   result.frames_planned = static_cast<int>(std::lround(settings.duration_s * settings.fps));
-  const double frame_s = 1.0 / settings.fps;
-  double backlog = 0;
-  std::vector<Eigen::Vector3f> positions;
-  std::vector<Rgb> colours;
-  std::vector<int> stance;
-  std::vector<float> scales;
   vtkNew<vtkUnsignedCharArray> pixels;
   cv::Mat rgb(settings.height, settings.width, CV_8UC3), bgr;
   try {
     for (int f = 0; f < result.frames_planned; ++f) {
-      if (f > 0) {  // frame 0 shows the start
-        backlog += frame_s;
-        while (backlog >= sim.dt_s() * 0.999) {
-          sim.step(settings.threads);
-          backlog -= sim.dt_s();
-        }
-      }
-      fill_figures(sim, *data.model, skeleton, units_per_m, positions, colours);
-      fill_contacts(sim, skeleton, stance, scales);
-      scene.setFigures(positions, colours, stance, scales);
-      scene.updateView(f > 0 ? frame_s : 0);  // the crowd stays in frame
+      draw(f);
       window->Render();
       if (!window->GetPixelData(0, 0, settings.width - 1, settings.height - 1, 0, pixels))
         throw std::runtime_error(settings.path + ": cannot read the rendered frame back");
@@ -154,6 +117,88 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
       throw std::runtime_error(settings.path + ": cannot move the finished video into place: " + ec.message());
     }
   }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+// An off-screen window of the settings' size with `renderer` in it.
+void open_window(vtkRenderWindow* window, vtkRenderer* renderer, const VideoSettings& settings) {
+  window->SetOffScreenRendering(true);
+  window->SetSize(settings.width, settings.height);
+  window->SetMultiSamples(settings.multi_samples);
+  window->AddRenderer(renderer);
+}
+
+}  // namespace
+
+VideoResult export_video(const ModelData& data, const Scenario& scenario, const VideoSettings& settings,
+                         const std::function<bool(int, int)>& progress) {
+  const std::string bad = check_video_settings(settings);
+  if (!bad.empty()) throw std::runtime_error(settings.path + ": " + bad);
+  if (!data.model || !data.maps) throw std::runtime_error(settings.path + ": no model to render");
+  const auto t0 = std::chrono::steady_clock::now();
+
+  SimulationOptions options;
+  const double units_per_m = units_per_metre(*data.model);
+  options.units_per_m = units_per_m;
+  Simulation sim(*data.model, scenario, *data.maps, options);
+  if (settings.alpha) sim.set_alpha(*settings.alpha);
+  const DisplaySkeleton skeleton = display_skeleton(*data.model);
+
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkRenderWindow> window;
+  open_window(window, renderer, settings);
+  CrowdScene scene(renderer);
+  setup_scene(scene, sim, skeleton, units_per_m);
+  scene.setFigureMode(settings.figure);
+  if (settings.framed_avatar >= sim.size())
+    throw std::invalid_argument(settings.path + ": no avatar " + std::to_string(settings.framed_avatar) +
+                                " to follow: the scenario has " + std::to_string(sim.size()) + " (0 .. " +
+                                std::to_string(sim.size() - 1) + ")");
+  scene.setFramedAvatar(settings.framed_avatar);
+  scene.setOrbit(settings.orbit_deg_s);
+
+  const double frame_s = 1.0 / settings.fps;
+  double backlog = 0;
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<Rgb> colours;
+  std::vector<int> stance;
+  std::vector<float> scales;
+  VideoResult result = write_video(settings, window, [&](int f) {
+    if (f > 0) {  // frame 0 shows the start
+      backlog += frame_s;
+      while (backlog >= sim.dt_s() * 0.999) {
+        sim.step(settings.threads);
+        backlog -= sim.dt_s();
+      }
+    }
+    fill_figures(sim, *data.model, skeleton, units_per_m, positions, colours);
+    fill_contacts(sim, skeleton, stance, scales);
+    scene.setFigures(positions, colours, stance, scales);
+    scene.updateView(f > 0 ? frame_s : 0);  // the crowd stays in frame
+  }, progress);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+VideoResult export_comparison_video(const Model& model, const ClipComparison& comparison, const VideoSettings& settings,
+                                    const std::function<bool(int, int)>& progress) {
+  const std::string bad = check_video_settings(settings);
+  if (!bad.empty()) throw std::runtime_error(settings.path + ": " + bad);
+  const auto t0 = std::chrono::steady_clock::now();
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkRenderWindow> window;
+  open_window(window, renderer, settings);
+  CrowdScene scene(renderer);
+  ComparisonFigures figures(model, comparison);
+  figures.setup(scene);
+  scene.setFigureMode(settings.figure);
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<Rgb> colours;
+  VideoResult result = write_video(settings, window, [&](int f) {
+    figures.pose(f / settings.fps, positions, colours);
+    scene.setFigures(positions, colours);
+  }, progress);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -16,6 +16,7 @@
 #include "crowd/simulation.h"
 #include "render/crowd_scene.h"
 #include "render/model_data.h"
+#include "synthesis/evaluate.h"
 
 namespace synergy {
 
@@ -51,6 +52,14 @@ struct VideoResult {
 // left as it was.
 VideoResult export_video(const ModelData& data, const Scenario& scenario, const VideoSettings& settings,
                          const std::function<bool(int, int)>& progress = {});
+
+// Writes a video of a capture beside the model's synergies fitted to it (ComparisonFigures:
+// walking in place, side by side, looping at the captured period) for settings.duration_s, as
+// export_video writes (the same file handling, errors and cancelling; settings.figure draws them,
+// the scenario's camera and alpha settings do not apply). `model` must be the one `comparison`
+// was made with.
+VideoResult export_comparison_video(const Model& model, const ClipComparison& comparison, const VideoSettings& settings,
+                                    const std::function<bool(int, int)>& progress = {});
 
 // Checks that a finished video file opens, holds `frames` frames (within one: WebM and Matroska
 // estimate the count from the duration) and that its last frame decodes. Returns an empty string
