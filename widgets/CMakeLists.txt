@@ -6,7 +6,7 @@ enable_language(C)
 find_package(MPI COMPONENTS C)
 # List VTK modules explicitly: without COMPONENTS, Debian's VTK looks for its Qt5 module.
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
-             InteractionStyle)
+             RenderingFreeType InteractionStyle)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 # The renderer (VTK + OpenCV, no Qt), shared with the CLI: render/CMakeLists.txt.

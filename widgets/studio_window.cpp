@@ -4,6 +4,7 @@
 
 #include <QApplication>
 #include <QCloseEvent>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
 #include <QDialog>
@@ -673,6 +674,8 @@ void StudioWindow::exportVideoWithDialog() {
   codec->addItem(tr("VP8 (VP80, .webm)"), QStringLiteral("VP80"));
   codec->addItem(tr("FFV1 lossless (FFV1, .mkv)"), QStringLiteral("FFV1"));
   form->addRow(tr("Codec"), codec);
+  auto* overlay = new QCheckBox(tr("scenario and time (and the close-up's avatar, its styles and μ)"), &dialog);
+  form->addRow(tr("Overlay"), overlay);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
   form->addRow(buttons);
   connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
@@ -693,6 +696,10 @@ void StudioWindow::exportVideoWithDialog() {
   s.codec = codec->currentData().toString().toStdString();
   s.alpha = driver_->alpha();
   s.figure = driver_->figureMode();  // the figures as the view draws them
+  // and the camera as the Camera box has it: overview, orbit or the selected avatar close up
+  s.orbit_deg_s = controls_->cameraMode()->currentIndex() == 1 ? 10 : 0;
+  s.framed_avatar = controls_->cameraMode()->currentIndex() == 2 ? driver_->selected() : -1;
+  s.overlay = overlay->isChecked();
   exportVideo(s, true);
 }
 

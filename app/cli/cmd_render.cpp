@@ -69,9 +69,9 @@ void parse_camera(const std::string& text, VideoSettings& s) {
 int run_compare(const Args& args) {
   if (!args.positional().empty())
     throw UsageError("--compare renders a capture file, not a scenario: give one or the other");
-  if (args.has("--camera") || args.has("--avatars"))
-    throw UsageError(std::string("--compare has its own camera and two figures: ") +
-                     (args.has("--camera") ? "--camera" : "--avatars") + " does not apply");
+  for (const char* other : {"--camera", "--avatars", "--overlay"})
+    if (args.has(other))
+      throw UsageError(std::string("--compare has its own camera and two figures: ") + other + " does not apply");
   const std::string output = args.value("--output");
   const std::string clip = args.value("--compare");
   VideoSettings s;
@@ -145,6 +145,7 @@ int run_render(const Args& args) {
   VideoSettings s;
   s.figure = parse_figure(args.value("--figure"));  // usage errors before the display's
   parse_camera(args.value("--camera", "overview"), s);
+  s.overlay = args.flag("--overlay");
   require_display();
   s.path = output;
   parse_size(args.value("--size"), s.width, s.height);
@@ -223,6 +224,9 @@ const Command& render_command() {
                        "or follow:N (avatar N close up, from where the overview starts)")
                       .default_is("overview")
                       .completes(Complete::words, "overview orbit follow:0"),
+                  flag("--overlay",
+                       "A line of text in the top left corner: the scenario's name and the time, and with "
+                       "--camera follow:N that avatar's styles and mu"),
                   number("--fps", "F", 1, 240, 30, "Frames per second"),
                   duration_option(3600),
                   text("--codec", "FOURCC", std::string("Video codec: ") + kCodecs)

@@ -1008,7 +1008,7 @@ class TestCli : public QObject {
       QVERIFY2(r.err.contains("no avatar 2 to follow: the scenario has 2 (0 .. 1)"), qPrintable(r.err));
       QVERIFY(!QFile::exists(dir.filePath("x.mp4")));
       Run ok = run_synergy({"render", scenario, "-o", dir.filePath("y.mp4"), "--camera", "follow:1", "--duration", "0.2",
-                            "--size", "320x180"});
+                            "--size", "320x180", "--overlay"});  // the overlay's text: test_bodies
       QCOMPARE(ok.code, 0);
       QVERIFY(QFile::exists(dir.filePath("y.mp4")));
     }
@@ -1053,6 +1053,9 @@ class TestCli : public QObject {
     Run camera = run_synergy({"render", "--compare", clip, "--camera", "orbit", "-o", dir.filePath("x.mp4")});
     QCOMPARE(camera.code, 2);
     QVERIFY2(camera.err.contains("--camera does not apply"), qPrintable(camera.err));
+    Run overlay = run_synergy({"render", "--compare", clip, "--overlay", "-o", dir.filePath("x.mp4")});
+    QCOMPARE(overlay.code, 2);
+    QVERIFY2(overlay.err.contains("--overlay does not apply"), qPrintable(overlay.err));
     Run missing = run_synergy({"render", "--compare", dir.filePath("none.bvh"), "-o", dir.filePath("x.mp4")});
     QCOMPARE(missing.code, 1);
     QVERIFY2(missing.err.contains(dir.filePath("none.bvh")), qPrintable(missing.err));

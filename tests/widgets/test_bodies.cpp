@@ -227,6 +227,50 @@ class TestBodies : public QObject {
     QVERIFY(colour_right > 500 && colour_right > 5 * colour_left);
   }
 
+  // The video overlay: its line names the scenario, the time and the followed avatar's styles
+  // and mu; drawn, it darkens the top left corner and nothing else, and an empty caption hides it.
+  void videoOverlayNamesTheScenarioAndTheFollowedAvatar() {
+    auto sim = meeting(240);  // 2 s at 120 Hz
+    QCOMPARE(QString::fromStdString(video_caption(*sim, -1)), QString("meeting-emotions   t = 2.0 s"));
+    const QString followed = QString::fromStdString(video_caption(*sim, 0));
+    QCOMPARE(followed, QString("meeting-emotions   t = 2.0 s   avatar 0: %1 to %2, mu %3")
+                           .arg(QString::fromStdString(sim->style_from(0)), QString::fromStdString(sim->style_to(0)))
+                           .arg(sim->emotion(0), 0, 'f', 2));
+    View v(640, 360);
+    CrowdScene scene(v.renderer);
+    const DisplaySkeleton skeleton = display_skeleton(*model_);
+    setup_scene(scene, *sim, skeleton, units_per_m_);
+    Frame f;
+    f.fill(*sim, *model_, skeleton, units_per_m_);
+    scene.setFigures(f.positions, f.colours, f.stance, f.scales);
+    scene.updateView(0);
+    // Pixels of `r` that differ from the frame without a caption (a channel by more than 40).
+    v.window->Render();
+    const QImage plain = grab(v, 640, 360);
+    const auto changed_in = [&plain](const QImage& image, const QRect& r) {
+      int n = 0;
+      for (int y = r.top(); y <= r.bottom(); ++y)
+        for (int x = r.left(); x <= r.right(); ++x) {
+          const QColor a = image.pixelColor(x, y), b = plain.pixelColor(x, y);
+          n += std::max({std::abs(a.red() - b.red()), std::abs(a.green() - b.green()), std::abs(a.blue() - b.blue())}) > 40;
+        }
+      return n;
+    };
+    scene.setCaption(followed.toStdString());
+    QCOMPARE(QString::fromStdString(scene.caption()), followed);
+    v.window->Render();
+    const QImage captioned = grab(v, 640, 360);
+    keep_image(captioned, "overlay.png");
+    const QRect corner(0, 0, 400, 30), below(0, 40, 640, 320);
+    qInfo("pixels changed by the caption: %d in the top left corner, %d below it", changed_in(captioned, corner),
+          changed_in(captioned, below));
+    QVERIFY(changed_in(captioned, corner) > 300);
+    QCOMPARE(changed_in(captioned, below), 0);
+    scene.setCaption("");
+    v.window->Render();
+    QCOMPARE(changed_in(grab(v, 640, 360), corner), 0);
+  }
+
   // A scenario's walls stand along their segments: the scene keeps them in its floor
   // coordinates, and a rendered frame shows a wall's face where there was floor without it.
   void wallsStandAlongTheirSegments() {

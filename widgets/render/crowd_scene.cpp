@@ -18,7 +18,11 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
+#include <vtkCoordinate.h>
+#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
 
 namespace synergy {
@@ -71,6 +75,8 @@ struct CrowdScene::Pipeline {
   vtkNew<vtkPolyData> trails;
   vtkNew<vtkPolyDataMapper> trails_mapper;
   vtkNew<vtkActor> trails_actor;
+
+  vtkNew<vtkTextActor> caption;  // in the renderer once a caption was set
 };
 
 namespace {
@@ -239,6 +245,30 @@ CrowdScene::CrowdScene(vtkRenderer* renderer)
 }
 
 CrowdScene::~CrowdScene() = default;
+
+void CrowdScene::setCaption(const std::string& text) {
+  caption_ = text;
+  vtkTextActor* actor = vtk_->caption;
+  if (!renderer_->HasViewProp(actor)) {
+    actor->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    actor->GetPositionCoordinate()->SetValue(0.012, 0.975);
+    vtkTextProperty* p = actor->GetTextProperty();
+    p->SetFontFamilyToArial();
+    p->SetColor(0.12, 0.12, 0.14);
+    p->SetBackgroundColor(1, 1, 1);
+    p->SetBackgroundOpacity(0.65);
+    p->SetFrame(false);
+    p->SetJustificationToLeft();
+    p->SetVerticalJustificationToTop();
+    renderer_->AddViewProp(actor);
+  }
+  int height = 720;
+  if (vtkRenderWindow* window = renderer_->GetRenderWindow(); window && window->GetSize()[1] > 0)
+    height = window->GetSize()[1];
+  actor->GetTextProperty()->SetFontSize(std::max(12, height / 36));  // 20 px at 720
+  actor->SetInput(text.c_str());
+  actor->SetVisibility(!text.empty());
+}
 
 void CrowdScene::setLineWidth(float width) {
   vtk_->figures_actor->GetProperty()->SetLineWidth(width);

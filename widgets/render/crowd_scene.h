@@ -108,6 +108,11 @@ class CrowdScene {
   void setWalls(const std::vector<SceneSegment>& walls);
   const std::vector<SceneSegment>& walls() const { return walls_; }
 
+  // A line of text in the view's top left corner (video overlays: time, scenario, the followed
+  // avatar's styles and mu), dark on a light box, sized to the window's height; empty hides it.
+  void setCaption(const std::string& text);
+  const std::string& caption() const { return caption_; }
+
   // Trails: the last `length` root positions of every avatar (0 = off).
   void setTrailLength(int length);
   int trailLength() const { return trail_length_; }
@@ -186,6 +191,7 @@ class CrowdScene {
   Eigen::Vector3f last_followed_{0, 0, 0};
   std::vector<Eigen::Vector3f> roots_;
   std::vector<float> root_scales_;  // each avatar's body scale, as setFigures had it
+  std::string caption_;
 
   std::vector<Limb> limbs_;
   double body_height_m_ = 1.7;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 namespace synergy {
@@ -24,6 +25,18 @@ DisplaySkeleton display_skeleton(const Model& model) {
 
 Rgb avatar_colour(const Simulation& sim, int avatar) {
   return mix_colour(style_colour(sim.style_from(avatar)), style_colour(sim.style_to(avatar)), sim.emotion(avatar));
+}
+
+std::string video_caption(const Simulation& sim, int avatar) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%s   t = %.1f s", sim.scenario().name.c_str(), sim.time_s());
+  std::string out = line;
+  if (avatar >= 0 && avatar < sim.size()) {
+    std::snprintf(line, sizeof line, "   avatar %d: %s to %s, mu %.2f", avatar, sim.style_from(avatar).c_str(),
+                  sim.style_to(avatar).c_str(), sim.emotion(avatar));
+    out += line;
+  }
+  return out;
 }
 
 Eigen::Vector3d to_display(const Eigen::Vector3d& p, int up) {

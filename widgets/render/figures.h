@@ -24,6 +24,11 @@ DisplaySkeleton display_skeleton(const Model& model);
 // The avatar's colour: its two styles' colours mixed by its emotion mu.
 Rgb avatar_colour(const Simulation& sim, int avatar);
 
+// A video's overlay line: the scenario's name and the simulated time, and for `avatar` >= 0
+// (the followed one) its two styles and mu, e.g.
+// "meeting-emotions   t = 6.0 s   avatar 0: sad to happy, mu 0.42" (ASCII: any font has it).
+std::string video_caption(const Simulation& sim, int avatar);
+
 // A model-space point (units as given) in the scene's frame: Y up, the same handedness.
 Eigen::Vector3d to_display(const Eigen::Vector3d& p, int up_axis);
 // A floor point (the model's two non-up axes in heading order, as in scenarios) on the scene's

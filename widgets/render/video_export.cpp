@@ -176,6 +176,7 @@ VideoResult export_video(const ModelData& data, const Scenario& scenario, const 
     fill_contacts(sim, skeleton, stance, scales);
     scene.setFigures(positions, colours, stance, scales);
     scene.updateView(f > 0 ? frame_s : 0);  // the crowd stays in frame
+    if (settings.overlay) scene.setCaption(video_caption(sim, settings.framed_avatar));
   }, progress);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

@@ -34,6 +34,9 @@ struct VideoSettings {
   // framing camera's orbit (degrees per simulated second, 0: none).
   int framed_avatar = -1;
   double orbit_deg_s = 0;
+  // A line of text in the top left corner of every frame (video_caption): the scenario's name,
+  // the simulated time and, with a framed avatar, its styles and mu.
+  bool overlay = false;
 };
 
 struct VideoResult {
