@@ -70,7 +70,7 @@ int run_compare(const Args& args) {
   if (!args.positional().empty())
     throw UsageError("--compare renders a capture file, not a scenario: give one or the other");
   for (const char* other : {"--camera", "--avatars", "--overlay"})
-    if (args.has(other))
+    if (other == std::string("--overlay") ? args.flag(other) : args.has(other))
       throw UsageError(std::string("--compare has its own camera and two figures: ") + other + " does not apply");
   const std::string output = args.value("--output");
   const std::string clip = args.value("--compare");
