@@ -169,7 +169,7 @@ int run_synthesize(const Args& args) {
   if (gltf)
     write_gltf({gltf_figure(model, clip, units_per_m, 1, style_name,
                             mix_colour(style_colour(style_name), style_colour(morphing ? to_name : style_name), mu))},
-               out);
+               out, model.data_attribution);
   else
     write_bvh(export_bvh_clip(model, clip, how), out);
   Eigen::Vector3d moved = end - start;

@@ -179,7 +179,8 @@ std::vector<GltfFigure> CrowdRecorder::gltf_figures(const Simulation& sim) const
 
 void CrowdRecorder::write_gltf(const Simulation& sim, const std::string& dir, bool binary) const {
   make_directory(dir);
-  synergy::write_gltf(gltf_figures(sim), (std::filesystem::path(dir) / (binary ? "crowd.glb" : "crowd.gltf")).string());
+  synergy::write_gltf(gltf_figures(sim), (std::filesystem::path(dir) / (binary ? "crowd.glb" : "crowd.gltf")).string(),
+                      sim.model().data_attribution);
   write_paths(dir);
 }
 
@@ -219,9 +220,9 @@ AnimationResult export_animation(const Model& model, const Scenario& scenario, c
   if (bvh) {
     write_bvh(rec.bvh_clip(sim, how.avatar, BvhExport{sim.units_per_m(), 1}), how.path);
   } else if (how.avatar >= 0) {
-    write_gltf({rec.gltf_figure(sim, how.avatar)}, how.path);
+    write_gltf({rec.gltf_figure(sim, how.avatar)}, how.path, model.data_attribution);
   } else {
-    write_gltf(rec.gltf_figures(sim), how.path);
+    write_gltf(rec.gltf_figures(sim), how.path, model.data_attribution);
   }
   return result;
 }

@@ -146,11 +146,12 @@ std::vector<Limb> gltf_limbs(const Clip& clip, const std::string& left_foot, con
   return mannequin_limbs(rest, parents, clip.skeleton.find(left_foot), clip.skeleton.find(right_foot), hip_m).limbs;
 }
 
-std::string format_gltf(const std::vector<GltfFigure>& figures, bool binary) {
+std::string format_gltf(const std::vector<GltfFigure>& figures, bool binary, const std::string& copyright) {
   check(figures);
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.asset.generator = "Synergy Studio " SYNERGY_VERSION;
+  m.asset.copyright = copyright;
   Writer w(m);
   const Clip& first = figures[0].clip;
   const int frames = first.frame_count();
@@ -305,10 +306,10 @@ bool is_gltf_path(const std::string& path) {
   return ext == ".gltf" || (ext.size() == 5 && ext.substr(1) == ".glb");
 }
 
-void write_gltf(const std::vector<GltfFigure>& figures, const std::string& path) {
+void write_gltf(const std::vector<GltfFigure>& figures, const std::string& path, const std::string& copyright) {
   std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : path;
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-  write_file_atomic(path, format_gltf(figures, ext == ".glb"));
+  write_file_atomic(path, format_gltf(figures, ext == ".glb", copyright));
 }
 
 }  // namespace synergy

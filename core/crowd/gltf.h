@@ -34,11 +34,12 @@ std::vector<Limb> gltf_limbs(const Clip& clip, const std::string& left_foot, con
 // figures must share the frame time and frame count (one animation). Throws
 // std::invalid_argument if they do not, if there are none, or a clip has no frames or is not in
 // the standard form (a non-root joint with position channels).
-std::string format_gltf(const std::vector<GltfFigure>& figures, bool binary);
+// `copyright`: the asset's copyright line (the model's data_attribution; empty: none).
+std::string format_gltf(const std::vector<GltfFigure>& figures, bool binary, const std::string& copyright = {});
 
 // format_gltf + atomic write: GLB when `path` ends in .glb, else JSON. Throws
 // std::runtime_error naming the file on I/O failure (an old file is kept).
-void write_gltf(const std::vector<GltfFigure>& figures, const std::string& path);
+void write_gltf(const std::vector<GltfFigure>& figures, const std::string& path, const std::string& copyright = {});
 
 // True for a path ending in .glb or .gltf (any case).
 bool is_gltf_path(const std::string& path);

@@ -209,6 +209,7 @@ std::string model_to_json(const Model& m) {
           {"tolerance", p.tolerance}, {"per_cycle", p.per_cycle},
           {"balance_styles", p.balance_styles}, {"harmonic_energy", p.harmonic_energy}}}}}};
   ordered full = doc;
+  if (!m.data_attribution.empty()) full["provenance"]["data_attribution"] = m.data_attribution;
   if (!m.source_harmonics.empty()) {  // absent: the sources were not limited
     full["vaf"]["unlimited"] = m.vaf_unlimited;
     full["source_harmonics"] = m.source_harmonics;
@@ -302,6 +303,7 @@ Model model_from_json(const std::string& text, const std::string& file) {
   }
   const JsonField prov = root["provenance"];
   m.software_version = prov["software_version"].string();
+  if (const JsonField credit = prov["data_attribution"]; credit.present()) m.data_attribution = credit.string();
   m.iterations = static_cast<int>(prov["iterations"].integer(0, 100000000));
   const JsonField inputs = prov["inputs"];
   for (size_t i = 0; i < inputs.size(); ++i)

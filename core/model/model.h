@@ -113,6 +113,10 @@ struct Model {
   LearnParameters parameters;
   std::vector<InputFile> inputs;
   std::string software_version;
+  // The credit and licence of the motion data the model was learned from, to be carried with
+  // what is made from it (provenance.data_attribution; exports write it, e.g. glTF's
+  // asset.copyright). Empty: none stated (learn leaves it so; learn --onto keeps the model's).
+  std::string data_attribution;
 
   int signal_count() const { return static_cast<int>(signal_names.size()); }
   int source_count() const { return static_cast<int>(sources.cols()); }

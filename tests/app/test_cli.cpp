@@ -736,6 +736,15 @@ class TestCli : public QObject {
       QVERIFY(f.open(QIODevice::ReadOnly));
       const QByteArray head = f.read(4);
       QCOMPARE(head, QByteArray(QString(name).endsWith(".glb") ? "glTF" : "{\n  "));
+      // The bundled model's motion data credit travels with the walk (asset.copyright).
+      QVERIFY(f.readAll().contains("Motion data: Bandai Namco Research Motion Dataset, Bandai Namco Research Inc., CC BY-NC 4.0."));
+    }
+    {
+      QFile f(dir.filePath("straight.gltf"));
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      const QJsonObject asset = QJsonDocument::fromJson(f.readAll()).object()["asset"].toObject();
+      QCOMPARE(asset["copyright"].toString(),
+               QString("Motion data: Bandai Namco Research Motion Dataset, Bandai Namco Research Inc., CC BY-NC 4.0."));
     }
   }
 

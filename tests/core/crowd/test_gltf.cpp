@@ -95,6 +95,8 @@ class TestGltf : public QObject {
       rec.write_gltf(sim, dir.path().toStdString() + "/out", binary);
       const tinygltf::Model m = load(dir.path().toStdString() + (binary ? "/out/crowd.glb" : "/out/crowd.gltf"));
       QCOMPARE(m.asset.version, std::string("2.0"));
+      QCOMPARE(m.asset.copyright, model_->data_attribution);  // the bundled model's data credit
+      QVERIFY(!m.asset.copyright.empty());
       QCOMPARE(m.skins.size(), size_t(2));
       QCOMPARE(m.animations.size(), size_t(1));
       const tinygltf::Animation& anim = m.animations[0];

@@ -88,6 +88,9 @@ class TestModel : public QObject {
     QCOMPARE(m.inputs.size(), size_t(21));
     QCOMPARE(m.software_version.empty(), false);
     QCOMPARE(m.skeleton.joints[m.pelvis].name, std::string("Hips"));
+    // The motion data's credit and licence (CC BY-NC 4.0 asks for it with what is made from it).
+    QCOMPARE(m.data_attribution,
+             std::string("Motion data: Bandai Namco Research Motion Dataset, Bandai Namco Research Inc., CC BY-NC 4.0."));
   }
 
   void roundTripIsExact() {
@@ -95,6 +98,7 @@ class TestModel : public QObject {
     const std::string text = model_to_json(a);
     const Model b = model_from_json(text, "again.json");
     QCOMPARE(model_to_json(b), text);
+    QCOMPARE(b.data_attribution, a.data_attribution);
     QVERIFY(a.sources == b.sources);
     QVERIFY(a.delays == b.delays);
     QVERIFY(a.styles[3].weights == b.styles[3].weights);
