@@ -29,7 +29,7 @@ class ClipPreview : public QWidget {
 
   // Shows the captured cycle of `comparison` beside `fit`, the model's best fit of it on its
   // sources and delays (fit_style_onto), with the VAF of both that fit and the model's own
-  // style of the clip's label (comparison.vaf); stops and clears with a null model.
+  // style of the clip's label (comparison.vaf). `model` must not be null (clear() empties the view).
   void show(std::shared_ptr<const Model> model, const CycleComparison& comparison, const StyleFit& fit);
   void clear(const QString& why);
   bool showing() const { return model_ != nullptr; }

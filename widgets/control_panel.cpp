@@ -41,7 +41,7 @@ QSlider* make_slider(QWidget* parent) {
   s->setSingleStep(kSteps / 100);  // arrow keys: 1 % of the range
   s->setPageStep(kSteps / 10);     // Page Up/Down: 10 %
   s->setMinimumWidth(90);
-  static JumpToClickStyle* style = [] {  // one for every slider, alive as long as the program
+  static JumpToClickStyle* style = [] {  // one for every slider, alive as long as the application
     auto* st = new JumpToClickStyle;
     st->setParent(qApp);
     return st;

@@ -87,7 +87,7 @@ StudioWindow::StudioWindow(const StudioOptions& options, QWidget* parent)
       driver_->select(picked);
       if (controls_->cameraMode()->currentIndex() == 2) scene_->setFramedAvatar(picked);  // the close-up goes along
       portraits_->clearHistory();
-      showSelectedOscillators();  // now, also while paused (not at the next step)
+      showSelectedOscillators();  // at once: a paused scene shows the new avatar too
       controls_->refresh();
       view_->requestRender();
     }
@@ -418,13 +418,25 @@ void StudioWindow::report(const QString& text, bool error) {
   last_message_ = text;
   const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("HH:mm:ss"));
   messages_->appendPlainText(QStringLiteral("%1  %2%3").arg(stamp, error ? tr("error: ") : QString(), text));
+  status_message_ = QString(text).replace(QLatin1Char('\n'), QLatin1Char(' '));
+  status_error_ = error;
+  showStatusMessage(error ? 0 : 8000);
+  statusBar()->setToolTip(text);
+}
+
+void StudioWindow::showStatusMessage(int timeout_ms) {
   // The status bar shows one line: a message longer than its room loses its middle (a file's
   // name stays at the start, the reason at the end); the Messages panel and the tooltip hold it
   // whole. An error stays until the next message.
   const int room = std::max(80, statusBar()->width() - (status_ ? status_->width() : 0) - 40);
-  const QString line = QString(text).replace(QLatin1Char('\n'), QLatin1Char(' '));
-  statusBar()->showMessage(statusBar()->fontMetrics().elidedText(line, Qt::ElideMiddle, room), error ? 0 : 8000);
-  statusBar()->setToolTip(text);
+  statusBar()->showMessage(statusBar()->fontMetrics().elidedText(status_message_, Qt::ElideMiddle, room), timeout_ms);
+}
+
+void StudioWindow::resizeEvent(QResizeEvent* event) {
+  QMainWindow::resizeEvent(event);
+  // The message on show is elided again for the new width (messages before the first show were
+  // elided for a status bar not laid out yet).
+  if (!statusBar()->currentMessage().isEmpty()) showStatusMessage(status_error_ ? 0 : 8000);
 }
 
 bool StudioWindow::openModel(const QString& path) {

@@ -88,6 +88,7 @@ class StudioWindow : public QMainWindow {
  protected:
   void closeEvent(QCloseEvent* event) override;
   void showEvent(QShowEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
 
  private:
   bool docks_sized_ = false;  // the side docks sized to the window on first show
@@ -138,6 +139,9 @@ class StudioWindow : public QMainWindow {
   QString scenario_path_;
   bool scenario_loaded_ = false;
   QString last_message_;
+  QString status_message_;  // the latest message, on one line, whole
+  bool status_error_ = false;
+  void showStatusMessage(int timeout_ms);  // status_message_ elided to the status bar's room
   int portrait_decimation_ = 0;
 };
 

@@ -69,7 +69,7 @@ void parse_camera(const std::string& text, VideoSettings& s) {
 int run_compare(const Args& args) {
   if (!args.positional().empty())
     throw UsageError("--compare renders a capture file, not a scenario: give one or the other");
-  for (const char* other : {"--camera", "--avatars", "--overlay"})
+  for (const char* other : {"--camera", "--avatars", "--overlay", "--threads"})
     if (other == std::string("--overlay") ? args.flag(other) : args.has(other))
       throw UsageError(std::string("--compare has its own camera and two figures: ") + other + " does not apply");
   const std::string output = args.value("--output");
@@ -100,8 +100,8 @@ int run_compare(const Args& args) {
   });
   if (r.cancelled) {
     if (tty) std::fputc('\n', stderr);
-    std::fprintf(stderr, "synergy render: %s: interrupted after %d of %d frames%s\n", output.c_str(), r.frames,
-                 r.frames_planned, r.frames > 0 ? "; kept as a finalised, playable video" : "; no file was written");
+    std::fprintf(stderr, "synergy render: %s: interrupted after %d of %d frames; kept as a finalised, playable video\n",
+                 output.c_str(), r.frames, r.frames_planned);
   }
   const bool has_style = !std::isnan(c.cycle.vaf);
   if (args.flag("--json")) {
@@ -137,6 +137,7 @@ int run_compare(const Args& args) {
 
 int run_render(const Args& args) {
   if (args.has("--compare")) return run_compare(args);
+  if (args.has("--label")) throw UsageError("--label names the clip of --compare; a scenario's styles are in its file");
   if (args.positional().size() != 1) throw UsageError("expected one scenario file (or --compare CLIP)");
   const std::string output = args.value("--output");
   const std::string scenario_path = args.positional()[0];
@@ -228,7 +229,8 @@ const Command& render_command() {
                        "A line of text in the top left corner: the scenario's name and the time, and with "
                        "--camera follow:N that avatar's styles and mu"),
                   number("--fps", "F", 1, 240, 30, "Frames per second"),
-                  duration_option(3600),
+                  number("--duration", "S", 0.01, 3600, "Seconds of video")
+                      .default_is("the scenario's duration_s; with --compare three captured cycles"),
                   text("--codec", "FOURCC", std::string("Video codec: ") + kCodecs)
                       .default_is("by the extension")
                       .completes(Complete::words, kCodecs),

@@ -1065,6 +1065,9 @@ class TestCli : public QObject {
     Run overlay = run_synergy({"render", "--compare", clip, "--overlay", "-o", dir.filePath("x.mp4")});
     QCOMPARE(overlay.code, 2);
     QVERIFY2(overlay.err.contains("--overlay does not apply"), qPrintable(overlay.err));
+    Run label = run_synergy({"render", scenario, "--label", "sad", "-o", dir.filePath("x.mp4")});
+    QCOMPARE(label.code, 2);
+    QVERIFY2(label.err.contains("--label names the clip of --compare"), qPrintable(label.err));
     Run missing = run_synergy({"render", "--compare", dir.filePath("none.bvh"), "-o", dir.filePath("x.mp4")});
     QCOMPARE(missing.code, 1);
     QVERIFY2(missing.err.contains(dir.filePath("none.bvh")), qPrintable(missing.err));

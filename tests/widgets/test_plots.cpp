@@ -122,6 +122,13 @@ class TestPlots : public QObject {
     QVERIFY2(worst < 0.1, qPrintable(QString::number(worst)));
     // Pointing at a prediction marker gives its value.
     svr.show();
+    auto* target = qobject_cast<QLineSeries*>(svr.chart()->series().at(0));
+    QVERIFY(target);
+    Q_EMIT target->hovered(target->at(3), true);
+    QCOMPARE(QToolTip::text(), QString("%1 at phase %2: %3")
+                                   .arg(target->name())
+                                   .arg(target->at(3).x(), 0, 'f', 3)
+                                   .arg(lines[4].split(',')[1].toDouble(), 0, 'f', 3));
     auto* prediction = qobject_cast<QScatterSeries*>(svr.chart()->series().at(1));
     QVERIFY(prediction);
     Q_EMIT prediction->hovered(prediction->at(3), true);

@@ -245,7 +245,7 @@ class TestWalkthrough : public QObject {
       QCOMPARE(box->currentIndex(), i);
       const QString name = box->currentText();
       const Scenario scenario = load_scenario(box->currentData().toString().toStdString());
-      QVERIFY2(d->running() && d->scenario().duration_s == scenario.duration_s, qPrintable(name + ": " + w.lastMessage()));
+      QVERIFY2(d->running() && d->scenario().name == scenario.name, qPrintable(name + ": " + w.lastMessage()));
       // A different scenario starts with its own settings (the user's of the one before are gone).
       const Simulation own(*model.model, scenario, *model.maps, SimulationOptions{});
       const Simulation* sim = d->simulation();
@@ -351,7 +351,22 @@ class TestWalkthrough : public QObject {
       if (d->playing()) QTest::mouseClick(c->playButton(), Qt::LeftButton);
       QVERIFY(!d->playing());
       QVERIFY(wait_for_frame(view));
-      const int pick = (d->selected() + 1) % sim->size();
+      // The avatar to pick: not the selected one, the one whose root is furthest on screen from
+      // every other's (picking takes the nearest root to the click).
+      int pick = -1;
+      double clearest = -1;
+      for (int a = 0; a < sim->size(); ++a) {
+        if (a == d->selected()) continue;
+        const Eigen::Vector2d p = to_display(view->renderer(), w.scene()->root(a));
+        double nearest = 1e9;
+        for (int b = 0; b < sim->size(); ++b)
+          if (b != a) nearest = std::min(nearest, (to_display(view->renderer(), w.scene()->root(b)) - p).norm());
+        if (nearest > clearest) {
+          clearest = nearest;
+          pick = a;
+        }
+      }
+      QVERIFY2(clearest > 3, qPrintable(QStringLiteral("%1: every avatar within 3 px of another on screen").arg(name)));
       const double t_paused = sim->time_s();
       const Eigen::Vector2d at = to_display(view->renderer(), w.scene()->root(pick));
       QTest::mouseClick(view, Qt::LeftButton, {}, QPoint(static_cast<int>(at.x()), view->height() - 1 - static_cast<int>(at.y())));
@@ -373,7 +388,10 @@ class TestWalkthrough : public QObject {
                               .arg(QString(40, QLatin1Char('x'))) + QStringLiteral("expected a number of channels, found \"six\"");
     w.report(error, true);
     const QString line = w.statusBar()->currentMessage();
-    QVERIFY2(w.statusBar()->fontMetrics().horizontalAdvance(line) <= w.statusBar()->width(), qPrintable(line));
+    int room = w.statusBar()->width();  // less the permanent readout (avatars, time, fps) beside it
+    for (const QLabel* label : w.statusBar()->findChildren<QLabel*>())
+      if (label->isVisible()) room -= label->width();
+    QVERIFY2(w.statusBar()->fontMetrics().horizontalAdvance(line) <= room, qPrintable(line));
     QVERIFY2(line.startsWith(QStringLiteral("/home/someone")) && line.endsWith(QStringLiteral("found \"six\"")), qPrintable(line));
     QCOMPARE(w.statusBar()->toolTip(), error);
     QVERIFY(w.messages()->toPlainText().contains(error));

@@ -1,7 +1,7 @@
 // A capture beside the model's synergies (the studio's Data tab preview and synergy render
 // --compare): the clip's averaged gait cycle on the left in grey, the model's sources and delays
 // fitted to it on the right in the style's colour, the same mannequin body, 1.2 m apart along the
-// scene's x, walking in place, looping at the captured period, seen from the front three-quarters.
+// scene's x, walking in place, looping at the captured period, seen three-quarters from the side.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,7 +29,8 @@ class ComparisonFigures {
   const ClipComparison& comparison() const { return comparison_; }
 
  private:
-  // Joint positions (model units) of one figure at `phase` of its cycle, placed at `side`.
+  // Joint positions (model units) of figure `which` (0 the capture, 1 the fit) at `phase` of its
+  // cycle, on its side of the scene.
   void pose_one(int which, double phase, Pose& pose);
 
   const Model& model_;
