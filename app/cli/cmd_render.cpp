@@ -10,6 +10,7 @@
 
 #ifdef SYNERGY_WITH_RENDER
 #include <cmath>
+#include <functional>
 #include <csignal>
 #include <filesystem>
 #include <signal.h>
@@ -64,6 +65,27 @@ void parse_camera(const std::string& text, VideoSettings& s) {
   throw UsageError("--camera: expected overview, orbit or follow:N (N an avatar's index), found \"" + text + "\"");
 }
 
+// Progress on stderr every 30 frames (unless --json); false (stop) once SIGINT or SIGTERM came.
+std::function<bool(int, int)> frame_progress(bool tty) {
+  return [tty](int frame, int total) {
+    if (tty && (frame % 30 == 0 || frame == total)) {
+      std::fprintf(stderr, "\rrendering frame %d of %d", frame, total);
+      if (frame == total) std::fputc('\n', stderr);
+    }
+    return g_interrupted == 0;
+  };
+}
+
+// What an interrupted export kept.
+void say_interrupted(const std::string& output, const VideoResult& r, bool tty) {
+  if (tty) std::fputc('\n', stderr);
+  if (r.frames > 0)
+    std::fprintf(stderr, "synergy render: %s: interrupted after %d of %d frames; kept as a finalised, playable video\n",
+                 output.c_str(), r.frames, r.frames_planned);
+  else
+    std::fprintf(stderr, "synergy render: %s: interrupted before the first frame; no file was written\n", output.c_str());
+}
+
 // synergy render --compare CLIP: the clip's averaged cycle beside the model's synergies fitted
 // to it (export_comparison_video).
 int run_compare(const Args& args) {
@@ -91,18 +113,8 @@ int run_compare(const Args& args) {
   if (!bad.empty()) throw UsageError(bad);
   const bool tty = !args.flag("--json");
   stop_export_on_interrupt();
-  const VideoResult r = export_comparison_video(*data.model, c, s, [tty](int frame, int total) {
-    if (tty && (frame % 30 == 0 || frame == total)) {
-      std::fprintf(stderr, "\rrendering frame %d of %d", frame, total);
-      if (frame == total) std::fputc('\n', stderr);
-    }
-    return g_interrupted == 0;
-  });
-  if (r.cancelled) {
-    if (tty) std::fputc('\n', stderr);
-    std::fprintf(stderr, "synergy render: %s: interrupted after %d of %d frames; kept as a finalised, playable video\n",
-                 output.c_str(), r.frames, r.frames_planned);
-  }
+  const VideoResult r = export_comparison_video(*data.model, c, s, frame_progress(tty));
+  if (r.cancelled) say_interrupted(output, r, tty);
   const bool has_style = !std::isnan(c.cycle.vaf);
   if (args.flag("--json")) {
     std::cout << nlohmann::json{{"output", output},
@@ -159,22 +171,8 @@ int run_render(const Args& args) {
   const ModelData data = load_model_data(args.value("--model", default_model_path()));
   const bool tty = !args.flag("--json");
   stop_export_on_interrupt();
-  const VideoResult r = export_video(data, scenario, s, [tty](int frame, int total) {
-    if (tty && (frame % 30 == 0 || frame == total)) {
-      std::fprintf(stderr, "\rrendering frame %d of %d", frame, total);
-      if (frame == total) std::fputc('\n', stderr);
-    }
-    return g_interrupted == 0;
-  });
-  if (r.cancelled) {
-    if (tty) std::fputc('\n', stderr);
-    if (r.frames > 0)
-      std::fprintf(stderr, "synergy render: %s: interrupted after %d of %d frames; kept as a finalised, playable video\n",
-                   output.c_str(), r.frames, r.frames_planned);
-    else
-      std::fprintf(stderr, "synergy render: %s: interrupted before the first frame; no file was written\n",
-                   output.c_str());
-  }
+  const VideoResult r = export_video(data, scenario, s, frame_progress(tty));
+  if (r.cancelled) say_interrupted(output, r, tty);
   if (args.flag("--json")) {
     std::cout << nlohmann::json{{"output", output},       {"frames", r.frames}, {"width", s.width},
                                 {"height", s.height},     {"fps", s.fps},       {"codec", s.codec},

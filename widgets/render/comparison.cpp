@@ -25,11 +25,10 @@ ComparisonFigures::ComparisonFigures(const Model& model, const ClipComparison& c
   frames_.resize(2);
 }
 
-void ComparisonFigures::setup(CrowdScene& scene) const {
+void ComparisonFigures::setup(CrowdScene& scene) {
   scene.setSkeleton(skeleton_.parents, 2);
-  ComparisonFigures standing(model_, comparison_);
   Pose pose;
-  standing.pose_one(1, 0, pose);
+  pose_one(1, 0, pose);
   const MannequinBody body = mannequin_body(model_, skeleton_, units_per_m_, pose);
   scene.setBody(body.limbs, body.height_m);
   scene.setFloor({0, 0}, 2.5, 0.5);

@@ -21,7 +21,7 @@ class ComparisonFigures {
 
   // Sets `scene` up for the two figures: skeleton, the body (the fit's figure standing at the
   // cycle's start), a floor under them and the camera's home view (reset to it).
-  void setup(CrowdScene& scene) const;
+  void setup(CrowdScene& scene);
   // Both figures `time_s` into the loop: positions (2 x displayed joints, metres, Y up, each
   // figure's lowest joint on the floor) and their colours, for CrowdScene::setFigures.
   void pose(double time_s, std::vector<Eigen::Vector3f>& positions, std::vector<Rgb>& colours);
